@@ -1,0 +1,53 @@
+// Per-view preprocessing, each stage one function (the paper's background removal and
+// statistical outlier removal, plus flying pixels, voxels, normals and plant segmentation).
+#pragma once
+
+#include <Eigen/Geometry>
+#include <opencv2/core.hpp>
+#include <optional>
+
+#include "capture/point_cloud.hpp"
+
+namespace plantrec {
+
+// The paper's "3-D coordinate value range": keeps points inside the box (in the cloud's frame,
+// or in the frame T_box_cloud maps into).
+PointCloud cropBox(const PointCloud& cloud, const Eigen::AlignedBox3f& box,
+                   const Eigen::Isometry3d& T_box_cloud = Eigen::Isometry3d::Identity());
+
+struct FlyingPixelOptions {
+  double max_jump = 0.04;       // metres: a jump this large to any 3x3 neighbour ...
+  double relative_jump = 0.02;  // ... or this fraction of the pixel's depth, whichever is larger
+};
+// libfreenect2-style edge filter on the depth image: zeroes pixels whose depth jumps to a
+// valid 3x3 neighbour by more than the threshold. Returns the filtered copy.
+cv::Mat removeFlyingPixels(const cv::Mat& depth, double depth_scale, const FlyingPixelOptions& opt = {});
+
+// Statistical outlier removal (PCL): mean distance d_i to the k nearest neighbours; keep
+// points with d_i within mu + alpha * sigma (the paper: k = 50, alpha = 1).
+PointCloud removeStatisticalOutliers(const PointCloud& cloud, int k = 50, double alpha = 1.0);
+
+// One point per occupied voxel: the centroid, with averaged colour and normal. Deterministic.
+PointCloud voxelDownsample(const PointCloud& cloud, double voxel_size);
+
+// Normals by PCA over the neighbours within `radius` (PCL, OpenMP), oriented towards
+// `viewpoint` (the camera centre in the cloud's frame). Points with too few neighbours get
+// the direction to the viewpoint. Sets cloud.normals.
+void estimateNormals(PointCloud& cloud, double radius, const Eigen::Vector3f& viewpoint);
+
+struct PlaneRemovalResult {
+  PointCloud remaining;
+  std::optional<Eigen::Vector4f> plane;  // a x + b y + c z + d = 0, when one was removed
+  size_t removed = 0;
+};
+// Removes the dominant plane (floor, table) found by RANSAC (fixed seed) when it holds at least
+// `min_share` of the points.
+PlaneRemovalResult removeDominantPlane(const PointCloud& cloud, double distance = 0.01,
+                                       double min_share = 0.1, int iterations = 1000);
+
+// Euclidean clustering with `tolerance`; keeps the cluster (of at least min_points) whose
+// centroid is nearest to `centre` (default: the median point of the cloud).
+PointCloud keepCentralCluster(const PointCloud& cloud, double tolerance,
+                              std::optional<Eigen::Vector3f> centre = std::nullopt, int min_points = 50);
+
+}  // namespace plantrec

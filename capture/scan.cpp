@@ -1,0 +1,82 @@
+#include "capture/scan.hpp"
+
+#include <opencv2/core.hpp>
+#include <stdexcept>
+
+#include "capture/image_io.hpp"
+#include "capture/scan_readers.hpp"
+
+namespace plantrec {
+
+namespace fs = std::filesystem;
+
+const char* layoutName(ScanLayout layout) {
+  switch (layout) {
+    case ScanLayout::Native: return "native";
+    case ScanLayout::Open3D: return "open3d";
+    case ScanLayout::Tum: return "tum";
+  }
+  return "?";
+}
+
+bool Scan::hasColor() const {
+  for (const auto& f : frames)
+    if (f.color.empty()) return false;
+  return !frames.empty();
+}
+bool Scan::hasKnownPoses() const {
+  for (const auto& f : frames)
+    if (!f.T_world_cam_known) return false;
+  return !frames.empty();
+}
+bool Scan::hasTruthPoses() const {
+  for (const auto& f : frames)
+    if (!f.T_world_cam_truth) return false;
+  return !frames.empty();
+}
+
+Scan openScan(const fs::path& folder, const ScanOpenOptions& options) {
+  std::error_code ec;
+  if (!fs::exists(folder, ec)) throw std::runtime_error(folder.string() + ": scan folder does not exist");
+  if (!fs::is_directory(folder, ec)) throw std::runtime_error(folder.string() + ": not a folder");
+  Scan scan;
+  if (fs::exists(folder / "scan.json")) scan = detail::readNativeScan(folder);
+  else if (fs::exists(folder / "depth.txt")) scan = detail::readTumScan(folder, options);
+  else if (fs::is_directory(folder / "depth")) scan = detail::readOpen3DScan(folder);
+  else
+    throw std::runtime_error(folder.string() +
+                             ": not a scan folder (no scan.json, no depth.txt, no depth/ folder)");
+  if (scan.frames.empty()) throw std::runtime_error(folder.string() + ": scan has no frames");
+  return scan;
+}
+
+Frame loadFrame(const Scan& scan, size_t i) {
+  if (i >= scan.frames.size())
+    throw std::out_of_range(scan.root.string() + ": frame " + std::to_string(i) +
+                            " does not exist (the scan has " + std::to_string(scan.frames.size()) +
+                            " frames)");
+  const FrameFiles& ff = scan.frames[i];
+  const auto& K = scan.depth_intrinsics;
+  Frame f;
+  f.index = ff.index;
+  f.timestamp = ff.timestamp;
+  f.depth_scale = scan.depth_scale;
+  f.depth = readDepthImage(ff.depth, cv::Size(K.width, K.height));
+  if (!ff.color.empty()) {
+    f.color = readColorImage(ff.color);
+    const auto& C = scan.color_registered ? K : scan.color_intrinsics;
+    if (f.color.cols != C.width || f.color.rows != C.height)
+      throw std::runtime_error(ff.color.string() + ": colour image is " + std::to_string(f.color.cols) +
+                               "x" + std::to_string(f.color.rows) + " but " +
+                               (scan.color_registered ? "the depth image" : "the colour intrinsics") +
+                               " say " + std::to_string(C.width) + "x" + std::to_string(C.height));
+  }
+  if (scan.mirrored) {
+    cv::flip(f.depth, f.depth, 1);
+    if (!f.color.empty()) cv::flip(f.color, f.color, 1);
+  }
+  f.T_world_cam = ff.T_world_cam_known;
+  return f;
+}
+
+}  // namespace plantrec

@@ -1,0 +1,87 @@
+// The Open3D / Redwood layout: color/, depth/, camera_intrinsic.json, optional trajectory.log.
+#include <algorithm>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+
+#include "capture/scan_readers.hpp"
+#include "capture/trajectory.hpp"
+
+namespace plantrec {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::vector<fs::path> imagesIn(const fs::path& dir) {
+  std::vector<fs::path> files;
+  if (!fs::is_directory(dir)) return files;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    std::string ext = e.path().extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
+    if (e.is_regular_file() && (ext == ".png" || ext == ".jpg" || ext == ".jpeg")) files.push_back(e.path());
+  }
+  std::sort(files.begin(), files.end());  // any zero-padding: sorted by name
+  return files;
+}
+
+}  // namespace
+
+CameraIntrinsics detail::readOpen3DIntrinsics(const fs::path& file) {
+  const nlohmann::json j = readJsonFile(file);
+  CameraIntrinsics K;
+  try {
+    K.width = j.at("width").get<int>();
+    K.height = j.at("height").get<int>();
+    const auto m = j.at("intrinsic_matrix").get<std::vector<double>>();
+    if (m.size() != 9) throw std::invalid_argument("intrinsic_matrix must have 9 values");
+    // Column-major 3x3: [fx 0 0, 0 fy 0, cx cy 1].
+    K.fx = m[0];
+    K.fy = m[4];
+    K.cx = m[6];
+    K.cy = m[7];
+    K.validate("intrinsics");
+  } catch (const nlohmann::json::exception& e) {
+    throw std::runtime_error(file.string() + ": " + e.what());
+  } catch (const std::invalid_argument& e) {
+    throw std::runtime_error(file.string() + ": " + e.what());
+  }
+  return K;
+}
+
+Scan detail::readOpen3DScan(const fs::path& folder) {
+  Scan s;
+  s.root = folder;
+  s.layout = ScanLayout::Open3D;
+  s.sensor = "open3d";
+  const fs::path intr = folder / "camera_intrinsic.json";
+  if (!fs::exists(intr))
+    throw std::runtime_error(intr.string() + ": missing (the Open3D layout needs the camera intrinsics)");
+  s.depth_intrinsics = readOpen3DIntrinsics(intr);
+  s.color_intrinsics = s.depth_intrinsics;
+  s.color_registered = true;
+  const auto depth = imagesIn(folder / "depth");
+  const auto color = imagesIn(folder / "color");
+  if (depth.empty()) throw std::runtime_error((folder / "depth").string() + ": no depth images");
+  if (!color.empty() && color.size() != depth.size())
+    throw std::runtime_error(folder.string() + ": " + std::to_string(color.size()) + " colour images but " +
+                             std::to_string(depth.size()) + " depth images");
+  for (size_t i = 0; i < depth.size(); ++i) {
+    FrameFiles f;
+    f.index = static_cast<int>(i);
+    f.depth = depth[i];
+    if (!color.empty()) f.color = color[i];
+    s.frames.push_back(f);
+  }
+  const fs::path log = folder / "trajectory.log";
+  if (fs::exists(log)) {
+    const auto poses = readRedwoodLog(log);
+    if (poses.size() != s.frames.size())
+      throw std::runtime_error(log.string() + ": has " + std::to_string(poses.size()) +
+                               " poses but the folder has " + std::to_string(s.frames.size()) + " frames");
+    // Redwood trajectories are ground truth: used for evaluation, never fed to the pipeline.
+    for (size_t i = 0; i < poses.size(); ++i) s.frames[i].T_world_cam_truth = poses[i];
+  }
+  return s;
+}
+
+}  // namespace plantrec

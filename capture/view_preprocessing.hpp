@@ -1,0 +1,41 @@
+// The preprocessing pipeline of one view: depth frame -> clean cloud with normals, in the
+// depth camera's frame. A thin layer over the stages in preprocess.hpp.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "capture/depth_to_cloud.hpp"
+#include "capture/preprocess.hpp"
+
+namespace plantrec {
+
+struct ViewPreprocessingOptions {
+  std::optional<double> min_depth, max_depth;  // metres; default: the scan's sensor range
+  std::optional<Eigen::AlignedBox3f> crop;     // camera frame; background removal by range
+  bool remove_flying_pixels = true;
+  FlyingPixelOptions flying;
+  bool remove_plane = false;                   // floor/table
+  double plane_distance = 0.01;
+  bool keep_central_cluster = false;
+  double cluster_tolerance = 0.02;
+  double voxel_size = 0.0;                     // 0: no downsampling
+  bool remove_outliers = true;                 // the paper's statistical outlier removal
+  int outlier_k = 50;
+  double outlier_alpha = 1.0;
+  double normal_radius = 0.015;                // 0: no normals
+};
+
+struct StageCount {
+  std::string stage;
+  size_t points_after = 0;
+};
+
+// Runs the stages in this order: flying pixels (on the depth image), depth -> cloud with the
+// range limits, crop box, dominant plane, central cluster, voxel grid, outliers, normals.
+// `log` (optional) receives the point count after each stage.
+PointCloud preprocessView(const Frame& frame, const Scan& scan, const ViewPreprocessingOptions& options,
+                          std::vector<StageCount>* log = nullptr);
+
+}  // namespace plantrec

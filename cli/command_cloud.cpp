@@ -1,0 +1,82 @@
+// plantrec cloud SCAN --frame I -o x.ply: the preprocessed cloud of one frame.
+#include <iostream>
+
+#include "capture/ply_io.hpp"
+#include "capture/view_preprocessing.hpp"
+#include "cli/commands.hpp"
+
+namespace plantrec::cli {
+namespace {
+
+struct CloudArgs {
+  ScanArgument scan;
+  int frame = 0;
+  std::string output;
+  double min_depth = -1, max_depth = -1;
+  std::string crop;
+  bool keep_flying = false, keep_outliers = false, world = false;
+  ViewPreprocessingOptions o;
+};
+
+void runCloud(CloudArgs& a) {
+  const Scan scan = a.scan.open();
+  if (a.frame < 0 || size_t(a.frame) >= scan.frames.size())
+    throw std::runtime_error(a.scan.folder + ": --frame " + std::to_string(a.frame) + " does not exist (" +
+                             std::to_string(scan.frames.size()) + " frames)");
+  const Frame frame = loadFrame(scan, size_t(a.frame));
+  ViewPreprocessingOptions o = a.o;
+  if (a.min_depth >= 0) o.min_depth = a.min_depth;
+  if (a.max_depth >= 0) o.max_depth = a.max_depth;
+  if (!a.crop.empty()) {
+    const auto v = parseNumberList(a.crop, 6, "--crop");
+    o.crop = Eigen::AlignedBox3f(Eigen::Vector3f(v[0], v[1], v[2]), Eigen::Vector3f(v[3], v[4], v[5]));
+  }
+  o.remove_flying_pixels = !a.keep_flying;
+  o.remove_outliers = !a.keep_outliers;
+  std::vector<StageCount> log;
+  PointCloud cloud = preprocessView(frame, scan, o, &log);
+  for (const auto& s : log) std::cerr << "  " << s.stage << ": " << s.points_after << " points\n";
+  if (cloud.empty())
+    throw std::runtime_error(a.scan.folder + ": frame " + std::to_string(a.frame) +
+                             " has no points left after preprocessing (check the depth range and crop)");
+  if (a.world) {
+    const auto& ff = scan.frames[size_t(a.frame)];
+    const auto T = ff.T_world_cam_known ? ff.T_world_cam_known : ff.T_world_cam_truth;
+    if (!T) throw std::runtime_error(a.scan.folder + ": --world needs a known or ground-truth pose for the frame");
+    cloud.transform(*T);
+  }
+  writePlyCloud(a.output, cloud);
+  std::cout << "wrote " << a.output << ": " << cloud.size() << " points"
+            << (cloud.hasColors() ? ", colour" : "") << (cloud.hasNormals() ? ", normals" : "") << "\n";
+}
+
+}  // namespace
+
+void addCloudCommand(CLI::App& app) {
+  auto* cmd = app.add_subcommand("cloud", "export the preprocessed point cloud of one frame as binary PLY");
+  static CloudArgs a;
+  a.scan.addTo(cmd);
+  cmd->add_option("--frame", a.frame, "frame index (0-based)")->capture_default_str();
+  cmd->add_option("-o,--output", a.output, "output .ply")->required();
+  cmd->add_option("--min-depth", a.min_depth, "near limit in metres (default: the sensor's)");
+  cmd->add_option("--max-depth", a.max_depth, "far limit in metres (default: the sensor's)");
+  cmd->add_option("--crop", a.crop, "keep points in the camera-frame box xmin,ymin,zmin,xmax,ymax,zmax (m)");
+  cmd->add_flag("--keep-flying-pixels", a.keep_flying, "skip the flying-pixel (depth edge) filter");
+  cmd->add_option("--flying-jump", a.o.flying.max_jump, "depth jump to a neighbour that marks a flying pixel (m)")
+      ->capture_default_str();
+  cmd->add_flag("--remove-plane", a.o.remove_plane, "remove the dominant plane (floor, table)");
+  cmd->add_option("--plane-distance", a.o.plane_distance, "plane inlier distance (m)")->capture_default_str();
+  cmd->add_flag("--central-cluster", a.o.keep_central_cluster, "keep only the cluster nearest the centre");
+  cmd->add_option("--cluster-tolerance", a.o.cluster_tolerance, "cluster gap (m)")->capture_default_str();
+  cmd->add_option("--voxel", a.o.voxel_size, "voxel size for downsampling (m, 0 = off)")->capture_default_str();
+  cmd->add_flag("--keep-outliers", a.keep_outliers, "skip statistical outlier removal");
+  cmd->add_option("--sor-k", a.o.outlier_k, "neighbours for outlier removal")->capture_default_str();
+  cmd->add_option("--sor-alpha", a.o.outlier_alpha, "keep mean kNN distance within mu + alpha sigma")
+      ->capture_default_str();
+  cmd->add_option("--normal-radius", a.o.normal_radius, "normal estimation radius (m, 0 = no normals)")
+      ->capture_default_str();
+  cmd->add_flag("--world", a.world, "write in world coordinates (needs a known or ground-truth pose)");
+  cmd->callback([] { runCloud(a); });
+}
+
+}  // namespace plantrec::cli

@@ -1,0 +1,26 @@
+// Sub-commands of `plantrec`. Each file registers one command; no algorithm lives in cli/.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <string>
+#include <vector>
+
+#include "capture/scan.hpp"
+
+namespace plantrec::cli {
+
+void addInfoCommand(CLI::App& app);
+void addCloudCommand(CLI::App& app);
+
+// Parses "a,b,c" into exactly n numbers; throws CLI::ValidationError naming the flag.
+std::vector<double> parseNumberList(const std::string& text, size_t n, const std::string& flag);
+
+// Adds --intrinsics (for TUM folders, which carry none) and opens the scan with it.
+struct ScanArgument {
+  std::string folder;
+  std::string intrinsics;  // "fx,fy,cx,cy,width,height"
+  void addTo(CLI::App* cmd);
+  Scan open() const;
+};
+
+}  // namespace plantrec::cli

@@ -1,0 +1,42 @@
+#include <sstream>
+
+#include "cli/commands.hpp"
+
+namespace plantrec::cli {
+
+std::vector<double> parseNumberList(const std::string& text, size_t n, const std::string& flag) {
+  std::vector<double> out;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    try {
+      size_t used = 0;
+      out.push_back(std::stod(item, &used));
+      if (used != item.size()) throw std::invalid_argument(item);
+    } catch (const std::exception&) {
+      throw CLI::ValidationError(flag, "'" + item + "' is not a number");
+    }
+  }
+  if (n && out.size() != n)
+    throw CLI::ValidationError(flag, "expected " + std::to_string(n) + " comma-separated numbers, got " +
+                                         std::to_string(out.size()));
+  return out;
+}
+
+void ScanArgument::addTo(CLI::App* cmd) {
+  cmd->add_option("SCAN", folder, "scan folder (native, Open3D/Redwood or TUM layout)")->required();
+  cmd->add_option("--intrinsics", intrinsics, "fx,fy,cx,cy,width,height for TUM folders without camera_intrinsic.json");
+}
+
+Scan ScanArgument::open() const {
+  ScanOpenOptions o;
+  if (!intrinsics.empty()) {
+    const auto v = parseNumberList(intrinsics, 6, "--intrinsics");
+    CameraIntrinsics K;
+    K.fx = v[0], K.fy = v[1], K.cx = v[2], K.cy = v[3], K.width = int(v[4]), K.height = int(v[5]);
+    o.intrinsics = K;
+  }
+  return openScan(folder, o);
+}
+
+}  // namespace plantrec::cli

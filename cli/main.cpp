@@ -1,0 +1,28 @@
+// plantrec: one command for simulating, reading, registering, fusing and evaluating plant scans.
+#include <omp.h>
+
+#include <iostream>
+
+#include "cli/commands.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"plantrec: multi-view 3D reconstruction of plants from Kinect v2 depth scans"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "plantrec 0.1.0");
+  int threads = 0;
+  app.add_option("--threads", threads, "cap the number of threads (0 = all cores)")->check(CLI::NonNegativeNumber);
+  app.parse_complete_callback([&] {
+    if (threads > 0) omp_set_num_threads(threads);
+  });
+  plantrec::cli::addInfoCommand(app);
+  plantrec::cli::addCloudCommand(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const std::exception& e) {
+    std::cerr << "plantrec: error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

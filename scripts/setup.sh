@@ -1,0 +1,40 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages plantrec needs (only the missing ones) and builds it.
+# Idempotent: a second run installs nothing and rebuilds only what changed.
+#   scripts/setup.sh            install + configure + build (Release, -j2)
+#   SKIP_BUILD=1 scripts/setup.sh   install only
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+PACKAGES=(
+  build-essential cmake pkg-config
+  libeigen3-dev        # Eigen 3.4
+  libpcl-dev           # PCL 1.13 (pulls VTK, Boost, FLANN, qhull)
+  libopencv-dev        # OpenCV 4.6 (PNG/JPEG I/O, image filters)
+  libembree-dev        # Embree 3.13 (ray casting for sim/)
+  libceres-dev         # Ceres 2.1 (pose graph in fuse/)
+  libtinygltf-dev libstb-dev   # glTF 2.0 I/O (tinygltf needs stb_image headers)
+  nlohmann-json3-dev   # JSON
+  libcli11-dev         # command line
+  libgtest-dev libgmock-dev    # tests
+  libbenchmark-dev     # benchmark executable
+)
+
+missing=()
+for p in "${PACKAGES[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "[setup] installing: ${missing[*]}"
+  SUDO=""; [ "$(id -u)" -ne 0 ] && SUDO="sudo"
+  $SUDO apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+else
+  echo "[setup] all Debian packages present"
+fi
+
+if [ "${SKIP_BUILD:-0}" = "1" ]; then exit 0; fi
+BUILD_DIR="${BUILD_DIR:-build}"
+JOBS="${JOBS:-2}"
+cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=Release
+cmake --build "$BUILD_DIR" -j"$JOBS"

@@ -1,0 +1,24 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Real data sets live beside the repository (../shared/data); tests skip where it is absent.
+set(PLANTREC_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "shared test data")
+
+add_library(plantrec_test_support STATIC test_support.cpp)
+target_compile_definitions(plantrec_test_support PRIVATE
+  PLANTREC_SHARED_DATA="${PLANTREC_SHARED_DATA}" PLANTREC_BINARY="$<TARGET_FILE:plantrec>")
+target_link_libraries(plantrec_test_support PUBLIC plantrec_capture GTest::gtest PRIVATE plantrec_pcl)
+add_dependencies(plantrec_test_support plantrec)
+
+# plantrec_add_test(<name> SOURCES ... DEPS ...): one executable per module under test.
+function(plantrec_add_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;DEPS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_compile_options(${name} PRIVATE ${PLANTREC_WARNINGS})
+  target_link_libraries(${name} PRIVATE ${T_DEPS} plantrec_test_support GTest::gtest_main)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+plantrec_add_test(test_capture SOURCES test_capture_camera.cpp test_capture_scan.cpp
+                  test_capture_preprocess.cpp test_capture_ply.cpp DEPS plantrec_capture)
+plantrec_add_test(test_cli SOURCES test_cli.cpp DEPS plantrec_capture)

@@ -1,0 +1,135 @@
+// capture/preprocess: each stage on constructed input where the right answer is known.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "capture/preprocess.hpp"
+#include "capture/view_preprocessing.hpp"
+#include "test_support.hpp"
+
+using namespace plantrec;
+
+namespace {
+
+// A 1 m x 1 m plane z = 1 sampled every 5 mm, optionally with outliers 5-20 cm off it.
+PointCloud noisyPlane(int outliers, unsigned seed = 1) {
+  PointCloud c;
+  std::mt19937 rng(seed);
+  std::normal_distribution<float> noise(0, 0.001f);
+  for (int i = 0; i < 200; ++i)
+    for (int j = 0; j < 200; ++j) c.points.emplace_back(-0.5f + i * 0.005f, -0.5f + j * 0.005f, 1.0f + noise(rng));
+  std::uniform_real_distribution<float> u(-0.5f, 0.5f), off(0.05f, 0.2f);
+  for (int k = 0; k < outliers; ++k) c.points.emplace_back(u(rng), u(rng), 1.0f - off(rng));
+  return c;
+}
+
+}  // namespace
+
+TEST(CropBox, KeepsExactlyThePointsInsideTheBox) {
+  PointCloud c;
+  for (int i = 0; i < 10; ++i) c.points.emplace_back(float(i), 0.f, 0.f);
+  c.points.emplace_back(NAN, 0.f, 0.f);
+  const PointCloud kept = cropBox(c, Eigen::AlignedBox3f(Eigen::Vector3f(2.5f, -1, -1), Eigen::Vector3f(6.5f, 1, 1)));
+  ASSERT_EQ(kept.size(), 4u);
+  EXPECT_FLOAT_EQ(kept.points.front().x(), 3.f);
+  EXPECT_FLOAT_EQ(kept.points.back().x(), 6.f);
+}
+
+TEST(FlyingPixels, PixelsBetweenTwoSurfacesGoAndSmoothSurfacesStay) {
+  // A box at 1.0 m in front of a wall at 2.0 m, and along its left edge a column of mixed
+  // pixels at 1.5 m: the mixed column goes; the wall far from the edge and a slanted smooth
+  // plane stay whole.
+  cv::Mat depth(100, 100, CV_16UC1, cv::Scalar(2000));
+  depth(cv::Rect(40, 20, 30, 60)).setTo(1000);
+  depth(cv::Rect(39, 20, 1, 60)).setTo(1500);
+  const cv::Mat out = removeFlyingPixels(depth, 1000.0);
+  for (int v = 20; v < 80; ++v) EXPECT_EQ(out.at<uint16_t>(v, 39), 0) << "mixed pixel at row " << v;
+  EXPECT_EQ(out.at<uint16_t>(50, 10), 2000);
+  EXPECT_EQ(out.at<uint16_t>(50, 55), 1000);
+  cv::Mat slope(100, 100, CV_16UC1);
+  for (int v = 0; v < 100; ++v)
+    for (int u = 0; u < 100; ++u) slope.at<uint16_t>(v, u) = uint16_t(1000 + 8 * u);  // 8 mm per pixel
+  EXPECT_EQ(cv::countNonZero(removeFlyingPixels(slope, 1000.0)), 100 * 100);
+}
+
+TEST(StatisticalOutliers, TheOutliersGoAndThePlaneStays) {
+  const PointCloud c = noisyPlane(400);
+  const PointCloud kept = removeStatisticalOutliers(c, 50, 1.0);
+  size_t plane = 0, outliers = 0;
+  for (const auto& p : kept.points) (std::abs(p.z() - 1.0f) < 0.01f ? plane : outliers)++;
+  EXPECT_EQ(outliers, 0u);
+  EXPECT_GT(plane, size_t(0.95 * 40000));
+}
+
+TEST(VoxelDownsample, OnePointPerOccupiedVoxelAtTheCentroidWithAveragedColour) {
+  PointCloud c;
+  c.points = {{0.001f, 0.001f, 0.001f}, {0.003f, 0.003f, 0.003f}, {0.011f, 0.001f, 0.001f}, {-0.001f, 0.f, 0.f}};
+  c.colors = {{0, 0, 0}, {100, 50, 10}, {7, 7, 7}, {1, 1, 1}};
+  const PointCloud v = voxelDownsample(c, 0.01);
+  ASSERT_EQ(v.size(), 3u);
+  bool found = false;
+  for (size_t i = 0; i < v.size(); ++i)
+    if ((v.points[i] - Eigen::Vector3f(0.002f, 0.002f, 0.002f)).norm() < 1e-6f) {
+      found = true;
+      EXPECT_EQ(v.colors[i], (Rgb{50, 25, 5}));
+    }
+  EXPECT_TRUE(found);
+  // Millimetre voxels over a 3 m scene (PCL's VoxelGrid refuses this) work.
+  PointCloud wide;
+  wide.points = {{-1.5f, -1.5f, 0.5f}, {1.5f, 1.5f, 3.5f}};
+  EXPECT_EQ(voxelDownsample(wide, 0.001).size(), 2u);
+  EXPECT_THROW(voxelDownsample(c, 0.0), std::invalid_argument);
+}
+
+TEST(Normals, PlaneNormalsAreUnitAndFaceTheCamera) {
+  PointCloud c = noisyPlane(0);
+  estimateNormals(c, 0.02, Eigen::Vector3f::Zero());
+  ASSERT_TRUE(c.hasNormals());
+  for (size_t i = 0; i < c.size(); i += 97) {
+    EXPECT_NEAR(c.normals[i].norm(), 1.0f, 1e-4f);
+    EXPECT_LT(c.normals[i].z(), -0.98f) << "the camera at the origin looks at z = 1 along +z";
+  }
+}
+
+TEST(PlaneRemoval, TheFloorGoesAndTheObjectOnItStays) {
+  PointCloud c = noisyPlane(0);
+  for (int i = 0; i < 2000; ++i) c.points.emplace_back(0.01f * (i % 20), 0.01f * ((i / 20) % 10), 0.7f + 0.001f * (i / 200));
+  const auto r = removeDominantPlane(c, 0.01);
+  ASSERT_TRUE(r.plane.has_value());
+  EXPECT_NEAR(std::abs((*r.plane)[2]), 1.0f, 1e-2f);
+  EXPECT_EQ(r.remaining.size(), 2000u);
+  EXPECT_EQ(r.removed, 40000u);
+}
+
+TEST(CentralCluster, KeepsTheClusterAtTheCentreAndDropsTheClutter) {
+  PointCloud c;
+  auto blob = [&](Eigen::Vector3f centre, int n) {
+    for (int i = 0; i < n; ++i)
+      c.points.push_back(centre + Eigen::Vector3f(0.002f * (i % 10), 0.002f * ((i / 10) % 10), 0.002f * (i / 100)));
+  };
+  blob({0, 0, 1}, 500);        // the plant, at the centre
+  blob({0.5f, 0, 1}, 2000);    // a bigger box to the side
+  blob({-0.4f, 0.3f, 1}, 800);
+  const PointCloud kept = keepCentralCluster(c, 0.01, Eigen::Vector3f(0, 0, 1));
+  ASSERT_EQ(kept.size(), 500u);
+  EXPECT_LT(kept.points[0].norm(), 1.1f);
+}
+
+TEST(ViewPreprocessing, OutlierAndFlyingPixelStagesReportTheirCounts) {
+  Scan s;
+  s.depth_intrinsics = kinectV2DepthIntrinsics();
+  s.min_depth = 0.5;
+  s.max_depth = 4.5;
+  Frame f;
+  f.depth = test::planeDepth(s.depth_intrinsics, 1.5);
+  f.depth.at<uint16_t>(100, 100) = 5000;  // beyond the range
+  std::vector<StageCount> log;
+  ViewPreprocessingOptions o;
+  o.voxel_size = 0.01;
+  const PointCloud c = preprocessView(f, s, o, &log);
+  ASSERT_GE(log.size(), 3u);
+  EXPECT_EQ(log[0].stage, "depth to cloud");
+  EXPECT_LT(log[0].points_after, size_t(512 * 424 - 1));  // the range limit and the edge filter removed pixels
+  EXPECT_TRUE(c.hasNormals());
+  EXPECT_EQ(log.back().points_after, c.size());
+}

@@ -1,0 +1,59 @@
+// cli/: the plantrec command as a user runs it.
+#include <gtest/gtest.h>
+
+#include "capture/ply_io.hpp"
+#include "test_support.hpp"
+
+using namespace plantrec;
+namespace fs = std::filesystem;
+
+TEST(Cli, HelpListsTheCommands) {
+  const auto r = test::runPlantrec("--help");
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_NE(r.output.find("info"), std::string::npos);
+  EXPECT_NE(r.output.find("cloud"), std::string::npos);
+}
+
+TEST(Cli, InfoDescribesTheRedwoodFolder) {
+  const fs::path data = test::sharedData() / "redwood-livingroom";
+  if (!fs::exists(data)) GTEST_SKIP() << "shared data absent";
+  const auto r = test::runPlantrec("info '" + data.string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("layout       open3d"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("frames       5"), std::string::npos);
+  EXPECT_NE(r.output.find("640x480"), std::string::npos);
+  EXPECT_NE(r.output.find("ground truth 5 poses"), std::string::npos);
+}
+
+TEST(Cli, CloudWritesABinaryPlyWithColourAndNormals) {
+  const fs::path data = test::sharedData() / "redwood-livingroom";
+  if (!fs::exists(data)) GTEST_SKIP() << "shared data absent";
+  test::TempDir dir("cli-cloud");
+  const auto r = test::runPlantrec("cloud '" + data.string() + "' --frame 2 --voxel 0.01 -o '" +
+                                   (dir / "f2.ply").string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const PointCloud c = readPlyCloud(dir / "f2.ply");
+  EXPECT_GT(c.size(), 1000u);
+  EXPECT_TRUE(c.hasColors());
+  EXPECT_TRUE(c.hasNormals());
+}
+
+TEST(Cli, BadInputExitsNonZeroWithAMessageNamingTheProblem) {
+  auto r = test::runPlantrec("info /no/such/scan");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find("/no/such/scan: scan folder does not exist"), std::string::npos) << r.output;
+  const fs::path data = test::sharedData() / "redwood-livingroom";
+  if (!fs::exists(data)) return;
+  r = test::runPlantrec("cloud '" + data.string() + "' --frame 7 -o /tmp/never.ply");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find("--frame 7 does not exist"), std::string::npos) << r.output;
+  r = test::runPlantrec("cloud '" + data.string() + "' --crop 1,2,x -o /tmp/never.ply");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find("--crop"), std::string::npos) << r.output;
+  r = test::runPlantrec("cloud '" + data.string() + "' --min-depth 50 -o /tmp/never.ply");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find("no points left"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists("/tmp/never.ply"));
+  r = test::runPlantrec("frobnicate");
+  EXPECT_NE(r.exit_code, 0);
+}
