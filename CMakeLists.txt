@@ -22,8 +22,7 @@ find_package(PCL 1.10 REQUIRED COMPONENTS common kdtree search filters features
              keypoints registration sample_consensus segmentation io)
 find_package(embree 3 REQUIRED)
 find_package(Ceres REQUIRED)
-find_path(TINYGLTF_INCLUDE_DIR tiny_gltf.h REQUIRED)
-find_path(STB_INCLUDE_DIR stb_image.h PATHS /usr/include/stb REQUIRED)
+find_package(TinyGLTF REQUIRED)  # Debian ships the implementation as libtinygltf.so
 
 # Warnings for our code only; third-party headers come in as SYSTEM includes.
 set(PLANTREC_WARNINGS -Wall -Wextra -Wshadow -Wnon-virtual-dtor -Wno-unused-parameter)

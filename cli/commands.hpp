@@ -11,6 +11,8 @@ namespace plantrec::cli {
 
 void addInfoCommand(CLI::App& app);
 void addCloudCommand(CLI::App& app);
+void addPlantCommand(CLI::App& app);
+void addSimulateCommand(CLI::App& app);
 
 // Parses "a,b,c" into exactly n numbers; throws CLI::ValidationError naming the flag.
 std::vector<double> parseNumberList(const std::string& text, size_t n, const std::string& flag);

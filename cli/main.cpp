@@ -16,6 +16,8 @@ int main(int argc, char** argv) {
   });
   plantrec::cli::addInfoCommand(app);
   plantrec::cli::addCloudCommand(app);
+  plantrec::cli::addPlantCommand(app);
+  plantrec::cli::addSimulateCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,30 @@
+// The true traits of a generated plant, written beside it as traits.json.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace plantrec {
+
+struct LeafTraits {
+  double length = 0;  // along the midrib, m
+  double width = 0;   // widest, across the (unfolded) blade, m
+  double area = 0;    // one side of the blade, m²
+  double insertion_height = 0;  // m above the soil
+};
+
+struct PlantTraits {
+  std::string species;
+  uint64_t seed = 0;
+  double height = 0;  // highest point above the soil, m
+  std::vector<double> stalk_diameter;    // per internode, at its middle, m
+  std::vector<double> internode_length;  // m
+  std::vector<LeafTraits> leaves;
+  double totalLeafArea() const;
+};
+
+void writeTraitsJson(const std::filesystem::path& path, const PlantTraits& traits);
+PlantTraits readTraitsJson(const std::filesystem::path& path);
+
+}  // namespace plantrec

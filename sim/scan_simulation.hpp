@@ -1,0 +1,36 @@
+// A whole simulated recording: a plant in a scene, views planned, every frame rendered, written
+// as the native scan folder that capture/ reads, plus groundtruth/.
+#pragma once
+
+#include <filesystem>
+#include <functional>
+#include <optional>
+
+#include "capture/scan.hpp"
+#include "sim/plant_traits.hpp"
+#include "sim/surroundings.hpp"
+#include "sim/tof_sensor_model.hpp"
+#include "sim/view_planner.hpp"
+
+namespace plantrec {
+
+struct ScanSimulationOptions {
+  TofSensorModel sensor;
+  Surroundings surroundings = Surroundings::Floor;
+  std::optional<OrbitPlan> orbit;          // one of orbit / turntable
+  std::optional<TurntablePlan> turntable;
+  bool registered_color = false;           // colour at depth resolution instead of raw 1920x1080
+  bool write_known_poses = false;          // poses.txt (what a turntable rig or tracker knows)
+  bool write_truth_images = true;          // groundtruth/depth (0.1 mm units) and object_id PNGs
+  uint64_t seed = 1;
+  std::function<void(int done, int total)> progress;
+};
+
+// Renders and writes OUT/{scan.json, depth/, color/, poses.txt?} and OUT/groundtruth/
+// {trajectory.log (camera-to-plant), mesh.glb, mesh.ply, traits.json?, depth/, object_id/}.
+// Throws std::invalid_argument for an impossible plan, std::runtime_error when no view sees
+// the plant (camera inside the mesh or facing away from everything).
+Scan simulateScan(const SurfaceModel& plant, const PlantTraits* traits, const ScanSimulationOptions& options,
+                  const std::filesystem::path& out);
+
+}  // namespace plantrec

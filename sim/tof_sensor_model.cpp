@@ -1,0 +1,129 @@
+#include "sim/tof_sensor_model.hpp"
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+
+#include "capture/atomic_file.hpp"
+#include "capture/trajectory.hpp"
+
+namespace plantrec {
+
+using nlohmann::json;
+
+double TofSensorModel::axialSigma(double z, double theta) const {
+  const auto& a = axial_noise;
+  const double t = std::min(theta, M_PI / 2 - 1e-3);
+  const double mm = a[0] + a[1] * z + a[2] * z * z + a[3] * std::pow(z, 1.5) * t * t / ((M_PI / 2 - t) * (M_PI / 2 - t));
+  return noise_scale * std::max(0.0, mm) * 1e-3;
+}
+
+void TofSensorModel::validate(const std::string& what) const {
+  auto fail = [&](const std::string& why) { throw std::invalid_argument(what + ": " + why); };
+  depth.validate(what + ": depth intrinsics");
+  color.validate(what + ": colour intrinsics");
+  if (!(min_depth > 0) || !(max_depth > min_depth) || max_depth > 60) fail("need 0 < min_depth < max_depth <= 60 m");
+  for (double v : axial_noise)
+    if (!std::isfinite(v)) fail("axial_noise has a non-finite coefficient");
+  if (!(noise_scale >= 0) || noise_scale > 100) fail("noise_scale must be in [0, 100]");
+  if (!(lateral_noise_px >= 0) || lateral_noise_px > 20) fail("lateral_noise_px must be in [0, 20]");
+  if (!(quantisation >= 0) || quantisation > 0.1) fail("quantisation must be in [0, 0.1] m");
+  if (!(amplitude_gain > 0)) fail("amplitude_gain must be positive");
+  if (!(min_amplitude >= 0) || !(soft_amplitude >= min_amplitude)) fail("need 0 <= min_amplitude <= soft_amplitude");
+  if (!(max_incidence_deg > 0) || max_incidence_deg > 90) fail("max_incidence_deg must be in (0, 90]");
+  if (!(edge_depth_spread > 0)) fail("edge_depth_spread must be positive");
+  if (!(multipath_bias >= 0) || !(multipath_range > 0)) fail("multipath_bias >= 0 and multipath_range > 0");
+}
+
+namespace {
+
+void readIntrinsics(const json& j, CameraIntrinsics& K) {
+  K.width = j.value("width", K.width);
+  K.height = j.value("height", K.height);
+  K.fx = j.value("fx", K.fx);
+  K.fy = j.value("fy", K.fy);
+  K.cx = j.value("cx", K.cx);
+  K.cy = j.value("cy", K.cy);
+  if (j.contains("distortion")) {
+    const auto d = j.at("distortion").get<std::vector<double>>();
+    if (d.size() != 5) throw std::invalid_argument("distortion must be [k1, k2, p1, p2, k3]");
+    K.distortion = {d[0], d[1], d[2], d[3], d[4]};
+  }
+}
+
+json intrinsicsJson(const CameraIntrinsics& K) {
+  const auto& d = K.distortion;
+  return {{"width", K.width}, {"height", K.height}, {"fx", K.fx}, {"fy", K.fy}, {"cx", K.cx}, {"cy", K.cy},
+          {"distortion", {d.k1, d.k2, d.p1, d.p2, d.k3}}};
+}
+
+}  // namespace
+
+TofSensorModel readSensorPreset(const std::filesystem::path& path) {
+  TofSensorModel m;
+  try {
+    const json j = json::parse(readFileBytes(path));
+    m.name = j.value("name", m.name);
+    if (j.contains("depth")) readIntrinsics(j.at("depth"), m.depth);
+    if (j.contains("color")) readIntrinsics(j.at("color"), m.color);
+    if (j.contains("T_color_depth")) {
+      const auto v = j.at("T_color_depth").get<std::vector<double>>();
+      if (v.size() != 16) throw std::invalid_argument("T_color_depth must be 16 numbers (row-major 4x4)");
+      Eigen::Matrix4d M;
+      for (int i = 0; i < 16; ++i) M(i / 4, i % 4) = v[size_t(i)];
+      m.T_color_depth = rigidFromMatrix(M, "T_color_depth");
+    }
+    m.min_depth = j.value("min_depth", m.min_depth);
+    m.max_depth = j.value("max_depth", m.max_depth);
+    if (j.contains("axial_noise")) {
+      const auto a = j.at("axial_noise").get<std::vector<double>>();
+      if (a.size() != 4) throw std::invalid_argument("axial_noise must be 4 coefficients [a0, a1, a2, a3]");
+      m.axial_noise = {a[0], a[1], a[2], a[3]};
+    }
+    m.noise_scale = j.value("noise_scale", m.noise_scale);
+    m.lateral_noise_px = j.value("lateral_noise_px", m.lateral_noise_px);
+    m.quantisation = j.value("quantisation", m.quantisation);
+    m.amplitude_gain = j.value("amplitude_gain", m.amplitude_gain);
+    m.min_amplitude = j.value("min_amplitude", m.min_amplitude);
+    m.soft_amplitude = j.value("soft_amplitude", m.soft_amplitude);
+    m.max_incidence_deg = j.value("max_incidence_deg", m.max_incidence_deg);
+    m.mixed_pixels = j.value("mixed_pixels", m.mixed_pixels);
+    m.edge_depth_spread = j.value("edge_depth_spread", m.edge_depth_spread);
+    m.multipath_bias = j.value("multipath_bias", m.multipath_bias);
+    m.multipath_range = j.value("multipath_range", m.multipath_range);
+    m.validate("sensor preset");
+  } catch (const json::exception& e) {
+    throw std::runtime_error(path.string() + ": " + e.what());
+  } catch (const std::invalid_argument& e) {
+    throw std::runtime_error(path.string() + ": " + e.what());
+  }
+  return m;
+}
+
+void writeSensorPreset(const std::filesystem::path& path, const TofSensorModel& m) {
+  json j;
+  j["name"] = m.name;
+  j["depth"] = intrinsicsJson(m.depth);
+  j["color"] = intrinsicsJson(m.color);
+  std::vector<double> T;
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c) T.push_back(m.T_color_depth.matrix()(r, c));
+  j["T_color_depth"] = T;
+  j["min_depth"] = m.min_depth;
+  j["max_depth"] = m.max_depth;
+  j["axial_noise"] = m.axial_noise;
+  j["noise_scale"] = m.noise_scale;
+  j["lateral_noise_px"] = m.lateral_noise_px;
+  j["quantisation"] = m.quantisation;
+  j["amplitude_gain"] = m.amplitude_gain;
+  j["min_amplitude"] = m.min_amplitude;
+  j["soft_amplitude"] = m.soft_amplitude;
+  j["max_incidence_deg"] = m.max_incidence_deg;
+  j["mixed_pixels"] = m.mixed_pixels;
+  j["edge_depth_spread"] = m.edge_depth_spread;
+  j["multipath_bias"] = m.multipath_bias;
+  j["multipath_range"] = m.multipath_range;
+  writeFileAtomic(path, j.dump(2) + "\n");
+}
+
+}  // namespace plantrec

@@ -1,0 +1,51 @@
+// The parameters of a simulated time-of-flight depth camera (defaults: Kinect v2), read from
+// and written to a JSON sensor preset (assets/sensors/kinect_v2.json).
+#pragma once
+
+#include <array>
+#include <filesystem>
+#include <string>
+
+#include "capture/camera.hpp"
+
+namespace plantrec {
+
+struct TofSensorModel {
+  std::string name = "kinect_v2";
+  CameraIntrinsics depth = kinectV2DepthIntrinsics();
+  CameraIntrinsics color = kinectV2ColorIntrinsics();
+  Eigen::Isometry3d T_color_depth = kinectV2T_color_depth();
+  double min_depth = 0.5, max_depth = 4.5;  // m (libfreenect2 defaults)
+
+  // Axial noise, Fankhauser et al. 2015 (indoor): σ_z [mm] = a0 + a1 z + a2 z² + a3 z^1.5 θ² / (π/2 − θ)².
+  std::array<double, 4> axial_noise{1.5, -0.5, 0.3, 0.1};
+  double noise_scale = 1.0;           // multiplies σ_z (1x, 2x noise)
+  double lateral_noise_px = 1.6;      // σ of the edge position, pixels (applied at depth edges)
+  double quantisation = 0.001;        // m (depth PNGs hold millimetres)
+
+  // IR amplitude = gain · reflectivity · cos θ / r² (r in m); libfreenect2 invalidates weak
+  // pixels: below `min_amplitude` always, below `soft_amplitude` with rising probability.
+  double amplitude_gain = 1500;
+  double min_amplitude = 3, soft_amplitude = 8;
+  double max_incidence_deg = 80;      // grazing limit: pixels beyond it drop
+
+  // Flying pixels: each pixel mixes 5 rays (4 corners, centre) weighted by amplitude.
+  bool mixed_pixels = true;
+  double edge_depth_spread = 0.02;    // m: rays this far apart make an edge pixel (lateral noise)
+
+  // Multipath: a positive bias where the surface sees other surfaces close by (concave parts).
+  double multipath_bias = 0.0;        // m at full exposure; 0 = off
+  double multipath_range = 0.25;      // m
+
+  // σ_z in metres at depth z (m) and incidence θ (rad), noise_scale applied.
+  double axialSigma(double z, double theta) const;
+  // Throws std::invalid_argument("<what>: ...") naming the impossible value.
+  void validate(const std::string& what) const;
+};
+
+// A preset file; keys missing from it keep the Kinect v2 defaults. Throws std::runtime_error
+// naming the file for malformed JSON or impossible values.
+TofSensorModel readSensorPreset(const std::filesystem::path& path);
+void writeSensorPreset(const std::filesystem::path& path, const TofSensorModel& model);
+
+}  // namespace plantrec
