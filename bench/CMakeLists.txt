@@ -1,1 +1,3 @@
-
+add_executable(plantrec_bench bench_main.cpp bench_sim.cpp)
+target_compile_options(plantrec_bench PRIVATE ${PLANTREC_WARNINGS})
+target_link_libraries(plantrec_bench PRIVATE plantrec_sim plantrec_capture CLI11::CLI11 OpenMP::OpenMP_CXX)

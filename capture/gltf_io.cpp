@@ -117,6 +117,7 @@ void addPrimitive(const tinygltf::Model& m, const tinygltf::Primitive& prim, con
       part.normals.push_back((N * Eigen::Vector3d(nv.get(i, 0), nv.get(i, 1), nv.get(i, 2))).normalized().cast<float>());
   }
   SurfaceMaterial mat;
+  mat.base_color = Eigen::Vector3f::Ones();  // glTF's default material is white
   const tinygltf::Image* texture = nullptr;
   int texcoord = 0;
   if (prim.material >= 0 && size_t(prim.material) < m.materials.size()) {

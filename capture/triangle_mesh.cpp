@@ -1,5 +1,9 @@
 #include "capture/triangle_mesh.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <random>
+
 namespace plantrec {
 
 double TriangleMesh::area() const {
@@ -46,6 +50,37 @@ void TriangleMesh::computeVertexNormals() {
     for (int k = 0; k < 3; ++k) normals[t[k]] += n;
   }
   for (auto& n : normals) n = n.squaredNorm() > 0 ? n.normalized() : Eigen::Vector3f(0, 0, 1);
+}
+
+}  // namespace plantrec
+
+namespace plantrec {
+
+PointCloud TriangleMesh::samplePoints(size_t count, uint64_t seed) const {
+  PointCloud out;
+  if (triangles.empty() || count == 0) return out;
+  std::vector<double> cumulative(triangles.size());
+  double total = 0;
+  for (size_t t = 0; t < triangles.size(); ++t) {
+    const auto& tri = triangles[t];
+    total += 0.5 * (vertices[tri[1]] - vertices[tri[0]]).cast<double>().cross((vertices[tri[2]] - vertices[tri[0]]).cast<double>()).norm();
+    cumulative[t] = total;
+  }
+  std::mt19937_64 rng(seed);
+  auto uniform = [&] { return double(rng() >> 11) * 0x1.0p-53; };
+  out.points.reserve(count);
+  out.normals.reserve(count);
+  for (size_t i = 0; i < count; ++i) {
+    const size_t t = size_t(std::lower_bound(cumulative.begin(), cumulative.end(), uniform() * total) - cumulative.begin());
+    const auto& tri = triangles[std::min(t, triangles.size() - 1)];
+    double a = uniform(), b = uniform();
+    if (a + b > 1) a = 1 - a, b = 1 - b;  // fold the square onto the triangle
+    const Eigen::Vector3f p0 = vertices[tri[0]], e1 = vertices[tri[1]] - p0, e2 = vertices[tri[2]] - p0;
+    out.points.push_back(p0 + float(a) * e1 + float(b) * e2);
+    const Eigen::Vector3f n = e1.cross(e2);
+    out.normals.push_back(n.squaredNorm() > 0 ? Eigen::Vector3f(n.normalized()) : Eigen::Vector3f::UnitZ());
+  }
+  return out;
 }
 
 }  // namespace plantrec

@@ -23,6 +23,9 @@ struct TriangleMesh {
   void append(const TriangleMesh& other);
   // Area-weighted vertex normals from the triangles.
   void computeVertexNormals();
+  // `count` points spread uniformly over the surface (area-weighted triangle choice, uniform
+  // barycentrics), with the triangles' normals; the same for the same seed.
+  PointCloud samplePoints(size_t count, uint64_t seed) const;
 };
 
 }  // namespace plantrec

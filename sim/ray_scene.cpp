@@ -2,6 +2,7 @@
 
 #include <embree3/rtcore.h>
 
+#include <atomic>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -37,6 +38,7 @@ struct RayScene::Impl {
   std::vector<unsigned> geom_to_model_top, geom_to_model_turntable;
   Eigen::Matrix3f R_turntable = Eigen::Matrix3f::Identity();
   bool committed = false;
+  mutable std::atomic<uint64_t> rays_cast{0};
 
   ~Impl() {
     if (top) rtcReleaseScene(top);
@@ -122,6 +124,8 @@ void RayScene::setTurntableAngle(double radians) {
   s.committed = true;
 }
 
+uint64_t RayScene::raysCast() const { return impl_->rays_cast.load(std::memory_order_relaxed); }
+
 size_t RayScene::triangleCount() const {
   size_t n = 0;
   for (const auto& m : impl_->models) n += m.mesh.triangles.size();
@@ -145,6 +149,7 @@ void RayScene::intersect(const Eigen::Vector3f* origins, const Eigen::Vector3f* 
                          float tfar, SurfaceHit* hits) const {
   if (!impl_->committed) throw std::logic_error("RayScene: commit() before intersect()");
   const Impl& s = *impl_;
+  s.rays_cast.fetch_add(count, std::memory_order_relaxed);
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
   ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;

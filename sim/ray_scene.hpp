@@ -46,6 +46,8 @@ class RayScene {
   // Packets of 16; call from many threads at once on disjoint outputs.
   void intersect(const Eigen::Vector3f* origins, const Eigen::Vector3f* directions, size_t count, float tnear,
                  float tfar, SurfaceHit* hits) const;
+  // Rays intersected since construction (for throughput figures).
+  uint64_t raysCast() const;
   // Same origin for every ray (a camera).
   void intersect(const Eigen::Vector3f& origin, const Eigen::Vector3f* directions, size_t count, float tnear,
                  float tfar, SurfaceHit* hits) const;

@@ -15,7 +15,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// A view that sees less than this share of plant pixels is reported.
+// A view in which less than this share of the pixels measure the plant is refused.
 constexpr double kMinPlantShare = 0.002;
 
 struct PlannedView {
@@ -79,7 +79,7 @@ Scan simulateScan(const SurfaceModel& plant, const PlantTraits* traits, const Sc
     for (int v = 0; v < r.object_id.rows; ++v)
       for (int u = 0; u < r.object_id.cols; ++u) {
         const int id = r.object_id.at<int>(v, u);
-        plant_pixels += id >= plant_first && id < plant_end;
+        plant_pixels += id >= plant_first && id < plant_end && r.depth.at<uint16_t>(v, u) != 0;
       }
     if (plant_pixels < kMinPlantShare * r.object_id.total())
       throw std::runtime_error("view " + std::to_string(i) + " sees almost none of the plant (" +

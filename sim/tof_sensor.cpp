@@ -11,29 +11,49 @@ namespace {
 
 // What the pixel mixture needs of one ray.
 struct Sample {
-  float z = 0;        // depth along the optical axis, 0 = miss
-  float range = 0;    // distance along the ray
-  float cos_theta = 0;
-  float reflectivity = 0;
+  float z = 0;          // depth along the optical axis, 0 = miss
+  float cos_theta = 0;  // incidence
+  float amplitude = 0;  // IR amplitude of this ray's return
   int object = -1;
-  Eigen::Vector3f normal = Eigen::Vector3f::Zero();  // world frame, facing the camera
 };
 
-Sample toSample(const SurfaceHit& h, const Eigen::Vector3f& dir_world, const RayScene& scene) {
+// Ray directions have z = 1 in the camera frame, so the hit parameter t is the depth; the
+// range is t |d|. Amplitude = gain · reflectivity · cos θ / range² (Lambertian return).
+Sample toSample(const SurfaceHit& h, const Eigen::Vector3f& dir, float len, const RayScene& scene, double gain) {
   Sample s;
   if (!h.hit()) return s;
-  const float len = dir_world.norm();
-  s.z = h.t;  // directions have unit z in the camera frame, so t is the depth
-  s.range = h.t * len;
-  s.cos_theta = std::abs(h.normal.dot(dir_world)) / len;
-  s.reflectivity = scene.material(h.object).ir_reflectivity;
+  const float range = h.t * len;
+  s.z = h.t;
+  s.cos_theta = std::abs(h.normal.dot(dir)) / len;
+  s.amplitude = float(gain * scene.material(h.object).ir_reflectivity * s.cos_theta / (double(range) * range));
   s.object = h.object;
-  s.normal = h.normal.dot(dir_world) > 0 ? Eigen::Vector3f(-h.normal) : h.normal;
   return s;
+}
+
+// The 5 rays of a pixel: centre (weight 1/2) and 4 corners (1/8 each).
+struct PixelRays {
+  Sample s[5];
+  int n = 5;
+};
+constexpr float kWeight[5] = {0.5f, 0.125f, 0.125f, 0.125f, 0.125f};
+
+// An edge pixel: some rays miss while others hit, or the centre is off the plane through the
+// corners (on a plane the centre depth is the mean of either diagonal's corners: TL+BR, TR+BL).
+bool isEdge(const PixelRays& p, double tol) {
+  int misses = 0;
+  for (int k = 0; k < p.n; ++k) misses += p.s[k].z <= 0;
+  if (misses > 0) return misses < p.n;
+  return std::abs(p.s[0].z - 0.5 * (p.s[1].z + p.s[4].z)) > tol || std::abs(p.s[0].z - 0.5 * (p.s[2].z + p.s[3].z)) > tol;
 }
 
 // Counter streams of the per-pixel noise.
 enum Stream : uint64_t { kLateralU = 0, kLateralV = 1, kAxial = 2, kDropout = 100, kMultipath = 101 };
+
+template <typename T>
+T* scratch(std::vector<T>& buffer, size_t n) {
+  if (buffer.size() < n) buffer.resize(n);
+  return buffer.data();
+}
 
 }  // namespace
 
@@ -55,24 +75,79 @@ DepthRender TofSensor::render(const RayScene& scene, const Eigen::Isometry3d& T_
   const Eigen::Vector3f origin = T_world_cam.translation().cast<float>();
   const float tnear = float(0.5 * m.min_depth), tfar = float(2.0 * m.max_depth);
   const bool mixed = m.mixed_pixels;
+  const double gain = m.amplitude_gain;
 
-  // Pass 1: primary rays through the pixel centres and corners.
-  std::vector<Sample> centre(size_t(W) * H), corner(mixed ? size_t(Wc) * (H + 1) : 0);
+  // Pass 1: a ray through every pixel centre.
+  static thread_local std::vector<Sample> centre_buf, corner_buf;
+  static thread_local std::vector<Eigen::Vector3f> normal_buf;
+  static thread_local std::vector<uint8_t> needs_buf;
+  Sample* centre = scratch(centre_buf, size_t(W) * H);
+  const bool multipath = m.multipath_bias > 0;
+  Eigen::Vector3f* centre_normal = multipath ? scratch(normal_buf, size_t(W) * H) : nullptr;
+  // Pass 2 (mixed pixels only): corner rays where the pixel may see more than one surface.
+  // On a smooth surface the 5-ray mixture equals the centre ray to second order, so corners
+  // are cast only where the centre rays' 3x3 neighbourhood is not locally planar or mixes hits
+  // with misses (adaptive supersampling); the corners are shared between neighbours.
+  Sample* corner = mixed ? scratch(corner_buf, size_t(Wc) * (H + 1)) : nullptr;
+  uint8_t* needs_corners = mixed ? scratch(needs_buf, size_t(W) * H) : nullptr;
 #pragma omp parallel
   {
-    std::vector<Eigen::Vector3f> dirs(static_cast<size_t>(Wc));
+    std::vector<Eigen::Vector3f> dirs(static_cast<size_t>(Wc)), cam(static_cast<size_t>(Wc));
     std::vector<SurfaceHit> hits(static_cast<size_t>(Wc));
+    std::vector<int> columns(static_cast<size_t>(Wc));
 #pragma omp for schedule(dynamic, 4)
-    for (int v = 0; v <= H; ++v) {
-      if (mixed) {
-        for (int u = 0; u < Wc; ++u) dirs[size_t(u)] = R * corner_rays_[size_t(v) * Wc + u];
-        scene.intersect(origin, dirs.data(), size_t(Wc), tnear, tfar, hits.data());
-        for (int u = 0; u < Wc; ++u) corner[size_t(v) * Wc + u] = toSample(hits[size_t(u)], dirs[size_t(u)], scene);
-      }
-      if (v == H) continue;
-      for (int u = 0; u < W; ++u) dirs[size_t(u)] = R * centre_rays_[size_t(v) * W + u];
+    for (int v = 0; v < H; ++v) {
+      const Eigen::Vector3f* rays = &centre_rays_[size_t(v) * W];
+      for (int u = 0; u < W; ++u) dirs[size_t(u)] = R * rays[u];
       scene.intersect(origin, dirs.data(), size_t(W), tnear, tfar, hits.data());
-      for (int u = 0; u < W; ++u) centre[size_t(v) * W + u] = toSample(hits[size_t(u)], dirs[size_t(u)], scene);
+      for (int u = 0; u < W; ++u) {
+        const SurfaceHit& h = hits[size_t(u)];
+        centre[size_t(v) * W + u] = toSample(h, dirs[size_t(u)], rays[u].norm(), scene, gain);
+        if (centre_normal) centre_normal[size_t(v) * W + u] = h.normal.dot(dirs[size_t(u)]) > 0 ? Eigen::Vector3f(-h.normal) : h.normal;
+      }
+    }
+    if (mixed) {
+      const float tol = float(m.edge_depth_spread);
+#pragma omp for schedule(dynamic, 8)
+      for (int v = 0; v < H; ++v) {
+        const Sample* rows[3] = {centre + size_t(std::max(v - 1, 0)) * W, centre + size_t(v) * W,
+                                 centre + size_t(std::min(v + 1, H - 1)) * W};
+        for (int u = 0; u < W; ++u) {
+          const int l = std::max(u - 1, 0), r = std::min(u + 1, W - 1);
+          const float c = rows[1][u].z;
+          // Opposite neighbour pairs through the centre: left-right, up-down and the diagonals.
+          const float pairs[4][2] = {{rows[1][l].z, rows[1][r].z}, {rows[0][u].z, rows[2][u].z},
+                                     {rows[0][l].z, rows[2][r].z}, {rows[0][r].z, rows[2][l].z}};
+          bool edge = false;
+          for (const auto& p : pairs) {
+            // A miss beside a hit, or a kink: the centre off the line through the pair.
+            if ((p[0] > 0) != (c > 0) || (p[1] > 0) != (c > 0) || (c > 0 && std::abs(p[0] + p[1] - 2 * c) > 2 * tol)) {
+              edge = true;
+              break;
+            }
+          }
+          needs_corners[size_t(v) * W + u] = edge;
+        }
+      }
+#pragma omp for schedule(dynamic, 4)
+      for (int v = 0; v <= H; ++v) {
+        // Corner (u, v) touches pixels (u-1..u, v-1..v).
+        int n = 0;
+        for (int u = 0; u <= W; ++u) {
+          bool need = false;
+          for (int y = v - 1; y <= v && !need; ++y)
+            for (int x = u - 1; x <= u; ++x)
+              if (x >= 0 && y >= 0 && x < W && y < H && needs_corners[size_t(y) * W + x]) need = true;
+          if (!need) continue;
+          columns[size_t(n)] = u;
+          cam[size_t(n)] = corner_rays_[size_t(v) * Wc + u];
+          dirs[size_t(n)] = R * cam[size_t(n)];
+          ++n;
+        }
+        scene.intersect(origin, dirs.data(), size_t(n), tnear, tfar, hits.data());
+        for (int k = 0; k < n; ++k)
+          corner[size_t(v) * Wc + columns[size_t(k)]] = toSample(hits[size_t(k)], dirs[size_t(k)], cam[size_t(k)].norm(), scene, gain);
+      }
     }
   }
 
@@ -84,9 +159,6 @@ DepthRender TofSensor::render(const RayScene& scene, const Eigen::Isometry3d& T_
     out.amplitude = cv::Mat::zeros(H, W, CV_32FC1);
   }
   const double cos_grazing = std::cos(m.max_incidence_deg * M_PI / 180.0);
-  auto amplitudeOf = [&](const Sample& s) {
-    return s.z > 0 ? m.amplitude_gain * s.reflectivity * s.cos_theta / (double(s.range) * s.range) : 0.0;
-  };
   // Ray direction (camera frame) through any sub-pixel position, bilinear in the corner table.
   auto rayAt = [&](double x, double y) {
     const double gx = std::clamp(x + 0.5, 0.0, double(W) - 1e-6), gy = std::clamp(y + 0.5, 0.0, double(H) - 1e-6);
@@ -97,81 +169,71 @@ DepthRender TofSensor::render(const RayScene& scene, const Eigen::Isometry3d& T_
                            fy * ((1 - fx) * c[size_t(j + 1) * Wc + i] + fx * c[size_t(j + 1) * Wc + i + 1]));
   };
 
-  // Pass 2: each pixel mixes its rays; edges are re-sampled with lateral jitter.
+  // Pass 3: each pixel mixes its rays; edges are re-sampled with lateral jitter.
 #pragma omp parallel for schedule(dynamic, 4)
   for (int v = 0; v < H; ++v) {
+    uint16_t* depth_row = out.depth.ptr<uint16_t>(v);
     for (int u = 0; u < W; ++u) {
       const size_t pix = size_t(v) * W + u;
-      const CounterRng rng(seed, frame, pix);
-      Sample s[5];
-      double w[5] = {0.5, 0.125, 0.125, 0.125, 0.125};
-      int n = 1;
-      s[0] = centre[pix];
-      if (mixed) {
-        s[1] = corner[size_t(v) * Wc + u], s[2] = corner[size_t(v) * Wc + u + 1];
-        s[3] = corner[size_t(v + 1) * Wc + u], s[4] = corner[size_t(v + 1) * Wc + u + 1];
-        n = 5;
+      PixelRays p;
+      p.s[0] = centre[pix];
+      if (mixed && needs_corners[pix]) {
+        p.s[1] = corner[size_t(v) * Wc + u], p.s[2] = corner[size_t(v) * Wc + u + 1];
+        p.s[3] = corner[size_t(v + 1) * Wc + u], p.s[4] = corner[size_t(v + 1) * Wc + u + 1];
       } else {
-        w[0] = 1.0;
+        p.n = 1;
       }
       if (with_truth) {
-        out.truth.at<float>(v, u) = s[0].z;
-        out.object_id.at<int>(v, u) = s[0].object;
+        out.truth.at<float>(v, u) = p.s[0].z;
+        out.object_id.at<int>(v, u) = p.s[0].object;
       }
-      auto spread = [&]() {
-        float lo = INFINITY, hi = 0;
-        int misses = 0;
-        for (int k = 0; k < n; ++k) {
-          if (s[k].z > 0) lo = std::min(lo, s[k].z), hi = std::max(hi, s[k].z);
-          else ++misses;
-        }
-        return (misses > 0 && misses < n) || (hi > lo && hi - lo > m.edge_depth_spread);
-      };
-      if (mixed && m.lateral_noise_px > 0 && spread()) {
+      if (p.s[0].z <= 0 && (p.n == 1 || (p.s[1].z <= 0 && p.s[2].z <= 0 && p.s[3].z <= 0 && p.s[4].z <= 0))) continue;
+      const CounterRng rng(seed, frame, pix);
+      if (p.n == 5 && m.lateral_noise_px > 0 && isEdge(p, m.edge_depth_spread)) {
         // Lateral noise: at an edge the pixel sees the scene shifted by N(0, σ_lateral) pixels.
         const double x = u + m.lateral_noise_px * rng.normal(kLateralU), y = v + m.lateral_noise_px * rng.normal(kLateralV);
         const double off[5][2] = {{0, 0}, {-0.5, -0.5}, {0.5, -0.5}, {-0.5, 0.5}, {0.5, 0.5}};
-        Eigen::Vector3f dirs[5];
+        Eigen::Vector3f cam[5], dirs[5];
         SurfaceHit hits[5];
-        for (int k = 0; k < 5; ++k) dirs[k] = R * rayAt(x + off[k][0], y + off[k][1]);
+        for (int k = 0; k < 5; ++k) cam[k] = rayAt(x + off[k][0], y + off[k][1]), dirs[k] = R * cam[k];
         scene.intersect(origin, dirs, 5, tnear, tfar, hits);
-        for (int k = 0; k < 5; ++k) s[k] = toSample(hits[k], dirs[k], scene);
+        for (int k = 0; k < 5; ++k) p.s[k] = toSample(hits[k], dirs[k], cam[k].norm(), scene, gain);
       }
+      // The amplitude-weighted mixture of the rays' depths: a flying pixel where they differ.
       double A = 0, zsum = 0, best = -1, cos_dom = 1;
-      for (int k = 0; k < n; ++k) {
-        const double a = w[k] * amplitudeOf(s[k]);
-        A += a;
-        zsum += a * s[k].z;
-        if (a > best) best = a, cos_dom = s[k].cos_theta;
+      for (int k = 0; k < p.n; ++k) {
+        const double w = (p.n == 1 ? 1.0f : kWeight[k]) * p.s[k].amplitude;
+        A += w;
+        zsum += w * p.s[k].z;
+        if (w > best) best = w, cos_dom = p.s[k].cos_theta;
       }
       if (with_truth) out.amplitude.at<float>(v, u) = float(A);
       if (A <= 0 || A < m.min_amplitude) continue;  // too weak: libfreenect2 drops it
       if (A < m.soft_amplitude && rng.uniform(kDropout) < (m.soft_amplitude - A) / (m.soft_amplitude - m.min_amplitude))
         continue;
       if (cos_dom < cos_grazing) continue;  // grazing incidence
-      double z = zsum / A;  // the amplitude-weighted mixture: a flying pixel at an edge
-      if (m.multipath_bias > 0 && centre[pix].z > 0) {
-        // Multipath: light bounced off nearby surfaces arrives late. Two probe rays from the
-        // hit into the hemisphere; the nearer and brighter what they find, the larger the bias.
-        const Sample& c = centre[pix];
-        const Eigen::Vector3f p = origin + R * centre_rays_[pix] * c.z + 1e-3f * c.normal;
-        const Eigen::Vector3f t1 = c.normal.unitOrthogonal(), t2 = c.normal.cross(t1);
+      double z = zsum / A;
+      if (multipath && centre[pix].z > 0) {
+        // Multipath: light bounced off nearby surfaces arrives late. Two cosine-distributed probe
+        // rays from the hit; the nearer and brighter what they find, the larger the bias.
+        const Eigen::Vector3f nrm = centre_normal[pix];
+        const Eigen::Vector3f o = origin + R * centre_rays_[pix] * centre[pix].z + 1e-3f * nrm;
+        const Eigen::Vector3f t1 = nrm.unitOrthogonal(), t2 = nrm.cross(t1);
         double exposure = 0;
         for (uint64_t k = 0; k < 2; ++k) {
           const double phi = 2 * M_PI * rng.uniform(kMultipath + 2 * k), ct = std::sqrt(rng.uniform(kMultipath + 2 * k + 1));
           const float st = float(std::sqrt(1 - ct * ct));
-          const Eigen::Vector3f d = float(ct) * c.normal + st * (float(std::cos(phi)) * t1 + float(std::sin(phi)) * t2);
+          const Eigen::Vector3f d = float(ct) * nrm + st * (float(std::cos(phi)) * t1 + float(std::sin(phi)) * t2);
           SurfaceHit hit;
-          scene.intersect(&p, &d, 1, 0.f, float(m.multipath_range), &hit);
+          scene.intersect(&o, &d, 1, 0.f, float(m.multipath_range), &hit);
           if (hit.hit()) exposure += 0.5 * scene.material(hit.object).ir_reflectivity * (1.0 - hit.t / m.multipath_range);
         }
         z += m.multipath_bias * exposure;
       }
-      const double theta = std::acos(std::clamp(cos_dom, 0.0, 1.0));
-      z += m.axialSigma(z, theta) * rng.normal(kAxial);
+      z += m.axialSigmaFromCos(z, cos_dom) * rng.normal(kAxial);
       if (z < m.min_depth || z > m.max_depth) continue;
-      if (m.quantisation > 0) z = std::round(z / m.quantisation) * m.quantisation;
-      out.depth.at<uint16_t>(v, u) = uint16_t(std::min(65535.0, std::round(z * 1000.0)));
+      if (m.quantisation > 0) z = std::floor(z / m.quantisation + 0.5) * m.quantisation;
+      depth_row[u] = uint16_t(std::min(65535.0, std::floor(z * 1000.0 + 0.5)));  // z > 0: floor(x+.5) rounds
     }
   }
   return out;

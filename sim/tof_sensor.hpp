@@ -1,5 +1,5 @@
 // A time-of-flight depth camera (Kinect v2 by default) rendering a RayScene: mixed (flying)
-// pixels from 5 rays per pixel weighted by IR amplitude, dropouts of weak and grazing returns,
+// pixels from 5 rays per pixel (where the pixel may see two surfaces) weighted by IR amplitude, dropouts of weak and grazing returns,
 // Fankhauser axial noise, lateral noise at edges, multipath bias, 1 mm quantisation.
 #pragma once
 
@@ -29,8 +29,6 @@ class TofSensor {
   DepthRender render(const RayScene& scene, const Eigen::Isometry3d& T_world_cam, uint64_t seed, uint64_t frame,
                      bool with_truth = false) const;
 
-  // Rays per frame in the primary pass (corners + centres), for throughput figures.
-  size_t primaryRaysPerFrame() const { return centre_rays_.size() + (model_.mixed_pixels ? corner_rays_.size() : 0); }
 
  private:
   TofSensorModel model_;

@@ -1,6 +1,8 @@
 #include "sim/tof_sensor_model.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
@@ -14,7 +16,27 @@ using nlohmann::json;
 double TofSensorModel::axialSigma(double z, double theta) const {
   const auto& a = axial_noise;
   const double t = std::min(theta, M_PI / 2 - 1e-3);
-  const double mm = a[0] + a[1] * z + a[2] * z * z + a[3] * std::pow(z, 1.5) * t * t / ((M_PI / 2 - t) * (M_PI / 2 - t));
+  const double mm = a[0] + a[1] * z + a[2] * z * z + a[3] * z * std::sqrt(z) * t * t / ((M_PI / 2 - t) * (M_PI / 2 - t));
+  return noise_scale * std::max(0.0, mm) * 1e-3;
+}
+
+double TofSensorModel::axialSigmaFromCos(double z, double cos_theta) const {
+  // f(c) = θ²/(π/2 − θ)² with θ = acos c, tabulated over c in [0, 1] (f is smooth there but for
+  // c -> 0, where pixels drop at the grazing limit anyway).
+  constexpr int kN = 4096;
+  static const std::vector<double> table = [] {
+    std::vector<double> t(kN + 1);
+    for (int i = 0; i <= kN; ++i) {
+      const double th = std::min(std::acos(double(i) / kN), M_PI / 2 - 1e-3);
+      t[size_t(i)] = th * th / ((M_PI / 2 - th) * (M_PI / 2 - th));
+    }
+    return t;
+  }();
+  const double f = std::clamp(cos_theta, 0.0, 1.0) * kN;
+  const int i = std::min(int(f), kN - 1);
+  const double angle = table[size_t(i)] + (f - i) * (table[size_t(i) + 1] - table[size_t(i)]);
+  const auto& a = axial_noise;
+  const double mm = a[0] + a[1] * z + a[2] * z * z + a[3] * z * std::sqrt(z) * angle;
   return noise_scale * std::max(0.0, mm) * 1e-3;
 }
 

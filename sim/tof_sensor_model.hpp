@@ -31,7 +31,7 @@ struct TofSensorModel {
 
   // Flying pixels: each pixel mixes 5 rays (4 corners, centre) weighted by amplitude.
   bool mixed_pixels = true;
-  double edge_depth_spread = 0.02;    // m: rays this far apart make an edge pixel (lateral noise)
+  double edge_depth_spread = 0.01;    // m: centre this far off the corners' plane = edge (lateral noise)
 
   // Multipath: a positive bias where the surface sees other surfaces close by (concave parts).
   double multipath_bias = 0.0;        // m at full exposure; 0 = off
@@ -39,6 +39,8 @@ struct TofSensorModel {
 
   // σ_z in metres at depth z (m) and incidence θ (rad), noise_scale applied.
   double axialSigma(double z, double theta) const;
+  // The same from cos θ, with the angle term θ²/(π/2 − θ)² from a table (the hot path).
+  double axialSigmaFromCos(double z, double cos_theta) const;
   // Throws std::invalid_argument("<what>: ...") naming the impossible value.
   void validate(const std::string& what) const;
 };

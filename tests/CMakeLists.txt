@@ -16,9 +16,12 @@ function(plantrec_add_test name)
   add_executable(${name} ${T_SOURCES})
   target_compile_options(${name} PRIVATE ${PLANTREC_WARNINGS})
   target_link_libraries(${name} PRIVATE ${T_DEPS} plantrec_test_support GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE PLANTREC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
 plantrec_add_test(test_capture SOURCES test_capture_camera.cpp test_capture_scan.cpp
                   test_capture_preprocess.cpp test_capture_ply.cpp DEPS plantrec_capture)
+plantrec_add_test(test_sim SOURCES test_sim_sensor.cpp test_sim_plants.cpp test_sim_scan.cpp
+                  DEPS plantrec_sim OpenMP::OpenMP_CXX)
 plantrec_add_test(test_cli SOURCES test_cli.cpp DEPS plantrec_capture)

@@ -1,0 +1,32 @@
+// plantrec_bench: the speed and accuracy targets of DESIGN.md, measured in one run and printed
+// as Markdown tables. `plantrec_bench [sim] [--seconds S] [--quick] [--threads N]`.
+#include <omp.h>
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <set>
+
+#include "bench/bench_util.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"plantrec benchmarks: simulator throughput (more sections come with their modules)"};
+  plantrec::bench::BenchOptions opt;
+  std::vector<std::string> sections;
+  int threads = 0;
+  app.add_option("sections", sections, "which sections to run: sim (default: all)");
+  app.add_option("--seconds", opt.seconds, "time per measurement")->capture_default_str();
+  app.add_flag("--quick", opt.quick, "smaller suites");
+  app.add_option("--threads", threads, "thread cap (0 = all cores)");
+  CLI11_PARSE(app, argc, argv);
+  if (threads > 0) omp_set_num_threads(threads);
+  const std::set<std::string> want(sections.begin(), sections.end());
+  auto run = [&](const std::string& s) { return want.empty() || want.count(s); };
+  std::printf("# plantrec benchmark\n");
+  try {
+    if (run("sim")) plantrec::bench::benchSimulator(opt);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "plantrec_bench: error: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,52 @@
+// The benchmark harness: repeat a piece of work for a while, report the median.
+#pragma once
+
+#include <omp.h>
+
+#include <algorithm>
+#include <chrono>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace plantrec::bench {
+
+struct BenchOptions {
+  double seconds = 2.0;   // per measurement
+  bool quick = false;     // smaller suites (for a smoke run)
+  uint64_t seed = 1;
+};
+
+struct Timing {
+  double median = 0, min = 0;  // seconds per call
+  int runs = 0;
+};
+
+// Calls f at least 3 times and until `seconds` have passed; one warm-up call first.
+inline Timing timeRepeated(double seconds, const std::function<void()>& f) {
+  using clock = std::chrono::steady_clock;
+  f();
+  std::vector<double> t;
+  const auto start = clock::now();
+  while (t.size() < 3 || std::chrono::duration<double>(clock::now() - start).count() < seconds) {
+    const auto a = clock::now();
+    f();
+    t.push_back(std::chrono::duration<double>(clock::now() - a).count());
+    if (t.size() > 10000) break;
+  }
+  std::sort(t.begin(), t.end());
+  return {t[t.size() / 2], t.front(), int(t.size())};
+}
+
+// Seconds of one call.
+inline double timeOnce(const std::function<void()>& f) {
+  const auto a = std::chrono::steady_clock::now();
+  f();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count();
+}
+
+inline int threads() { return omp_get_max_threads(); }
+
+void benchSimulator(const BenchOptions& opt);
+
+}  // namespace plantrec::bench

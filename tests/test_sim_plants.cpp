@@ -1,0 +1,132 @@
+// sim/plant_generator and the glTF round trip: plants as the traits say, files that read back.
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "capture/atomic_file.hpp"
+#include "capture/ply_io.hpp"
+#include "capture/surface_model.hpp"
+#include "sim/plant_generator.hpp"
+#include "test_support.hpp"
+
+using namespace plantrec;
+
+TEST(PlantGenerator, SugarcaneHasTheStructureItsTraitsDescribe) {
+  const GeneratedPlant p = generatePlant(plantSpecies("sugarcane"), 5);
+  const PlantTraits& t = p.traits;
+  EXPECT_GE(t.internode_length.size(), 9u);
+  EXPECT_EQ(t.stalk_diameter.size(), t.internode_length.size());
+  EXPECT_GE(t.leaves.size(), 6u);
+  for (const auto& l : t.leaves) {
+    EXPECT_GE(l.length, 0.45);
+    EXPECT_LE(l.length, 1.6);
+    EXPECT_GE(l.width, 0.02);
+    EXPECT_LE(l.width, 0.065);
+  }
+  for (size_t i = 1; i < t.stalk_diameter.size(); ++i) EXPECT_LT(t.stalk_diameter[i], t.stalk_diameter[i - 1] * 1.01);
+  // The mesh's blade area is the traits' leaf area (one side), to discretisation accuracy.
+  EXPECT_NEAR(p.model.partArea("leaf_"), t.totalLeafArea(), 0.02 * t.totalLeafArea());
+  for (size_t i = 0; i < t.leaves.size(); ++i) {
+    char name[16];
+    std::snprintf(name, sizeof name, "leaf_%02zu", i);
+    EXPECT_NEAR(p.model.partArea(name), t.leaves[i].area, 0.03 * t.leaves[i].area) << name;
+  }
+  EXPECT_NEAR(p.model.mesh.bounds().max().z(), t.height, 1e-6);
+}
+
+TEST(PlantGenerator, SameSeedSamePlantOtherSeedOtherPlant) {
+  const auto a = generatePlant(plantSpecies("sugarcane"), 9), b = generatePlant(plantSpecies("sugarcane"), 9);
+  const auto c = generatePlant(plantSpecies("sugarcane"), 10);
+  ASSERT_EQ(a.model.mesh.vertices.size(), b.model.mesh.vertices.size());
+  EXPECT_EQ(a.model.mesh.vertices, b.model.mesh.vertices);
+  EXPECT_NE(a.traits.height, c.traits.height);
+}
+
+TEST(PlantGenerator, MaizeIsAnotherShapeFromTheSameGenerator) {
+  const auto cane = generatePlant(plantSpecies("sugarcane"), 2), maize = generatePlant(plantSpecies("maize"), 2);
+  double cane_w = 0, maize_w = 0;
+  for (const auto& l : cane.traits.leaves) cane_w += l.width / cane.traits.leaves.size();
+  for (const auto& l : maize.traits.leaves) maize_w += l.width / maize.traits.leaves.size();
+  EXPECT_GT(maize_w, 1.5 * cane_w) << "maize leaves are wider";
+  EXPECT_THROW(plantSpecies("oak"), std::invalid_argument);
+}
+
+TEST(PlantGenerator, DetailScalesTheTriangleCount) {
+  const auto coarse = generatePlant(plantSpecies("sugarcane"), 1, 1.0);
+  const auto fine = generatePlant(plantSpecies("sugarcane"), 1, 5.0);
+  EXPECT_LT(coarse.model.mesh.triangles.size(), 40000u);
+  EXPECT_GT(fine.model.mesh.triangles.size(), 200000u);
+  EXPECT_NEAR(fine.model.partArea("leaf_"), coarse.model.partArea("leaf_"), 0.02 * coarse.model.partArea("leaf_"));
+}
+
+TEST(Gltf, AGeneratedPlantReadsBackWithTheSameTrianglesBoundsAreaAndMaterials) {
+  test::TempDir dir("gltf");
+  const auto p = generatePlant(plantSpecies("sorghum"), 4);
+  writeGlb(dir / "plant.glb", p.model);
+  const SurfaceModel back = loadSurfaceModel(dir / "plant.glb");
+  EXPECT_EQ(back.mesh.triangles.size(), p.model.mesh.triangles.size());
+  EXPECT_EQ(back.part_names, p.model.part_names);
+  EXPECT_TRUE(back.mesh.bounds().isApprox(p.model.mesh.bounds(), 1e-6f));
+  EXPECT_NEAR(back.mesh.area(), p.model.mesh.area(), 1e-6 * p.model.mesh.area());
+  EXPECT_NEAR(back.partArea("leaf_"), p.traits.totalLeafArea(), 0.02 * p.traits.totalLeafArea());
+  ASSERT_EQ(back.materials.size(), p.model.materials.size());
+  EXPECT_NEAR(back.materials.back().ir_reflectivity, p.model.materials.back().ir_reflectivity, 1e-6);
+  EXPECT_TRUE(back.materials[0].base_color.isApprox(p.model.materials[0].base_color, 1e-6f));
+}
+
+TEST(Gltf, NodeTransformsAndVertexColoursOfAHandWrittenGltfAreApplied) {
+  test::TempDir dir("gltf2");
+  // One triangle, translated by (1, 2, 3) and scaled by 2 in its node; COLOR_0 red.
+  const float data[] = {0, 0, 0, 1, 0, 0, 0, 1, 0, 1, 0, 0, 1, 0, 0, 1, 0, 0};
+  test::writeBytes(dir / "tri.bin", std::string(reinterpret_cast<const char*>(data), sizeof data));
+  test::writeBytes(dir / "tri.gltf", R"({"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}],
+    "nodes": [{"name": "leaf", "mesh": 0, "translation": [1, 2, 3], "scale": [2, 2, 2]}],
+    "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "COLOR_0": 1}}]}],
+    "buffers": [{"uri": "tri.bin", "byteLength": 72}],
+    "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 36}, {"buffer": 0, "byteOffset": 36, "byteLength": 36}],
+    "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3", "min": [0,0,0], "max": [1,1,0]},
+                  {"bufferView": 1, "componentType": 5126, "count": 3, "type": "VEC3"}]})");
+  const SurfaceModel m = loadSurfaceModel(dir / "tri.gltf");
+  ASSERT_EQ(m.mesh.triangles.size(), 1u);
+  EXPECT_EQ(m.part_names[0], "leaf");
+  EXPECT_TRUE(m.mesh.vertices[1].isApprox(Eigen::Vector3f(3, 2, 3)));
+  EXPECT_NEAR(m.mesh.area(), 2.0, 1e-6);
+  ASSERT_EQ(m.mesh.colors.size(), 3u);
+  EXPECT_EQ(m.mesh.colors[0], (Rgb{255, 0, 0}));
+}
+
+TEST(MeshLoading, ObjAndPlyMeshesAreRead) {
+  test::TempDir dir("obj");
+  test::writeBytes(dir / "q.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1/1 2/2 3/3 4/4\n");
+  const SurfaceModel obj = loadSurfaceModel(dir / "q.obj");
+  EXPECT_EQ(obj.mesh.triangles.size(), 2u);
+  EXPECT_NEAR(obj.mesh.area(), 1.0, 1e-9);
+  writePlyMesh(dir / "q.ply", obj.mesh);
+  EXPECT_NEAR(loadSurfaceModel(dir / "q.ply").mesh.area(), 1.0, 1e-9);
+}
+
+TEST(MeshLoading, MissingCorruptAndEmptyMeshesAreRefusedWithTheirName) {
+  test::TempDir dir("badmesh");
+  auto errorOf = [](const std::filesystem::path& p) {
+    try {
+      loadSurfaceModel(p);
+    } catch (const std::runtime_error& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(errorOf(dir / "none.glb").find("does not exist"), std::string::npos);
+  test::writeBytes(dir / "bad.glb", "glTF this is not a binary gltf at all");
+  EXPECT_NE(errorOf(dir / "bad.glb").find("bad.glb: cannot read glTF"), std::string::npos) << errorOf(dir / "bad.glb");
+  const auto p = generatePlant(plantSpecies("sugarcane"), 1);
+  writeGlb(dir / "cut.glb", p.model);
+  const std::string bytes = readFileBytes(dir / "cut.glb");
+  test::writeBytes(dir / "cut.glb", bytes.substr(0, bytes.size() / 2));
+  EXPECT_NE(errorOf(dir / "cut.glb").find("cut.glb"), std::string::npos);
+  test::writeBytes(dir / "empty.obj", "v 0 0 0\nv 1 0 0\n");
+  EXPECT_NE(errorOf(dir / "empty.obj").find("no triangles"), std::string::npos);
+  test::writeBytes(dir / "zero.glb", "");
+  EXPECT_NE(errorOf(dir / "zero.glb").find("empty"), std::string::npos);
+  test::writeBytes(dir / "x.stl", "solid");
+  EXPECT_NE(errorOf(dir / "x.stl").find("unsupported"), std::string::npos);
+}
