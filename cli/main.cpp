@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   plantrec::cli::addCloudCommand(app);
   plantrec::cli::addPlantCommand(app);
   plantrec::cli::addSimulateCommand(app);
+  plantrec::cli::addRegisterCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,3 +1,3 @@
-# Placeholder until the module's issue lands: the target exists so the layout is real.
-add_library(plantrec_eval INTERFACE)
-target_link_libraries(plantrec_eval INTERFACE plantrec_capture)
+plantrec_add_module(eval
+  SOURCES pose_error.cpp
+  DEPS plantrec_capture)

@@ -5,7 +5,7 @@
 #include <stdexcept>
 
 #include "sim/plant_geometry.hpp"
-#include "sim/random.hpp"
+#include "capture/random.hpp"
 
 namespace plantrec {
 namespace {

@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include "capture/pixel_rays.hpp"
-#include "sim/random.hpp"
+#include "capture/random.hpp"
 
 namespace plantrec {
 namespace {

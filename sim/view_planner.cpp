@@ -3,7 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "sim/random.hpp"
+#include "capture/random.hpp"
 
 namespace plantrec {
 

@@ -1,4 +1,4 @@
-#include "sim/random.hpp"
+#include "capture/random.hpp"
 
 #include <array>
 #include <cmath>

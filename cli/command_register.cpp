@@ -1,0 +1,158 @@
+// plantrec register: align two views (of a scan, or two PLY clouds) and judge the result.
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "capture/atomic_file.hpp"
+#include "capture/ply_io.hpp"
+#include "capture/trajectory.hpp"
+#include "capture/view_preprocessing.hpp"
+#include "cli/commands.hpp"
+#include "eval/pose_error.hpp"
+#include "register/registration.hpp"
+
+namespace plantrec::cli {
+namespace {
+
+struct RegisterArgs {
+  std::vector<std::string> inputs;  // SCAN, or A.ply B.ply
+  std::vector<int> pair;
+  std::string method = "gnc-icp", init, output, intrinsics;
+  double voxel = 0.01, fine_voxel = 0.004, max_depth = 2.5;
+  bool json = false, keep_plane = false;
+  uint64_t seed = 1;
+};
+
+Eigen::Isometry3d parseInit(const std::string& text) {
+  std::vector<double> v;
+  if (std::filesystem::exists(text)) {
+    std::ifstream in(text);
+    double x;
+    while (in >> x) v.push_back(x);
+    if (v.size() != 16) throw std::runtime_error(text + ": expected 16 numbers (a 4x4 matrix, row by row)");
+  } else {
+    v = parseNumberList(text, 16, "--init");
+  }
+  Eigen::Matrix4d M;
+  for (int i = 0; i < 16; ++i) M(i / 4, i % 4) = v[size_t(i)];
+  return rigidFromMatrix(M, "--init");
+}
+
+nlohmann::json resultJson(const RegistrationResult& r, const std::optional<PoseError>& err) {
+  nlohmann::json j;
+  std::vector<double> T, info;
+  for (int a = 0; a < 4; ++a)
+    for (int b = 0; b < 4; ++b) T.push_back(r.T_target_source.matrix()(a, b));
+  for (int a = 0; a < 6; ++a)
+    for (int b = 0; b < 6; ++b) info.push_back(r.information(a, b));
+  j["method"] = r.method;
+  j["T_target_source"] = T;
+  j["verdict"] = verdictName(r.verdict);
+  j["reason"] = r.reason;
+  j["inlier_ratio"] = r.inlier_ratio;
+  j["overlap"] = r.overlap;
+  j["inlier_rmse"] = r.inlier_rmse;
+  j["normal_agreement"] = r.normal_agreement;
+  j["free_space_violation"] = r.free_space_violation;
+  j["inliers"] = r.inliers;
+  j["iterations"] = r.iterations;
+  j["information"] = info;
+  auto& times = j["times"] = nlohmann::json::object();
+  for (const auto& t : r.times) times[t.stage] = t.seconds;
+  j["total_seconds"] = r.totalSeconds();
+  if (err) j["error"] = {{"rotation_deg", err->rotation_deg}, {"translation_mm", err->translation_mm}};
+  return j;
+}
+
+void runRegister(const RegisterArgs& a) {
+  PointCloud source, target;
+  std::optional<Eigen::Isometry3d> truth;
+  std::optional<TargetView> target_view;
+  if (a.inputs.size() == 2) {
+    if (!a.pair.empty()) throw std::runtime_error("--pair goes with a scan folder, not with two PLY files");
+    source = readPlyCloud(a.inputs[0]);
+    target = readPlyCloud(a.inputs[1]);
+  } else if (a.inputs.size() == 1) {
+    if (a.pair.size() != 2) throw std::runtime_error(a.inputs[0] + ": give the views to align with --pair I J");
+    ScanArgument sa{a.inputs[0], a.intrinsics};
+    const Scan scan = sa.open();
+    ViewPreprocessingOptions p;
+    p.max_depth = a.max_depth;
+    p.remove_plane = !a.keep_plane;
+    for (int k = 0; k < 2; ++k) {
+      const int i = a.pair[size_t(k)];
+      if (i < 0 || size_t(i) >= scan.frames.size())
+        throw std::runtime_error(a.inputs[0] + ": frame " + std::to_string(i) + " does not exist (" +
+                                 std::to_string(scan.frames.size()) + " frames)");
+      (k == 0 ? source : target) = preprocessView(loadFrame(scan, size_t(i)), scan, p);
+    }
+    const auto& fs = scan.frames[size_t(a.pair[0])];
+    const auto& ft = scan.frames[size_t(a.pair[1])];
+    if (fs.T_world_cam_truth && ft.T_world_cam_truth) truth = ft.T_world_cam_truth->inverse() * *fs.T_world_cam_truth;
+    const Frame target_frame = loadFrame(scan, size_t(a.pair[1]));
+    target_view = TargetView{scan.depth_intrinsics, target_frame.depth, target_frame.depth_scale};
+  } else {
+    throw std::runtime_error("give a scan folder with --pair I J, or two PLY files (source first, then target)");
+  }
+  RegistrationOptions o;
+  o.method = registrationMethodFromName(a.method);
+  o.voxel = a.voxel;
+  o.fine_voxel = a.fine_voxel;
+  o.seed = a.seed;
+  o.target_view = target_view;
+  if (!a.init.empty()) o.initial_guess = parseInit(a.init);
+  const RegistrationResult r = registerPair(source, target, o);
+  std::optional<PoseError> err;
+  if (truth) err = poseError(r.T_target_source, *truth);
+  if (a.json) {
+    std::cout << resultJson(r, err).dump(2) << "\n";
+  } else {
+    std::printf("method        %s (%zu source points, %zu target points)\n", r.method.c_str(), source.size(), target.size());
+    std::printf("T_target_source\n");
+    for (int i = 0; i < 4; ++i)
+      std::printf("  % .6f % .6f % .6f % .6f\n", r.T_target_source(i, 0), r.T_target_source(i, 1), r.T_target_source(i, 2),
+                  r.T_target_source(i, 3));
+    std::printf("verdict       %s%s%s\n", verdictName(r.verdict), r.reason.empty() ? "" : ": ", r.reason.c_str());
+    std::printf("inlier ratio  %.3f of the overlap (%zu inliers), overlap %.3f, RMSE %.2f mm, normals agree %.2f\n",
+                r.inlier_ratio, r.inliers, r.overlap, 1000 * r.inlier_rmse, r.normal_agreement);
+    if (r.free_space_violation >= 0) std::printf("free space    %.3f of the moved source seen through by the target camera\n", r.free_space_violation);
+    std::printf("time          %.3f s (", r.totalSeconds());
+    for (size_t i = 0; i < r.times.size(); ++i)
+      std::printf("%s%s %.3f", i ? ", " : "", r.times[i].stage.c_str(), r.times[i].seconds);
+    std::printf(")\n");
+    if (err) std::printf("ground truth  rotation error %.3f deg, translation error %.2f mm\n", err->rotation_deg, err->translation_mm);
+  }
+  if (!a.output.empty()) {
+    PointCloud moved = source;
+    moved.transform(r.T_target_source);
+    writePlyCloud(std::filesystem::path(a.output) / "source_aligned.ply", moved);
+    writePlyCloud(std::filesystem::path(a.output) / "target.ply", target);
+    writeFileAtomic(std::filesystem::path(a.output) / "registration.json", resultJson(r, err).dump(2) + "\n");
+    if (!a.json) std::printf("wrote         %s/{source_aligned,target}.ply, registration.json\n", a.output.c_str());
+  }
+  if (r.verdict == Verdict::Failed) throw std::runtime_error("registration failed: " + r.reason);
+}
+
+}  // namespace
+
+void addRegisterCommand(CLI::App& app) {
+  auto* cmd = app.add_subcommand("register", "align two views: SCAN --pair I J, or SOURCE.ply TARGET.ply");
+  static RegisterArgs a;
+  cmd->add_option("inputs", a.inputs, "a scan folder, or two PLY clouds (source first: it is moved onto the target)")
+      ->required()->expected(1, 2);
+  cmd->add_option("--pair", a.pair, "with a scan: source view I and target view J")->expected(2);
+  cmd->add_option("--method", a.method, "gnc-icp (default), paper, icp")->capture_default_str();
+  cmd->add_option("--init", a.init, "initial guess T_target_source: a file with a 4x4 matrix, or 16 numbers a,b,...");
+  cmd->add_option("--voxel", a.voxel, "gnc-icp: feature voxel size, m")->capture_default_str();
+  cmd->add_option("--fine-voxel", a.fine_voxel, "finest ICP voxel and assessment grid, m")->capture_default_str();
+  cmd->add_option("--max-depth", a.max_depth, "with a scan: drop depth beyond this, m")->capture_default_str();
+  cmd->add_flag("--keep-plane", a.keep_plane, "with a scan: do not remove the dominant plane (floor, table)");
+  cmd->add_option("--intrinsics", a.intrinsics, "fx,fy,cx,cy,width,height for TUM folders");
+  cmd->add_option("--seed", a.seed, "random seed")->capture_default_str();
+  cmd->add_option("-o,--output", a.output, "folder for the aligned clouds and registration.json");
+  cmd->add_flag("--json", a.json, "print the whole result as one JSON object");
+  cmd->callback([] { runRegister(a); });
+}
+
+}  // namespace plantrec::cli

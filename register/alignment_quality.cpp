@@ -1,0 +1,110 @@
+#include "register/alignment_quality.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <opencv2/imgproc.hpp>
+#include <cmath>
+#include <vector>
+
+#include "register/voxel_hash_map.hpp"
+
+namespace plantrec {
+
+Eigen::Matrix<double, 6, 6> informationMatrix(const std::vector<Eigen::Vector3f>& q) {
+  Eigen::Matrix<double, 6, 6> I = Eigen::Matrix<double, 6, 6>::Zero();
+  for (const auto& pf : q) {
+    const Eigen::Vector3d p = pf.cast<double>();
+    Eigen::Matrix<double, 3, 6> G;
+    G << 0, p.z(), -p.y(), 1, 0, 0,  //
+        -p.z(), 0, p.x(), 0, 1, 0,   //
+        p.y(), -p.x(), 0, 0, 0, 1;
+    I.noalias() += G.transpose() * G;
+  }
+  return I;
+}
+
+double freeSpaceViolation(const std::vector<Eigen::Vector3f>& pts, const TargetView& view, double margin) {
+  const CameraIntrinsics& K = view.intrinsics;
+  // A pixel without measurement is free space only far (5 pixels) from any measurement: near
+  // surfaces, zeros are dropouts and filtered edges, which say nothing.
+  cv::Mat measured = view.depth > 0, near_measured;
+  cv::dilate(measured, near_measured, cv::Mat::ones(11, 11, CV_8U));
+  size_t seen = 0, violated = 0;
+  for (const auto& p : pts) {
+    const auto uv = K.project(p.cast<double>());
+    if (!uv || !K.inImage(*uv)) continue;
+    const int u = int(std::lround(uv->x())), v = int(std::lround(uv->y()));
+    const uint16_t d = view.depth.at<uint16_t>(v, u);
+    if (d == 0) {
+      if (near_measured.at<uint8_t>(v, u)) continue;  // unknown
+      ++seen, ++violated;                            // the camera looked through here into nothing
+      continue;
+    }
+    ++seen;
+    violated += d / view.depth_scale > p.z() + margin;
+  }
+  return seen ? double(violated) / double(seen) : -1.0;
+}
+
+void assessAlignment(const PointCloud& source, const PointCloud& target, const QualityOptions& o, RegistrationResult& r,
+                     const TargetView* view) {
+  r.inliers = 0;
+  r.inlier_ratio = r.overlap = r.inlier_rmse = r.normal_agreement = 0;
+  r.information.setZero();
+  auto fail = [&](Verdict v, const std::string& why) {
+    r.verdict = v;
+    r.reason = why;
+  };
+  if (source.size() < o.min_inliers || target.size() < o.min_inliers) return fail(Verdict::Failed, "too few points to register");
+  const VoxelHashMap map(target.points, o.overlap_distance);
+  const Eigen::Isometry3f T = r.T_target_source.cast<float>();
+  const Eigen::Matrix3f R = T.linear();
+  size_t in_overlap = 0, agree = 0;
+  double se = 0;
+  std::vector<Eigen::Vector3f> inlier_targets;
+  for (size_t i = 0; i < source.size(); ++i) {
+    const Eigen::Vector3f p = T * source.points[i];
+    float d2 = 0;
+    const int j = map.nearest(p, &d2);
+    if (j < 0) continue;
+    ++in_overlap;
+    if (d2 > o.inlier_distance * o.inlier_distance) continue;
+    ++r.inliers;
+    se += d2;
+    inlier_targets.push_back(target.points[size_t(j)]);
+    // Unoriented: a leaf seen from its two sides has opposite camera-facing normals.
+    if (source.hasNormals() && target.hasNormals() &&
+        std::abs((R * source.normals[i]).dot(target.normals[size_t(j)])) > std::cos(30.0 * M_PI / 180))
+      ++agree;
+  }
+  r.overlap = double(in_overlap) / source.size();
+  r.free_space_violation = -1;
+  if (view && !view->depth.empty()) {
+    std::vector<Eigen::Vector3f> moved(source.size());
+    for (size_t i = 0; i < source.size(); ++i) moved[i] = T * source.points[i];
+    r.free_space_violation = freeSpaceViolation(moved, *view, o.free_space_margin);
+  }
+  r.inlier_ratio = in_overlap ? double(r.inliers) / in_overlap : 0.0;
+  r.inlier_rmse = r.inliers ? std::sqrt(se / r.inliers) : 0.0;
+  r.normal_agreement = r.inliers ? double(agree) / r.inliers : 0.0;
+  if (!source.hasNormals() || !target.hasNormals()) r.normal_agreement = 1.0;  // not measurable
+  r.information = informationMatrix(inlier_targets);
+  // Degenerate geometry (a plane, a line) leaves directions of the pose unconstrained.
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> eig(r.information);
+  const double lmin = eig.eigenvalues().minCoeff(), lmax = eig.eigenvalues().maxCoeff();
+  if (r.inliers < o.min_inliers) return fail(Verdict::Failed, "too few inliers (" + std::to_string(r.inliers) + ")");
+  if (r.overlap < o.min_overlap) return fail(Verdict::Failed, "the clouds barely overlap");
+  if (r.inlier_ratio < o.min_inlier_ratio) return fail(Verdict::Failed, "few points of the overlap coincide");
+  if (r.normal_agreement < o.min_normal_agreement) return fail(Verdict::Failed, "surface orientations disagree");
+  if (!(lmax > 0) || lmin < 1e-9 * lmax) return fail(Verdict::Failed, "degenerate geometry: the pose is not constrained");
+  if (r.free_space_violation > o.max_free_space)
+    return fail(Verdict::Failed, "the target camera saw through the moved source (free-space violation)");
+  if (r.inlier_ratio < o.ok_inlier_ratio) return fail(Verdict::Uncertain, "low inlier ratio over the overlap");
+  if (r.overlap < o.ok_overlap) return fail(Verdict::Uncertain, "small overlap");
+  if (r.normal_agreement < o.ok_normal_agreement) return fail(Verdict::Uncertain, "surface orientations partly disagree");
+  if (lmin < 1e-4 * lmax) return fail(Verdict::Uncertain, "weakly constrained geometry");
+  if (r.free_space_violation > o.ok_free_space) return fail(Verdict::Uncertain, "some free-space violation");
+  r.verdict = Verdict::Ok;
+  r.reason.clear();
+}
+
+}  // namespace plantrec

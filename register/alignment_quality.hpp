@@ -1,0 +1,50 @@
+// How good an alignment is, from the clouds alone: overlap, inlier ratio over the overlap,
+// RMSE, normal agreement, the information matrix, and a verdict from them.
+#pragma once
+
+#include <Eigen/Geometry>
+#include <opencv2/core.hpp>
+#include <optional>
+
+#include "capture/camera.hpp"
+
+#include "capture/point_cloud.hpp"
+#include "register/registration_result.hpp"
+
+namespace plantrec {
+
+struct QualityOptions {
+  double inlier_distance = 0.006;   // m: a source point this close to the target is an inlier
+  double overlap_distance = 0.03;   // m: a source point this close is in the overlap
+  // Verdict thresholds.
+  double ok_inlier_ratio = 0.6, min_inlier_ratio = 0.35;
+  double ok_overlap = 0.15, min_overlap = 0.05;
+  double ok_normal_agreement = 0.7, min_normal_agreement = 0.5;
+  size_t min_inliers = 60;
+  double free_space_margin = 0.03;  // m: the target's depth this far behind a point = seen through
+  double ok_free_space = 0.08, max_free_space = 0.2;
+};
+
+// The target's own depth image, for the free-space test (the target cloud is in this camera's
+// frame). Without it, alignments are judged on overlap and inliers alone.
+struct TargetView {
+  CameraIntrinsics intrinsics;
+  cv::Mat depth;  // CV_16UC1
+  double depth_scale = 1000;
+};
+
+// Share of the points (already in the target camera's frame) that project onto a target pixel
+// whose measured depth lies more than `margin` behind them; -1 when none project onto a
+// measured pixel.
+double freeSpaceViolation(const std::vector<Eigen::Vector3f>& points_in_target, const TargetView& view, double margin);
+
+// Fills every figure of `result` but the transform, method and times, for the source (its
+// own frame) moved by result.T_target_source onto the target. Both with normals.
+void assessAlignment(const PointCloud& source, const PointCloud& target, const QualityOptions& options,
+                     RegistrationResult& result, const TargetView* view = nullptr);
+
+// Open3D's information matrix of point-to-point correspondences: Σ Gᵀ G with
+// G = [−[q]ₓ | I] at each inlier target point q, in (rotation, translation) order.
+Eigen::Matrix<double, 6, 6> informationMatrix(const std::vector<Eigen::Vector3f>& inlier_targets);
+
+}  // namespace plantrec

@@ -1,0 +1,42 @@
+// The baseline: PCL's point-to-point ICP on the full clouds from the identity (or the guess).
+#include <pcl/registration/icp.h>
+
+#include "capture/pcl_bridge.hpp"
+#include "register/registration.hpp"
+#include "register/stage_clock.hpp"
+
+namespace plantrec {
+
+namespace detail {
+
+// PCL ICP with the settings both baselines use (the paper does not state its own).
+Eigen::Isometry3d pclIcp(const PointCloud& source, const PointCloud& target, const Eigen::Isometry3d& init, int& iterations) {
+  pcl::IterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ> icp;
+  icp.setInputSource(toPclXYZ(source));
+  icp.setInputTarget(toPclXYZ(target));
+  icp.setMaximumIterations(50);
+  icp.setMaxCorrespondenceDistance(0.05);
+  icp.setTransformationEpsilon(1e-8);
+  icp.setEuclideanFitnessEpsilon(1e-8);
+  pcl::PointCloud<pcl::PointXYZ> aligned;
+  icp.align(aligned, init.matrix().cast<float>());
+  iterations += icp.nr_iterations_;
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  const Eigen::Matrix4d M = icp.getFinalTransformation().cast<double>();
+  T.linear() = Eigen::Quaterniond(Eigen::Matrix3d(M.topLeftCorner<3, 3>())).normalized().toRotationMatrix();
+  T.translation() = M.topRightCorner<3, 1>();
+  return T;
+}
+
+RegistrationResult registerPlainIcp(const PointCloud& source, const PointCloud& target, const RegistrationOptions& o) {
+  RegistrationResult r;
+  StageClock clock(r.times);
+  r.T_target_source = pclIcp(source, target, o.initial_guess.value_or(Eigen::Isometry3d::Identity()), r.iterations);
+  clock.lap("icp");
+  assessOnGrid(source, target, o.fine_voxel, o, r);
+  clock.lap("assessment");
+  return r;
+}
+
+}  // namespace detail
+}  // namespace plantrec

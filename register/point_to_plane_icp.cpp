@@ -1,0 +1,108 @@
+#include "register/point_to_plane_icp.hpp"
+
+#include <Eigen/Cholesky>
+#include <algorithm>
+#include <cmath>
+
+#include "capture/preprocess.hpp"
+#include "register/voxel_hash_map.hpp"
+
+namespace plantrec {
+namespace {
+
+using Matrix6d = Eigen::Matrix<double, 6, 6>;
+using Vector6d = Eigen::Matrix<double, 6, 1>;
+
+struct NormalEquations {
+  Matrix6d H = Matrix6d::Zero();
+  Vector6d g = Vector6d::Zero();
+  size_t n = 0;
+};
+
+// SE(3) increment exp([ω, v]) applied on the left; first order in v (small steps).
+Eigen::Isometry3d increment(const Vector6d& x) {
+  Eigen::Isometry3d d = Eigen::Isometry3d::Identity();
+  const Eigen::Vector3d w = x.head<3>();
+  if (w.norm() > 0) d.linear() = Eigen::AngleAxisd(w.norm(), w.normalized()).toRotationMatrix();
+  d.translation() = x.tail<3>();
+  return d;
+}
+
+// Σ w Jᵀ J and Σ w Jᵀ r over the correspondences, with J = [(p' × n)ᵀ, nᵀ] (left perturbation
+// of p' = T p), r = n · (p' − q), Geman–McClure weight w = (σ² / (σ² + r²))².
+NormalEquations buildSystem(const PointCloud& source, const PointCloud& target, const VoxelHashMap& map,
+                            const Eigen::Isometry3f& T, double sigma) {
+  constexpr size_t kBlock = 2048;
+  const size_t blocks = (source.size() + kBlock - 1) / kBlock;
+  std::vector<NormalEquations> partial(blocks);
+  const double s2 = sigma * sigma;
+#pragma omp parallel for schedule(static)
+  for (long b = 0; b < long(blocks); ++b) {
+    NormalEquations& ne = partial[size_t(b)];
+    const size_t end = std::min(source.size(), size_t(b + 1) * kBlock);
+    for (size_t i = size_t(b) * kBlock; i < end; ++i) {
+      const Eigen::Vector3f p = T * source.points[i];
+      const int j = map.nearest(p);
+      if (j < 0) continue;
+      const Eigen::Vector3d pd = p.cast<double>(), n = target.normals[size_t(j)].cast<double>();
+      const double r = n.dot(pd - target.points[size_t(j)].cast<double>());
+      Vector6d J;
+      J << pd.cross(n), n;
+      const double w = std::pow(s2 / (s2 + r * r), 2);
+      ne.H.noalias() += w * J * J.transpose();
+      ne.g.noalias() += w * r * J;
+      ++ne.n;
+    }
+  }
+  NormalEquations total;  // summed in block order: the same result for any thread count
+  for (const auto& p : partial) total.H += p.H, total.g += p.g, total.n += p.n;
+  return total;
+}
+
+}  // namespace
+
+std::vector<IcpScale> coarseToFine(double coarse_voxel, double fine_voxel) {
+  std::vector<IcpScale> scales;
+  for (double v = coarse_voxel; v > 0.99 * fine_voxel; v *= 0.5) scales.push_back({v, 3 * v, 30});
+  if (scales.empty()) scales.push_back({fine_voxel, 3 * fine_voxel, 30});
+  return scales;
+}
+
+IcpOutcome pointToPlaneScale(const PointCloud& source, const PointCloud& target, const Eigen::Isometry3d& initial,
+                             const IcpScale& scale) {
+  IcpOutcome out;
+  out.T_target_source = initial;
+  if (source.empty() || target.size() < 3 || !target.hasNormals()) return out;
+  const VoxelHashMap map(target.points, scale.max_distance);
+  for (int it = 0; it < scale.max_iterations; ++it) {
+    const NormalEquations ne = buildSystem(source, target, map, out.T_target_source.cast<float>(), scale.max_distance / 3);
+    ++out.iterations;
+    out.correspondences = ne.n;
+    if (ne.n < 6) break;
+    // Levenberg-style damping keeps a near-degenerate system (a plane, a line) from exploding.
+    const Matrix6d H = ne.H + 1e-6 * ne.H.trace() / 6 * Matrix6d::Identity();
+    const Vector6d dx = H.ldlt().solve(-ne.g);
+    if (!dx.allFinite()) break;
+    out.T_target_source = increment(dx) * out.T_target_source;
+    if (dx.head<3>().norm() < 1e-6 && dx.tail<3>().norm() < 1e-6) break;
+  }
+  return out;
+}
+
+IcpOutcome refinePointToPlane(const PointCloud& source, const PointCloud& target, const Eigen::Isometry3d& initial,
+                              const std::vector<IcpScale>& scales) {
+  IcpOutcome out;
+  out.T_target_source = initial;
+  for (const IcpScale& s : scales) {
+    const PointCloud src = voxelDownsample(source, s.voxel);
+    PointCloud tgt = voxelDownsample(target, s.voxel);
+    estimateNormals(tgt, 2.5 * s.voxel, Eigen::Vector3f::Zero());
+    const IcpOutcome o = pointToPlaneScale(src, tgt, out.T_target_source, s);
+    out.T_target_source = o.T_target_source;
+    out.iterations += o.iterations;
+    out.correspondences = o.correspondences;
+  }
+  return out;
+}
+
+}  // namespace plantrec

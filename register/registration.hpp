@@ -1,0 +1,49 @@
+// Pairwise registration: one interface over three methods.
+//  - icp:      plain point-to-point ICP (PCL) from the identity or a given guess: the baseline.
+//  - paper:    the sugarcane paper (Wang, Li, Zhou 2020): NARF keypoints on the range image,
+//              FPFH at the keypoints over the whole cloud, SAC-IA, then ICP (all PCL).
+//  - gnc-icp:  the default: FPFH on a voxel grid, mutual matches, FGR tuple test, GNC-TLS
+//              robust pose, the initial guess tested beside it, then robust point-to-plane
+//              ICP coarse to fine; figures and a verdict from the result.
+// Clouds are each in their own camera frame (the viewpoint at the origin); the result maps the
+// source onto the target (T_target_source), source first as in PCL and Open3D.
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include "capture/point_cloud.hpp"
+#include "register/alignment_quality.hpp"
+#include "register/registration_result.hpp"
+
+namespace plantrec {
+
+enum class RegistrationMethod { Icp, Paper, GncIcp };
+// "icp", "paper", "gnc-icp"; throws std::invalid_argument for other names.
+RegistrationMethod registrationMethodFromName(const std::string& name);
+const char* registrationMethodName(RegistrationMethod m);
+
+struct RegistrationOptions {
+  RegistrationMethod method = RegistrationMethod::GncIcp;
+  std::optional<Eigen::Isometry3d> initial_guess;  // e.g. the previous relative pose, a turntable step
+  double voxel = 0.01;        // gnc-icp: feature grid and coarse ICP scale, m
+  double fine_voxel = 0.004;  // gnc-icp: finest ICP scale, m
+  uint64_t seed = 1;
+  QualityOptions quality;
+  std::optional<TargetView> target_view;  // enables the free-space test (views of a scan)
+};
+
+// Never throws for bad geometry: empty, degenerate or unrelated clouds come back with the
+// verdict `failed` and a reason.
+RegistrationResult registerPair(const PointCloud& source, const PointCloud& target, const RegistrationOptions& options);
+
+namespace detail {
+RegistrationResult registerGncIcp(const PointCloud& source, const PointCloud& target, const RegistrationOptions& o);
+RegistrationResult registerPlainIcp(const PointCloud& source, const PointCloud& target, const RegistrationOptions& o);
+RegistrationResult registerPaper(const PointCloud& source, const PointCloud& target, const RegistrationOptions& o);
+// Assesses `r.T_target_source` on clouds downsampled at `voxel` with normals.
+void assessOnGrid(const PointCloud& source, const PointCloud& target, double voxel, const RegistrationOptions& o,
+                  RegistrationResult& r);
+}  // namespace detail
+
+}  // namespace plantrec

@@ -1,0 +1,38 @@
+// What a pairwise registration returns: the transform and the figures that let a caller judge
+// it (as Open3D's RegistrationResult, plus a verdict and the time per stage).
+#pragma once
+
+#include <Eigen/Geometry>
+#include <string>
+#include <vector>
+
+namespace plantrec {
+
+enum class Verdict { Ok, Uncertain, Failed };
+const char* verdictName(Verdict v);
+
+struct StageTime {
+  std::string stage;
+  double seconds = 0;
+};
+
+struct RegistrationResult {
+  Eigen::Isometry3d T_target_source = Eigen::Isometry3d::Identity();  // maps source points onto the target
+  double inlier_ratio = 0;   // share of the source points in the overlap that lie within the inlier distance
+  double overlap = 0;        // share of the source points that have target points near them
+  double inlier_rmse = 0;    // m, over the inliers
+  double normal_agreement = 0;  // share of inliers whose normals agree (within 30°)
+  // Share of the moved source points that the target camera saw through (its depth there lies
+  // well behind them): impossible for a right alignment; -1 when no target depth image was given.
+  double free_space_violation = -1;
+  size_t inliers = 0;
+  Eigen::Matrix<double, 6, 6> information = Eigen::Matrix<double, 6, 6>::Zero();  // (rotation, translation)
+  int iterations = 0;        // refinement iterations, all scales
+  Verdict verdict = Verdict::Failed;
+  std::string reason;        // why the verdict is not ok
+  std::string method;
+  std::vector<StageTime> times;
+  double totalSeconds() const;
+};
+
+}  // namespace plantrec

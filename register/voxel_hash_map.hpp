@@ -1,0 +1,34 @@
+// Nearest-neighbour search within a fixed radius over a voxel hash (as in KISS-ICP's
+// VoxelHashMap): voxels of the search radius, so the nearest neighbour within it lies in the
+// 27 voxels around the query. Built once per target, O(1) queries, no tree.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <unordered_map>
+#include <vector>
+
+namespace plantrec {
+
+class VoxelHashMap {
+ public:
+  // Indexes `points` (kept by reference: they must outlive the map) for radius `max_distance`.
+  VoxelHashMap(const std::vector<Eigen::Vector3f>& points, double max_distance);
+  // Index of the nearest point within max_distance of q, or -1; squared distance in `d2`.
+  int nearest(const Eigen::Vector3f& q, float* d2 = nullptr) const;
+  double maxDistance() const { return max_distance_; }
+
+ private:
+  static uint64_t key(int x, int y, int z) {
+    // Packed 21-bit wrapped voxel coordinates: unique within a million voxels per axis.
+    return (uint64_t(uint32_t(x) & 0x1fffff) << 42) | (uint64_t(uint32_t(y) & 0x1fffff) << 21) | uint64_t(uint32_t(z) & 0x1fffff);
+  }
+  const std::vector<Eigen::Vector3f>& points_;
+  double max_distance_;
+  float inv_;
+  // Voxel -> [begin, end) in order_ (points sorted by voxel): compact and cache-friendly.
+  std::unordered_map<uint64_t, std::pair<uint32_t, uint32_t>> cells_;
+  std::vector<uint32_t> order_;
+};
+
+}  // namespace plantrec
