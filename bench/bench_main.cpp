@@ -1,5 +1,5 @@
 // plantrec_bench: the speed and accuracy targets of DESIGN.md, measured in one run and printed
-// as Markdown tables. `plantrec_bench [sim] [--seconds S] [--quick] [--threads N]`.
+// as Markdown tables. `plantrec_bench [sim] [register] [--seconds S] [--quick] [--threads N]`.
 #include <omp.h>
 
 #include <CLI/CLI.hpp>
@@ -9,11 +9,11 @@
 #include "bench/bench_util.hpp"
 
 int main(int argc, char** argv) {
-  CLI::App app{"plantrec benchmarks: simulator throughput (more sections come with their modules)"};
+  CLI::App app{"plantrec benchmarks: simulator throughput, registration accuracy and speed"};
   plantrec::bench::BenchOptions opt;
   std::vector<std::string> sections;
   int threads = 0;
-  app.add_option("sections", sections, "which sections to run: sim (default: all)");
+  app.add_option("sections", sections, "which sections to run: sim, register (default: all)");
   app.add_option("--seconds", opt.seconds, "time per measurement")->capture_default_str();
   app.add_flag("--quick", opt.quick, "smaller suites");
   app.add_option("--threads", threads, "thread cap (0 = all cores)");
@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   std::printf("# plantrec benchmark\n");
   try {
     if (run("sim")) plantrec::bench::benchSimulator(opt);
+    if (run("register")) plantrec::bench::benchRegistration(opt);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "plantrec_bench: error: %s\n", e.what());
     return 1;

@@ -48,5 +48,6 @@ inline double timeOnce(const std::function<void()>& f) {
 inline int threads() { return omp_get_max_threads(); }
 
 void benchSimulator(const BenchOptions& opt);
+void benchRegistration(const BenchOptions& opt);
 
 }  // namespace plantrec::bench

@@ -32,4 +32,33 @@ cv::Mat removeFlyingPixels(const cv::Mat& depth, double depth_scale, const Flyin
   return out;
 }
 
+double removeStaticBackground(std::vector<cv::Mat>& depths, double depth_scale, double tolerance) {
+  if (depths.size() < 2) return 0.0;
+  for (const auto& d : depths)
+    if (d.type() != CV_16UC1 || d.size() != depths[0].size())
+      throw std::invalid_argument("removeStaticBackground: depth frames must be CV_16UC1 of one size");
+  const double tol = tolerance * depth_scale;
+  size_t valid = 0, removed = 0;
+  std::vector<uint16_t> values;
+  for (int v = 0; v < depths[0].rows; ++v)
+    for (int u = 0; u < depths[0].cols; ++u) {
+      values.clear();
+      for (const auto& d : depths)
+        if (d.at<uint16_t>(v, u)) values.push_back(d.at<uint16_t>(v, u));
+      valid += values.size();
+      if (values.size() * 2 < depths.size()) continue;  // mostly empty: nothing static to learn
+      std::sort(values.begin(), values.end());
+      const double median = values[(values.size() - 1) / 2];
+      // Static: at least half the frames (and two) see the same depth here.
+      size_t agree = 0;
+      for (uint16_t x : values) agree += std::abs(double(x) - median) <= tol;
+      if (agree < std::max<size_t>(2, (depths.size() + 1) / 2)) continue;
+      for (auto& d : depths) {
+        uint16_t& x = d.at<uint16_t>(v, u);
+        if (x && std::abs(double(x) - median) <= tol) x = 0, ++removed;
+      }
+    }
+  return valid ? double(removed) / double(valid) : 0.0;
+}
+
 }  // namespace plantrec

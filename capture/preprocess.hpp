@@ -5,6 +5,7 @@
 #include <Eigen/Geometry>
 #include <opencv2/core.hpp>
 #include <optional>
+#include <vector>
 
 #include "capture/point_cloud.hpp"
 
@@ -22,6 +23,13 @@ struct FlyingPixelOptions {
 // libfreenect2-style edge filter on the depth image: zeroes pixels whose depth jumps to a
 // valid 3x3 neighbour by more than the threshold. Returns the filtered copy.
 cv::Mat removeFlyingPixels(const cv::Mat& depth, double depth_scale, const FlyingPixelOptions& opt = {});
+
+// Static background of a fixed camera (turntable rigs): where at least half the frames (and
+// at least two) measure the same depth (within `tolerance` of the median), that depth is the
+// static scene and is zeroed in every frame that sees it (the
+// room, and the pot and turntable, which look the same at every angle). Frames must share size.
+// Only what moves between frames stays. Returns the share of valid pixels that were static.
+double removeStaticBackground(std::vector<cv::Mat>& depths, double depth_scale, double tolerance = 0.01);
 
 // Statistical outlier removal (PCL): mean distance d_i to the k nearest neighbours; keep
 // points with d_i within mu + alpha * sigma (the paper: k = 50, alpha = 1).

@@ -32,10 +32,14 @@ struct StageCount {
   size_t points_after = 0;
 };
 
+struct ViewPreprocessingReport {
+  std::vector<StageCount> stages;          // the point count after each stage
+  std::optional<Eigen::Vector3f> up;       // the removed plane's normal, facing the camera
+};
+
 // Runs the stages in this order: flying pixels (on the depth image), depth -> cloud with the
 // range limits, crop box, dominant plane, central cluster, voxel grid, outliers, normals.
-// `log` (optional) receives the point count after each stage.
 PointCloud preprocessView(const Frame& frame, const Scan& scan, const ViewPreprocessingOptions& options,
-                          std::vector<StageCount>* log = nullptr);
+                          ViewPreprocessingReport* report = nullptr);
 
 }  // namespace plantrec

@@ -33,9 +33,9 @@ void runCloud(CloudArgs& a) {
   }
   o.remove_flying_pixels = !a.keep_flying;
   o.remove_outliers = !a.keep_outliers;
-  std::vector<StageCount> log;
-  PointCloud cloud = preprocessView(frame, scan, o, &log);
-  for (const auto& s : log) std::cerr << "  " << s.stage << ": " << s.points_after << " points\n";
+  ViewPreprocessingReport report;
+  PointCloud cloud = preprocessView(frame, scan, o, &report);
+  for (const auto& s : report.stages) std::cerr << "  " << s.stage << ": " << s.points_after << " points\n";
   if (cloud.empty())
     throw std::runtime_error(a.scan.folder + ": frame " + std::to_string(a.frame) +
                              " has no points left after preprocessing (check the depth range and crop)");

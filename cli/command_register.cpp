@@ -6,6 +6,7 @@
 
 #include "capture/atomic_file.hpp"
 #include "capture/ply_io.hpp"
+#include "capture/preprocess.hpp"
 #include "capture/trajectory.hpp"
 #include "capture/view_preprocessing.hpp"
 #include "cli/commands.hpp"
@@ -20,7 +21,7 @@ struct RegisterArgs {
   std::vector<int> pair;
   std::string method = "gnc-icp", init, output, intrinsics;
   double voxel = 0.01, fine_voxel = 0.004, max_depth = 2.5;
-  bool json = false, keep_plane = false;
+  bool json = false, keep_plane = false, central_cluster = false, static_background = false;
   uint64_t seed = 1;
 };
 
@@ -69,6 +70,7 @@ void runRegister(const RegisterArgs& a) {
   PointCloud source, target;
   std::optional<Eigen::Isometry3d> truth;
   std::optional<TargetView> target_view;
+  std::optional<Eigen::Vector3d> source_up, target_up;
   if (a.inputs.size() == 2) {
     if (!a.pair.empty()) throw std::runtime_error("--pair goes with a scan folder, not with two PLY files");
     source = readPlyCloud(a.inputs[0]);
@@ -80,17 +82,29 @@ void runRegister(const RegisterArgs& a) {
     ViewPreprocessingOptions p;
     p.max_depth = a.max_depth;
     p.remove_plane = !a.keep_plane;
+    p.keep_central_cluster = a.central_cluster;
+    p.cluster_tolerance = 0.05;
+    std::vector<Frame> frames;
     for (int k = 0; k < 2; ++k) {
       const int i = a.pair[size_t(k)];
       if (i < 0 || size_t(i) >= scan.frames.size())
         throw std::runtime_error(a.inputs[0] + ": frame " + std::to_string(i) + " does not exist (" +
                                  std::to_string(scan.frames.size()) + " frames)");
-      (k == 0 ? source : target) = preprocessView(loadFrame(scan, size_t(i)), scan, p);
+      frames.push_back(loadFrame(scan, size_t(i)));
+    }
+    if (a.static_background) {
+      std::vector<cv::Mat> depths{frames[0].depth, frames[1].depth};
+      removeStaticBackground(depths, scan.depth_scale);
+    }
+    for (int k = 0; k < 2; ++k) {
+      ViewPreprocessingReport report;
+      (k == 0 ? source : target) = preprocessView(frames[size_t(k)], scan, p, &report);
+      if (report.up) (k == 0 ? source_up : target_up) = report.up->cast<double>();
     }
     const auto& fs = scan.frames[size_t(a.pair[0])];
     const auto& ft = scan.frames[size_t(a.pair[1])];
     if (fs.T_world_cam_truth && ft.T_world_cam_truth) truth = ft.T_world_cam_truth->inverse() * *fs.T_world_cam_truth;
-    const Frame target_frame = loadFrame(scan, size_t(a.pair[1]));
+    const Frame target_frame = loadFrame(scan, size_t(a.pair[1]));  // unmasked: the free-space test needs all it saw
     target_view = TargetView{scan.depth_intrinsics, target_frame.depth, target_frame.depth_scale};
   } else {
     throw std::runtime_error("give a scan folder with --pair I J, or two PLY files (source first, then target)");
@@ -101,6 +115,8 @@ void runRegister(const RegisterArgs& a) {
   o.fine_voxel = a.fine_voxel;
   o.seed = a.seed;
   o.target_view = target_view;
+  o.source_up = source_up;
+  o.target_up = target_up;
   if (!a.init.empty()) o.initial_guess = parseInit(a.init);
   const RegistrationResult r = registerPair(source, target, o);
   std::optional<PoseError> err;
@@ -148,6 +164,9 @@ void addRegisterCommand(CLI::App& app) {
   cmd->add_option("--fine-voxel", a.fine_voxel, "finest ICP voxel and assessment grid, m")->capture_default_str();
   cmd->add_option("--max-depth", a.max_depth, "with a scan: drop depth beyond this, m")->capture_default_str();
   cmd->add_flag("--keep-plane", a.keep_plane, "with a scan: do not remove the dominant plane (floor, table)");
+  cmd->add_flag("--central-cluster", a.central_cluster, "with a scan: keep only the plant at the centre (clutter, turntable rooms)");
+  cmd->add_flag("--static-background", a.static_background,
+                "with a scan from a fixed camera (turntable): drop what is the same in both frames");
   cmd->add_option("--intrinsics", a.intrinsics, "fx,fy,cx,cy,width,height for TUM folders");
   cmd->add_option("--seed", a.seed, "random seed")->capture_default_str();
   cmd->add_option("-o,--output", a.output, "folder for the aligned clouds and registration.json");

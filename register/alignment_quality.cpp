@@ -22,25 +22,21 @@ Eigen::Matrix<double, 6, 6> informationMatrix(const std::vector<Eigen::Vector3f>
   return I;
 }
 
-double freeSpaceViolation(const std::vector<Eigen::Vector3f>& pts, const TargetView& view, double margin) {
-  const CameraIntrinsics& K = view.intrinsics;
-  // A pixel without measurement is free space only far (5 pixels) from any measurement: near
-  // surfaces, zeros are dropouts and filtered edges, which say nothing.
-  cv::Mat measured = view.depth > 0, near_measured;
-  cv::dilate(measured, near_measured, cv::Mat::ones(11, 11, CV_8U));
+FreeSpaceTest::FreeSpaceTest(const TargetView& view, double margin) : view_(view), margin_(margin) {
+  cv::dilate(view.depth > 0, near_measured_, cv::Mat::ones(11, 11, CV_8U));
+}
+
+double FreeSpaceTest::violation(const std::vector<Eigen::Vector3f>& pts) const {
+  const CameraIntrinsics& K = view_.intrinsics;
   size_t seen = 0, violated = 0;
   for (const auto& p : pts) {
     const auto uv = K.project(p.cast<double>());
     if (!uv || !K.inImage(*uv)) continue;
     const int u = int(std::lround(uv->x())), v = int(std::lround(uv->y()));
-    const uint16_t d = view.depth.at<uint16_t>(v, u);
-    if (d == 0) {
-      if (near_measured.at<uint8_t>(v, u)) continue;  // unknown
-      ++seen, ++violated;                            // the camera looked through here into nothing
-      continue;
-    }
+    const uint16_t d = view_.depth.at<uint16_t>(v, u);
+    if (d == 0 && near_measured_.at<uint8_t>(v, u)) continue;  // a dropout: says nothing
     ++seen;
-    violated += d / view.depth_scale > p.z() + margin;
+    violated += d == 0 || d / view_.depth_scale > p.z() + margin_;
   }
   return seen ? double(violated) / double(seen) : -1.0;
 }
@@ -81,7 +77,7 @@ void assessAlignment(const PointCloud& source, const PointCloud& target, const Q
   if (view && !view->depth.empty()) {
     std::vector<Eigen::Vector3f> moved(source.size());
     for (size_t i = 0; i < source.size(); ++i) moved[i] = T * source.points[i];
-    r.free_space_violation = freeSpaceViolation(moved, *view, o.free_space_margin);
+    r.free_space_violation = FreeSpaceTest(*view, o.free_space_margin).violation(moved);
   }
   r.inlier_ratio = in_overlap ? double(r.inliers) / in_overlap : 0.0;
   r.inlier_rmse = r.inliers ? std::sqrt(se / r.inliers) : 0.0;

@@ -22,7 +22,7 @@ struct QualityOptions {
   double ok_normal_agreement = 0.7, min_normal_agreement = 0.5;
   size_t min_inliers = 60;
   double free_space_margin = 0.03;  // m: the target's depth this far behind a point = seen through
-  double ok_free_space = 0.08, max_free_space = 0.2;
+  double ok_free_space = 0.12, max_free_space = 0.25;
 };
 
 // The target's own depth image, for the free-space test (the target cloud is in this camera's
@@ -33,10 +33,20 @@ struct TargetView {
   double depth_scale = 1000;
 };
 
-// Share of the points (already in the target camera's frame) that project onto a target pixel
-// whose measured depth lies more than `margin` behind them; -1 when none project onto a
-// measured pixel.
-double freeSpaceViolation(const std::vector<Eigen::Vector3f>& points_in_target, const TargetView& view, double margin);
+// The free-space test: a point (in the target camera's frame) violates it when the target
+// camera saw through it: its pixel measured a depth more than `margin` behind the point, or
+// measured nothing far (5 px) from any measurement (it looked into empty space).
+class FreeSpaceTest {
+ public:
+  FreeSpaceTest(const TargetView& view, double margin);
+  // Share of the points that violate it, among those whose pixel says anything; -1 if none does.
+  double violation(const std::vector<Eigen::Vector3f>& points_in_target) const;
+
+ private:
+  const TargetView& view_;
+  double margin_;
+  cv::Mat near_measured_;  // pixels within 5 px of a measurement: zeros there are dropouts
+};
 
 // Fills every figure of `result` but the transform, method and times, for the source (its
 // own frame) moved by result.T_target_source onto the target. Both with normals.

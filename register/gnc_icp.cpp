@@ -8,6 +8,7 @@
 #include "register/registration.hpp"
 #include "register/robust_pose.hpp"
 #include "register/stage_clock.hpp"
+#include "register/voxel_hash_map.hpp"
 
 namespace plantrec {
 
@@ -22,11 +23,11 @@ RegistrationResult detail::registerGncIcp(const PointCloud& source, const PointC
 
   // Global hypothesis from features (Rusu's FPFH at radius 5 voxels, as Open3D's pipeline).
   std::vector<Eigen::Isometry3d> hypotheses;
+  std::vector<PointPair> pairs;
   if (src.size() >= 10 && tgt.size() >= 10) {
     const auto fs = computeFpfh(src, src, 5 * v), ft = computeFpfh(tgt, tgt, 5 * v);
     clock.lap("fpfh");
     const auto matches = matchFeatures(fs, ft, true);
-    std::vector<PointPair> pairs;
     for (const auto& [i, j] : matches)
       pairs.push_back({src.points[size_t(i)].cast<double>(), tgt.points[size_t(j)].cast<double>()});
     const std::vector<int> kept = tupleTest(pairs, o.seed);
@@ -37,27 +38,47 @@ RegistrationResult detail::registerGncIcp(const PointCloud& source, const PointC
     clock.lap("matching + gnc");
   }
   if (o.initial_guess) hypotheses.push_back(*o.initial_guess);
+  // With both ups known (or assumed: upright cameras), the 4-DOF gravity-aligned RANSAC.
+  const Eigen::Vector3d up = o.target_up.value_or(Eigen::Vector3d(0, -1, 0)).normalized();
+  const Eigen::Vector3d source_up = o.source_up.value_or(Eigen::Vector3d(0, -1, 0)).normalized();
+  for (const auto& h : gravityAlignedRansac(pairs, source_up, up, 2 * v, o.seed)) hypotheses.push_back(h);
   if (hypotheses.empty()) hypotheses.push_back(Eigen::Isometry3d::Identity());
+  const std::vector<Eigen::Isometry3d>& candidates = hypotheses;
+  clock.lap("gravity-aligned ransac");
 
-  // Each hypothesis through coarse ICP; keep the one whose result fits best.
-  const IcpScale coarse{v, 3 * v, 30};
-  RegistrationResult best;
+  // Quick score of every candidate: source points within 5 voxels of the target (wide, so that
+  // a candidate a few centimetres off still scores), discounted by the share the target camera
+  // saw through. The best few go through coarse ICP, first at twice the voxel size.
+  std::optional<FreeSpaceTest> free_space;
+  if (o.target_view) free_space.emplace(*o.target_view, o.quality.free_space_margin);
+  const VoxelHashMap near(tgt.points, 5 * v);
+  auto score = [&](const Eigen::Isometry3d& T) {
+    const Eigen::Isometry3f Tf = T.cast<float>();
+    std::vector<Eigen::Vector3f> moved(src.size());
+    size_t inliers = 0;
+    for (size_t i = 0; i < src.size(); ++i) moved[i] = Tf * src.points[i], inliers += near.nearest(moved[i]) >= 0;
+    const double fsv = free_space ? std::max(0.0, free_space->violation(moved)) : 0.0;
+    return double(inliers) * (1.0 - fsv) * (1.0 - fsv);
+  };
+  std::vector<std::pair<double, size_t>> ranked;
+  for (size_t i = 0; i < candidates.size(); ++i) ranked.emplace_back(-score(candidates[i]), i);
+  std::stable_sort(ranked.begin(), ranked.end());
+
+  const IcpScale wide{2 * v, 6 * v, 20}, coarse{v, 3 * v, 30};
+  PointCloud src2 = voxelDownsample(src, 2 * v), tgt2 = voxelDownsample(tgt, 2 * v);
+  estimateNormals(tgt2, 5 * v, Eigen::Vector3f::Zero());
+  Eigen::Isometry3d best = candidates[ranked[0].second];
   double best_score = -1;
-  for (const auto& h : hypotheses) {
-    const IcpOutcome c = pointToPlaneScale(src, tgt, h, coarse);
-    RegistrationResult trial;
-    trial.T_target_source = c.T_target_source;
-    QualityOptions q = o.quality;
-    q.inlier_distance = 1.5 * v;
-    assessAlignment(src, tgt, q, trial, o.target_view ? &*o.target_view : nullptr);
-    // Inliers that agree in orientation, discounted by what the target camera saw through.
-    const double score = double(trial.inliers) * trial.normal_agreement * (1.0 - std::max(0.0, trial.free_space_violation));
-    r.iterations += c.iterations;
-    if (score > best_score) best_score = score, best = trial;
+  for (size_t k = 0; k < std::min<size_t>(6, ranked.size()); ++k) {
+    const IcpOutcome w = pointToPlaneScale(src2, tgt2, candidates[ranked[k].second], wide);
+    const IcpOutcome c = pointToPlaneScale(src, tgt, w.T_target_source, coarse);
+    r.iterations += w.iterations + c.iterations;
+    const double s = score(c.T_target_source);
+    if (s > best_score) best_score = s, best = c.T_target_source;
   }
-  clock.lap("hypotheses");
+  clock.lap("coarse icp");
 
-  const IcpOutcome fine = refinePointToPlane(source, target, best.T_target_source, coarseToFine(v / 2, o.fine_voxel));
+  const IcpOutcome fine = refinePointToPlane(source, target, best, coarseToFine(v / 2, o.fine_voxel));
   r.iterations += fine.iterations;
   r.T_target_source = fine.T_target_source;
   clock.lap("refinement");

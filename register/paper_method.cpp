@@ -17,6 +17,8 @@
 
 #include <cstdlib>
 
+#include <pcl/console/print.h>
+
 #include "capture/pcl_bridge.hpp"
 #include "register/registration.hpp"
 #include "register/stage_clock.hpp"

@@ -1,6 +1,8 @@
 // The baseline: PCL's point-to-point ICP on the full clouds from the identity (or the guess).
 #include <pcl/registration/icp.h>
 
+#include <pcl/console/print.h>
+
 #include "capture/pcl_bridge.hpp"
 #include "register/registration.hpp"
 #include "register/stage_clock.hpp"
@@ -11,6 +13,8 @@ namespace detail {
 
 // PCL ICP with the settings both baselines use (the paper does not state its own).
 Eigen::Isometry3d pclIcp(const PointCloud& source, const PointCloud& target, const Eigen::Isometry3d& init, int& iterations) {
+  // PCL prints "not enough correspondences" to the console; the verdict reports it instead.
+  pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
   pcl::IterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ> icp;
   icp.setInputSource(toPclXYZ(source));
   icp.setInputTarget(toPclXYZ(target));

@@ -3,8 +3,10 @@
 //  - paper:    the sugarcane paper (Wang, Li, Zhou 2020): NARF keypoints on the range image,
 //              FPFH at the keypoints over the whole cloud, SAC-IA, then ICP (all PCL).
 //  - gnc-icp:  the default: FPFH on a voxel grid, mutual matches, FGR tuple test, GNC-TLS
-//              robust pose, the initial guess tested beside it, then robust point-to-plane
-//              ICP coarse to fine; figures and a verdict from the result.
+//              robust pose; that pose (and the initial guess, if given) turned about the up
+//              axis in 10° steps, all scored by inliers and the free-space test; the best few
+//              through coarse ICP, the winner refined by robust point-to-plane ICP coarse to
+//              fine; figures and a verdict from the result.
 // Clouds are each in their own camera frame (the viewpoint at the origin); the result maps the
 // source onto the target (T_target_source), source first as in PCL and Open3D.
 #pragma once
@@ -31,6 +33,11 @@ struct RegistrationOptions {
   uint64_t seed = 1;
   QualityOptions quality;
   std::optional<TargetView> target_view;  // enables the free-space test (views of a scan)
+  // The world's up direction in each camera's frame (e.g. the floor normal). gnc-icp adds
+  // hypotheses that bring the ups together and turn about them (a potted plant is nearly
+  // symmetric about its axis; upright rigs differ mostly by a turn about it). Default: the
+  // image's up (−y).
+  std::optional<Eigen::Vector3d> source_up, target_up;
 };
 
 // Never throws for bad geometry: empty, degenerate or unrelated clouds come back with the

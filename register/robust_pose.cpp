@@ -89,4 +89,59 @@ RobustPose gncTruncatedLeastSquares(const std::vector<PointPair>& pairs, double 
   return out;
 }
 
+std::vector<Eigen::Isometry3d> gravityAlignedRansac(const std::vector<PointPair>& pairs, const Eigen::Vector3d& su,
+                                                    const Eigen::Vector3d& tu, double inlier_distance, uint64_t seed,
+                                                    int samples, int keep) {
+  const int n = int(pairs.size());
+  if (n < 2) return {};
+  const Eigen::Vector3d up = tu.normalized();
+  const Eigen::Matrix3d R_up = Eigen::Quaterniond::FromTwoVectors(su.normalized(), up).toRotationMatrix();
+  std::vector<Eigen::Vector3d> s(static_cast<size_t>(n));
+  for (int i = 0; i < n; ++i) s[size_t(i)] = R_up * pairs[size_t(i)].source;
+  auto horizontal = [&](const Eigen::Vector3d& d) { return Eigen::Vector3d(d - d.dot(up) * up); };
+  const double d2 = inlier_distance * inlier_distance;
+  struct Hypothesis {
+    int support;
+    Eigen::Isometry3d T;
+  };
+  std::vector<Hypothesis> found;
+  SeededRng rng(seed);
+  for (int it = 0; it < samples; ++it) {
+    const int a = rng.uniformInt(0, n - 1), b = rng.uniformInt(0, n - 1);
+    if (a == b) continue;
+    const Eigen::Vector3d ds = s[size_t(b)] - s[size_t(a)], dt = pairs[size_t(b)].target - pairs[size_t(a)].target;
+    // The two pairs must be rigidly consistent: same height difference, same horizontal length.
+    if (std::abs(ds.dot(up) - dt.dot(up)) > 2 * inlier_distance) continue;
+    const Eigen::Vector3d hs = horizontal(ds), ht = horizontal(dt);
+    if (hs.norm() < 5 * inlier_distance || std::abs(hs.norm() - ht.norm()) > 2 * inlier_distance) continue;
+    const double yaw = std::atan2(hs.cross(ht).dot(up), hs.dot(ht));
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.linear() = Eigen::AngleAxisd(yaw, up).toRotationMatrix() * R_up;
+    T.translation() = 0.5 * (pairs[size_t(a)].target + pairs[size_t(b)].target) -
+                      T.linear() * 0.5 * (pairs[size_t(a)].source + pairs[size_t(b)].source);
+    int support = 0;
+    for (int i = 0; i < n; ++i) support += (T * pairs[size_t(i)].source - pairs[size_t(i)].target).squaredNorm() < d2;
+    if (support < 3) continue;
+    // Keep distinct hypotheses: a near-duplicate of a better one is dropped.
+    bool duplicate = false;
+    for (auto& h : found) {
+      const double dr = Eigen::AngleAxisd(h.T.linear().transpose() * T.linear()).angle();
+      if (dr < 10 * M_PI / 180 && (h.T.translation() - T.translation()).norm() < 5 * inlier_distance) {
+        if (support > h.support) h = {support, T};
+        duplicate = true;
+        break;
+      }
+    }
+    if (!duplicate) found.push_back({support, T});
+  }
+  std::stable_sort(found.begin(), found.end(), [](const Hypothesis& x, const Hypothesis& y) { return x.support > y.support; });
+  std::vector<Eigen::Isometry3d> out;
+  for (size_t k = 0; k < found.size() && int(k) < keep; ++k) {
+    std::vector<double> w(pairs.size(), 0.0);
+    for (size_t i = 0; i < pairs.size(); ++i) w[i] = (found[k].T * pairs[i].source - pairs[i].target).squaredNorm() < d2;
+    out.push_back(weightedRigidTransform(pairs, w));
+  }
+  return out;
+}
+
 }  // namespace plantrec

@@ -29,4 +29,13 @@ struct RobustPose {
 // GNC-TLS: residuals beyond noise_bound count as outliers; μ grows by 1.4 per step.
 RobustPose gncTruncatedLeastSquares(const std::vector<PointPair>& pairs, double noise_bound, int max_iterations = 100);
 
+// Gravity-aligned 2-point RANSAC: when both frames know the up direction (the floor normal, an
+// IMU), the pose has 4 degrees of freedom (a turn about up and a translation), so two
+// correspondences fix it and a few thousand samples find it at 5 % inliers, where 3-point
+// RANSAC would need ~10⁵. Returns up to `keep` distinct hypotheses, the most supported first
+// (support: pairs within `inlier_distance`), each refit to its inliers by weightedRigidTransform.
+std::vector<Eigen::Isometry3d> gravityAlignedRansac(const std::vector<PointPair>& pairs, const Eigen::Vector3d& source_up,
+                                                    const Eigen::Vector3d& target_up, double inlier_distance,
+                                                    uint64_t seed, int samples = 3000, int keep = 24);
+
 }  // namespace plantrec

@@ -37,6 +37,19 @@ std::vector<PlannedView> planViews(const ScanSimulationOptions& o) {
 
 }  // namespace
 
+Scan simulatedScanMetadata(const TofSensorModel& m, bool registered_color) {
+  Scan meta;
+  meta.sensor = m.name + " (simulated by plantrec)";
+  meta.depth_intrinsics = m.depth;
+  meta.color_registered = registered_color;
+  meta.color_intrinsics = registered_color ? m.depth : m.color;
+  meta.T_depth_color = registered_color ? Eigen::Isometry3d::Identity() : m.T_color_depth.inverse();
+  meta.min_depth = m.min_depth;
+  meta.max_depth = m.max_depth;
+  meta.mirrored = false;  // images as a pinhole camera sees them: x right, y down
+  return meta;
+}
+
 Scan simulateScan(const SurfaceModel& plant, const PlantTraits* traits, const ScanSimulationOptions& o,
                   const fs::path& out) {
   const std::vector<PlannedView> views = planViews(o);
@@ -58,15 +71,7 @@ Scan simulateScan(const SurfaceModel& plant, const PlantTraits* traits, const Sc
   if (!room.mesh.triangles.empty()) scene.add(room, false);
   scene.commit();
 
-  Scan meta;
-  meta.sensor = m.name + " (simulated by plantrec)";
-  meta.depth_intrinsics = m.depth;
-  meta.color_registered = o.registered_color;
-  meta.color_intrinsics = o.registered_color ? m.depth : m.color;
-  meta.T_depth_color = o.registered_color ? Eigen::Isometry3d::Identity() : m.T_color_depth.inverse();
-  meta.min_depth = m.min_depth;
-  meta.max_depth = m.max_depth;
-  meta.mirrored = false;  // images as a pinhole camera sees them: x right, y down
+  const Scan meta = simulatedScanMetadata(m, o.registered_color);
   fs::create_directories(out);
   ScanWriter writer(out, meta, ".jpg");
   const fs::path gt = out / "groundtruth";

@@ -26,6 +26,9 @@ struct ScanSimulationOptions {
   std::function<void(int done, int total)> progress;
 };
 
+// The scan metadata (intrinsics, extrinsic, range) of a recording by this sensor.
+Scan simulatedScanMetadata(const TofSensorModel& sensor, bool registered_color);
+
 // Renders and writes OUT/{scan.json, depth/, color/, poses.txt?} and OUT/groundtruth/
 // {trajectory.log (camera-to-plant), mesh.glb, mesh.ply, traits.json?, depth/, object_id/}.
 // Throws std::invalid_argument for an impossible plan, std::runtime_error when no view sees

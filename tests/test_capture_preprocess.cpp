@@ -123,10 +123,11 @@ TEST(ViewPreprocessing, OutlierAndFlyingPixelStagesReportTheirCounts) {
   Frame f;
   f.depth = test::planeDepth(s.depth_intrinsics, 1.5);
   f.depth.at<uint16_t>(100, 100) = 5000;  // beyond the range
-  std::vector<StageCount> log;
+  ViewPreprocessingReport report;
   ViewPreprocessingOptions o;
   o.voxel_size = 0.01;
-  const PointCloud c = preprocessView(f, s, o, &log);
+  const PointCloud c = preprocessView(f, s, o, &report);
+  const auto& log = report.stages;
   ASSERT_GE(log.size(), 3u);
   EXPECT_EQ(log[0].stage, "depth to cloud");
   EXPECT_LT(log[0].points_after, size_t(512 * 424 - 1));  // the range limit and the edge filter removed pixels

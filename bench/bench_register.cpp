@@ -1,0 +1,241 @@
+// Registration: the paper's Table 2 reproduced on a simulated sugarcane pair, a suite over
+// plants, separations, noise and scan kinds, and the real bunny pair.
+#include <algorithm>
+#include <cstdio>
+#include <fstream>
+#include <map>
+
+#include "bench/bench_util.hpp"
+#include "capture/ply_io.hpp"
+#include "capture/preprocess.hpp"
+#include "capture/trajectory.hpp"
+#include "capture/view_preprocessing.hpp"
+#include "eval/pose_error.hpp"
+#include "register/registration.hpp"
+#include "sim/plant_generator.hpp"
+#include "sim/ray_scene.hpp"
+#include "sim/scan_simulation.hpp"
+#include "sim/surroundings.hpp"
+#include "sim/tof_sensor.hpp"
+#include "sim/view_planner.hpp"
+
+namespace plantrec::bench {
+namespace {
+
+struct View {
+  PointCloud cloud;
+  Frame frame;
+  std::optional<Eigen::Vector3d> up;
+  Eigen::Isometry3d T_world_cam;
+};
+
+// One simulated view, preprocessed as `plantrec register` does (range, flying pixels, floor,
+// outliers; for turntable scans also the central cluster: the static room must go).
+View renderView(RayScene& scene, const TofSensor& sensor, const Scan& meta, const Eigen::Isometry3d& T_world_cam,
+                const Eigen::Isometry3d& T_plant_cam, double turntable_angle, uint64_t seed, int index, bool turntable,
+                double max_depth) {
+  scene.setTurntableAngle(turntable_angle);
+  View v;
+  v.frame.index = index;
+  v.frame.depth = sensor.render(scene, T_world_cam, seed, uint64_t(index)).depth;
+  v.T_world_cam = T_plant_cam;
+  (void)meta, (void)turntable, (void)max_depth;
+  return v;
+}
+
+// Preprocessing as `plantrec register` does it: range, flying pixels, floor, outliers; for
+// turntable pairs first the static background (what does not move between the two frames).
+void preprocessPair(View& source, View& target, const Scan& meta, bool turntable, double max_depth) {
+  std::vector<cv::Mat> depths{source.frame.depth.clone(), target.frame.depth.clone()};
+  if (turntable) removeStaticBackground(depths, 1000.0);
+  for (int k = 0; k < 2; ++k) {
+    View& v = k == 0 ? source : target;
+    Frame f = v.frame;
+    f.depth = depths[size_t(k)];
+    ViewPreprocessingOptions p;
+    p.max_depth = max_depth;
+    p.remove_plane = true;
+    ViewPreprocessingReport report;
+    v.cloud = preprocessView(f, meta, p, &report);
+    if (report.up) v.up = report.up->cast<double>();
+  }
+}
+
+// Mean distance between each source point moved by the estimate and by the truth: the
+// "mean Euclidean distance between corresponding points" of the paper.
+double correspondingPointError(const PointCloud& source, const Eigen::Isometry3d& est, const Eigen::Isometry3d& truth) {
+  double s = 0;
+  for (const auto& p : source.points) s += (est.cast<float>() * p - truth.cast<float>() * p).norm();
+  return source.empty() ? 0 : s / double(source.size());
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return NAN;
+  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+  return v[v.size() / 2];
+}
+
+struct Outcome {
+  PoseError err;
+  double seconds = 0;
+  Verdict verdict = Verdict::Failed;
+  bool success() const { return err.within(kSuccessRotationDeg, kSuccessTranslationMm); }
+};
+
+Outcome runMethod(RegistrationMethod m, const View& src, const View& tgt, const Scan& meta, uint64_t seed) {
+  RegistrationOptions o;
+  o.method = m;
+  o.seed = seed;
+  o.target_view = TargetView{meta.depth_intrinsics, tgt.frame.depth, 1000.0};
+  o.source_up = src.up;
+  o.target_up = tgt.up;
+  const RegistrationResult r = registerPair(src.cloud, tgt.cloud, o);
+  const Eigen::Isometry3d truth = tgt.T_world_cam.inverse() * src.T_world_cam;
+  return {poseError(r.T_target_source, truth), r.totalSeconds(), r.verdict};
+}
+
+void paperTable(const BenchOptions& opt) {
+  // A sugarcane close up (0.95 m) so that a view keeps about 78,000 points after preprocessing.
+  const GeneratedPlant plant = generatePlant(plantSpecies("sugarcane"), 7, 2.0);
+  RayScene scene;
+  scene.add(plant.model, false);
+  scene.add(makeSurroundings(Surroundings::Floor, plant.model.mesh.bounds().min().z(), 1), false);
+  scene.commit();
+  const TofSensor sensor{TofSensorModel{}};
+  const Scan meta = simulatedScanMetadata(sensor.model(), true);
+  const double sep = 35.0 * M_PI / 180;
+  auto eye = [&](double az) { return Eigen::Vector3d(0.95 * std::cos(az), 0.95 * std::sin(az), 0.75); };
+  const Eigen::Isometry3d Ts = lookAt(eye(sep), {0, 0, 0.45}), Tt = lookAt(eye(0), {0, 0, 0.45});
+  View src = renderView(scene, sensor, meta, Ts, Ts, 0, opt.seed, 1, false, 1.6);
+  View tgt = renderView(scene, sensor, meta, Tt, Tt, 0, opt.seed, 0, false, 1.6);
+  preprocessPair(src, tgt, meta, false, 1.6);
+  const Eigen::Isometry3d truth = tgt.T_world_cam.inverse() * src.T_world_cam;
+  std::printf("\n## Registration: the paper's Table 2 on a simulated sugarcane pair (35 deg apart, %zu and %zu points)\n\n",
+              src.cloud.size(), tgt.cloud.size());
+  std::printf("| method | paper's error (mean corresponding-point distance) | rotation error | translation error | time | verdict |\n");
+  std::printf("|---|---|---|---|---|---|\n");
+  std::map<std::string, double> times;
+  for (auto m : {RegistrationMethod::Icp, RegistrationMethod::Paper, RegistrationMethod::GncIcp}) {
+    RegistrationOptions o;
+    o.method = m;
+    o.seed = opt.seed;
+    o.target_view = TargetView{meta.depth_intrinsics, tgt.frame.depth, 1000.0};
+    o.source_up = src.up;
+  o.target_up = tgt.up;
+    const RegistrationResult r = registerPair(src.cloud, tgt.cloud, o);
+    const PoseError e = poseError(r.T_target_source, truth);
+    times[registrationMethodName(m)] = r.totalSeconds();
+    std::printf("| %s | %.2f cm | %.3f deg | %.2f mm | %.3f s | %s |\n", registrationMethodName(m),
+                100 * correspondingPointError(src.cloud, r.T_target_source, truth), e.rotation_deg, e.translation_mm,
+                r.totalSeconds(), verdictName(r.verdict));
+  }
+  std::printf("| paper, as published (PCL 1.8.1, 78,230 points) | icp 3.42 cm, 66.3 s; NARF+FPFH+SAC-IA+ICP 0.78 cm, 187.4 s | | | | |\n");
+  std::printf("\nspeed-up of gnc-icp over paper, same run: %.0fx (target >= 300x)\n", times["paper"] / times["gnc-icp"]);
+}
+
+void suite(const BenchOptions& opt) {
+  const std::vector<double> separations{15, 30, 45, 60, 90};
+  const int plants = opt.quick ? 2 : 5;
+  struct Cell {
+    std::vector<double> rot, trans, secs;
+    int n = 0, ok = 0, failures = 0, flagged = 0;
+  };
+  std::map<std::pair<std::string, int>, Cell> cells;  // (method, separation)
+  int pairs = 0;
+  for (int p = 0; p < plants; ++p) {
+    const std::string species = p % 5 < 3 ? "sugarcane" : "maize";
+    const GeneratedPlant plant = generatePlant(plantSpecies(species), uint64_t(100 + p));
+    for (int kind = 0; kind < 2; ++kind) {
+      const bool turntable = kind == 1;
+      for (double noise : {1.0, 2.0}) {
+        RayScene scene;
+        scene.add(plant.model, turntable);
+        scene.add(makeSurroundings(turntable ? Surroundings::Clutter : Surroundings::Floor,
+                                   plant.model.mesh.bounds().min().z(), uint64_t(p)), false);
+        scene.commit();
+        TofSensorModel model;
+        model.noise_scale = noise;
+        const TofSensor sensor{model};
+        const Scan meta = simulatedScanMetadata(model, true);
+        const uint64_t seed = opt.seed + uint64_t(1000 * p + 10 * kind + int(noise));
+        auto view = [&](double deg, int index) {
+          const double a = deg * M_PI / 180;
+          if (turntable) {
+            const Eigen::Isometry3d T_world_cam = lookAt({1.4, 0, 0.8}, {0, 0, 0.45});
+            return renderView(scene, sensor, meta, T_world_cam, Eigen::AngleAxisd(-a, Eigen::Vector3d::UnitZ()) * T_world_cam,
+                              a, seed, index, true, 2.0);
+          }
+          const Eigen::Isometry3d T = lookAt({1.4 * std::cos(a), 1.4 * std::sin(a), 0.8}, {0, 0, 0.45});
+          return renderView(scene, sensor, meta, T, T, 0, seed, index, false, 2.2);
+        };
+        for (size_t k = 0; k < separations.size(); ++k) {
+          View target = view(0, 0), source = view(separations[k], int(k) + 1);
+          preprocessPair(source, target, meta, turntable, turntable ? 2.0 : 2.2);
+          ++pairs;
+          for (auto m : {RegistrationMethod::Icp, RegistrationMethod::Paper, RegistrationMethod::GncIcp}) {
+            const Outcome out = runMethod(m, source, target, meta, seed);
+            Cell& c = cells[{std::string(registrationMethodName(m)) + (turntable ? " | turntable" : " | orbit"), int(separations[k])}];
+            ++c.n;
+            c.rot.push_back(out.err.rotation_deg);
+            c.trans.push_back(out.err.translation_mm);
+            c.secs.push_back(out.seconds);
+            if (out.success()) ++c.ok;
+            else ++c.failures, c.flagged += out.verdict != Verdict::Ok;
+          }
+        }
+      }
+    }
+    std::fprintf(stderr, "\r  registration suite: plant %d/%d", p + 1, plants);
+  }
+  std::fprintf(stderr, "\n");
+  std::printf("\n## Registration suite: %d plants (sugarcane, maize) x orbit/turntable x noise 1x/2x, %d pairs per method\n\n",
+              plants, pairs);
+  std::printf("success = rotation error < %.0f deg and translation error < %.0f mm; flagged = failures whose verdict is not ok\n\n",
+              kSuccessRotationDeg, kSuccessTranslationMm);
+  std::printf("| method | scan | separation | success | median rotation error | median translation error | median time | failures flagged |\n");
+  std::printf("|---|---|---|---|---|---|---|---|\n");
+  for (const char* m : {"icp", "paper", "gnc-icp"})
+    for (const char* kind : {" | orbit", " | turntable"})
+      for (double s : separations) {
+      const Cell& c = cells[{std::string(m) + kind, int(s)}];
+      std::printf("| %s%s | %.0f deg | %d/%d (%.0f %%) | %.3f deg | %.2f mm | %.3f s | %d/%d |\n", m, kind, s, c.ok, c.n,
+                  100.0 * c.ok / std::max(1, c.n), median(c.rot), median(c.trans), median(c.secs), c.flagged, c.failures);
+    }
+}
+
+void bunny(const BenchOptions& opt) {
+  const std::filesystem::path dir = std::filesystem::path(PLANTREC_SHARED_DATA) / "bunny";
+  if (!std::filesystem::exists(dir / "bun000.ply")) {
+    std::printf("\n(bunny pair: ../shared/data/bunny absent, skipped)\n");
+    return;
+  }
+  const PointCloud target = readPlyCloud(dir / "bun000.ply"), source = readPlyCloud(dir / "bun045.ply");
+  std::ifstream in(dir / "T_bun000_from_bun045.txt");
+  Eigen::Matrix4d M;
+  for (int i = 0; i < 16; ++i) in >> M(i / 4, i % 4);
+  const Eigen::Isometry3d truth = rigidFromMatrix(M, "bunny ground truth");
+  std::printf("\n## Registration: the real bunny pair (Stanford, about 45 deg apart)\n\n");
+  std::printf("| method | rotation error | translation error | time | verdict |\n|---|---|---|---|---|\n");
+  for (auto m : {RegistrationMethod::Icp, RegistrationMethod::Paper, RegistrationMethod::GncIcp}) {
+    RegistrationOptions o;
+    o.method = m;
+    o.seed = opt.seed;
+    o.voxel = 0.004;  // the bunny is 15 cm tall
+    o.fine_voxel = 0.0015;
+    o.quality.inlier_distance = 0.003;
+    const RegistrationResult r = registerPair(source, target, o);
+    const PoseError e = poseError(r.T_target_source, truth);
+    std::printf("| %s | %.3f deg | %.2f mm | %.3f s | %s |\n", registrationMethodName(m), e.rotation_deg, e.translation_mm,
+                r.totalSeconds(), verdictName(r.verdict));
+  }
+}
+
+}  // namespace
+
+void benchRegistration(const BenchOptions& opt) {
+  paperTable(opt);
+  suite(opt);
+  bunny(opt);
+}
+
+}  // namespace plantrec::bench

@@ -1,0 +1,247 @@
+// register/: pairwise registration recovers known transforms and says when it failed.
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <fstream>
+#include <random>
+
+#include "capture/ply_io.hpp"
+#include "capture/trajectory.hpp"
+#include "capture/view_preprocessing.hpp"
+#include "eval/pose_error.hpp"
+#include "register/registration.hpp"
+#include "register/robust_pose.hpp"
+#include "register/voxel_hash_map.hpp"
+#include "sim/plant_generator.hpp"
+#include "sim/ray_scene.hpp"
+#include "sim/scan_simulation.hpp"
+#include "sim/surroundings.hpp"
+#include "sim/tof_sensor.hpp"
+#include "sim/view_planner.hpp"
+#include "test_support.hpp"
+
+using namespace plantrec;
+
+namespace {
+
+struct SimView {
+  PointCloud cloud;
+  cv::Mat depth;
+  Eigen::Isometry3d T_world_cam;
+  std::optional<Eigen::Vector3d> up;
+};
+
+// A sugarcane on the floor seen by the simulated Kinect from azimuth `deg` (orbit, 1.4 m).
+class SimulatedPlant {
+ public:
+  explicit SimulatedPlant(uint64_t seed, const std::string& species = "sugarcane")
+      : plant_(generatePlant(plantSpecies(species), seed)), sensor_(TofSensorModel{}),
+        meta_(simulatedScanMetadata(sensor_.model(), true)) {
+    scene_.add(plant_.model, false);
+    scene_.add(makeSurroundings(Surroundings::Floor, plant_.model.mesh.bounds().min().z(), 1), false);
+    scene_.commit();
+  }
+  SimView view(double deg, uint64_t seed = 1) const {
+    const double a = deg * M_PI / 180;
+    SimView v;
+    v.T_world_cam = lookAt({1.4 * std::cos(a), 1.4 * std::sin(a), 0.8}, {0, 0, 0.45});
+    Frame f;
+    f.depth = sensor_.render(scene_, v.T_world_cam, seed, uint64_t(deg * 10)).depth;
+    v.depth = f.depth;
+    ViewPreprocessingOptions p;
+    p.max_depth = 2.2;
+    p.remove_plane = true;
+    ViewPreprocessingReport report;
+    v.cloud = preprocessView(f, meta_, p, &report);
+    if (report.up) v.up = report.up->cast<double>();
+    return v;
+  }
+  RegistrationOptions options(const SimView& src, const SimView& tgt) const {
+    RegistrationOptions o;
+    o.target_view = TargetView{meta_.depth_intrinsics, tgt.depth, 1000.0};
+    o.source_up = src.up;
+    o.target_up = tgt.up;
+    return o;
+  }
+
+ private:
+  GeneratedPlant plant_;
+  RayScene scene_;
+  TofSensor sensor_;
+  Scan meta_;
+};
+
+Eigen::Isometry3d truthOf(const SimView& src, const SimView& tgt) { return tgt.T_world_cam.inverse() * src.T_world_cam; }
+
+PointCloud box(int n, Eigen::Vector3f size, uint64_t seed) {
+  PointCloud c;
+  std::mt19937 rng{static_cast<unsigned>(seed)};
+  std::uniform_real_distribution<float> u(0.f, 1.f);
+  for (int i = 0; i < n; ++i) {
+    Eigen::Vector3f p(u(rng) * size.x(), u(rng) * size.y(), u(rng) * size.z());
+    const int face = i % 3;
+    p[face] = (i / 3) % 2 ? size[face] : 0.f;  // on the surface
+    c.points.push_back(p);
+  }
+  return c;
+}
+
+}  // namespace
+
+TEST(GncIcp, RecoversTheRelativePoseOfSimulatedSugarcaneViewsUpTo60DegreesApart) {
+  const SimulatedPlant plant(11);
+  const SimView target = plant.view(0);
+  for (double sep : {15.0, 30.0, 45.0, 60.0}) {
+    const SimView source = plant.view(sep);
+    const RegistrationResult r = registerPair(source.cloud, target.cloud, plant.options(source, target));
+    const PoseError e = poseError(r.T_target_source, truthOf(source, target));
+    EXPECT_LT(e.rotation_deg, 0.5) << sep << " deg apart";
+    EXPECT_LT(e.translation_mm, 5.0) << sep << " deg apart";
+    EXPECT_EQ(r.verdict, Verdict::Ok) << sep << " deg apart: " << r.reason;
+    EXPECT_GT(r.inlier_ratio, 0.6);
+    EXPECT_GT(r.information.trace(), 0);
+  }
+}
+
+TEST(Registration, AWrongAlignmentIsFlagged) {
+  // Plain ICP from the identity cannot bridge 60 degrees; whatever it converges to, the figures
+  // must not call it ok.
+  const SimulatedPlant plant(12);
+  const SimView target = plant.view(0), source = plant.view(60);
+  RegistrationOptions o = plant.options(source, target);
+  o.method = RegistrationMethod::Icp;
+  const RegistrationResult r = registerPair(source.cloud, target.cloud, o);
+  const PoseError e = poseError(r.T_target_source, truthOf(source, target));
+  ASSERT_FALSE(e.within(kSuccessRotationDeg, kSuccessTranslationMm)) << "the test needs a failed alignment";
+  EXPECT_NE(r.verdict, Verdict::Ok) << "a wrong alignment was called ok";
+}
+
+TEST(Registration, PlainIcpRecoversASmallMotion) {
+  const SimulatedPlant plant(13);
+  const SimView target = plant.view(0), source = plant.view(3);
+  RegistrationOptions o = plant.options(source, target);
+  o.method = RegistrationMethod::Icp;
+  const RegistrationResult r = registerPair(source.cloud, target.cloud, o);
+  EXPECT_LT(poseError(r.T_target_source, truthOf(source, target)).rotation_deg, 1.0);
+  EXPECT_FALSE(r.times.empty());
+}
+
+TEST(Registration, ThePaperMethodRunsItsFourStagesAndItsVerdictMatchesItsError) {
+  // NARF keypoints, FPFH at them, SAC-IA, ICP: on thin simulated leaves it often fails (see the
+  // benchmark); what must hold is that it runs its stages and does not call a wrong result ok.
+  const SimulatedPlant plant(13);
+  const SimView target = plant.view(0), source = plant.view(10);
+  RegistrationOptions o = plant.options(source, target);
+  o.method = RegistrationMethod::Paper;
+  const RegistrationResult r = registerPair(source.cloud, target.cloud, o);
+  ASSERT_GE(r.times.size(), 4u) << r.reason;
+  EXPECT_EQ(r.times[0].stage, "narf keypoints");
+  EXPECT_EQ(r.times[2].stage, "sac-ia");
+  EXPECT_TRUE(r.T_target_source.matrix().allFinite());
+  const PoseError e = poseError(r.T_target_source, truthOf(source, target));
+  if (!e.within(kSuccessRotationDeg, kSuccessTranslationMm)) EXPECT_NE(r.verdict, Verdict::Ok);
+}
+
+TEST(GncIcp, AGoodInitialGuessIsUsed) {
+  const SimulatedPlant plant(14);
+  const SimView target = plant.view(0), source = plant.view(80);
+  RegistrationOptions o = plant.options(source, target);
+  Eigen::Isometry3d guess = truthOf(source, target);
+  guess.translation() += Eigen::Vector3d(0.02, -0.01, 0.015);
+  guess.linear() = guess.linear() * Eigen::AngleAxisd(0.05, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  o.initial_guess = guess;
+  const RegistrationResult r = registerPair(source.cloud, target.cloud, o);
+  const PoseError e = poseError(r.T_target_source, truthOf(source, target));
+  // 80 degrees apart the views share little: the guess brings it within a degree and 2 cm.
+  EXPECT_LT(e.rotation_deg, 1.0);
+  EXPECT_LT(e.translation_mm, 20.0);
+}
+
+TEST(GncIcp, TheRealBunnyPairIsWithin1DegreeAnd5Millimetres) {
+  const auto dir = test::sharedData() / "bunny";
+  if (!std::filesystem::exists(dir / "bun000.ply")) GTEST_SKIP() << "../shared/data/bunny is absent";
+  const PointCloud target = readPlyCloud(dir / "bun000.ply"), source = readPlyCloud(dir / "bun045.ply");
+  std::ifstream in(dir / "T_bun000_from_bun045.txt");
+  Eigen::Matrix4d M;
+  for (int i = 0; i < 16; ++i) in >> M(i / 4, i % 4);
+  RegistrationOptions o;
+  o.voxel = 0.004;
+  o.fine_voxel = 0.0015;
+  o.quality.inlier_distance = 0.003;
+  const RegistrationResult r = registerPair(source, target, o);
+  const PoseError e = poseError(r.T_target_source, rigidFromMatrix(M, "bunny"));
+  EXPECT_LT(e.rotation_deg, 1.0);
+  EXPECT_LT(e.translation_mm, 5.0);
+  EXPECT_EQ(r.verdict, Verdict::Ok) << r.reason;
+}
+
+TEST(Registration, HopelessInputsFailWithoutThrowingOrHanging) {
+  const PointCloud cube = box(4000, {0.3f, 0.2f, 0.25f}, 1);
+  PointCloud far_cube = cube;
+  Eigen::Isometry3d away = Eigen::Isometry3d::Identity();
+  away.translation() = Eigen::Vector3d(5, 0, 0);
+  far_cube.transform(away);
+  PointCloud plane;
+  for (int i = 0; i < 60; ++i)
+    for (int j = 0; j < 60; ++j) plane.points.emplace_back(0.01f * i, 0.01f * j, 1.0f);
+  PointCloud line;
+  for (int i = 0; i < 3000; ++i) line.points.emplace_back(0.0005f * i, 0.f, 1.f);
+  const SimulatedPlant plant(15);
+  const PointCloud leaves = plant.view(0).cloud;
+  struct Case {
+    const char* name;
+    const PointCloud *source, *target;
+  } cases[] = {{"no overlap", &leaves, &far_cube}, {"plant vs plane", &leaves, &plane}, {"collinear", &line, &line},
+               {"empty", &leaves, nullptr}};
+  const PointCloud empty;
+  for (const auto& c : cases)
+    for (auto m : {RegistrationMethod::GncIcp, RegistrationMethod::Icp}) {
+      RegistrationOptions o;
+      o.method = m;
+      RegistrationResult r;
+      ASSERT_NO_THROW(r = registerPair(*c.source, c.target ? *c.target : empty, o)) << c.name;
+      EXPECT_EQ(r.verdict, Verdict::Failed) << c.name << " with " << registrationMethodName(m);
+      EXPECT_FALSE(r.reason.empty()) << c.name;
+    }
+}
+
+TEST(GncIcp, SameSeedSameTransformWithOneAndTwoThreads) {
+  const SimulatedPlant plant(16);
+  const SimView target = plant.view(0), source = plant.view(35);
+  const RegistrationOptions o = plant.options(source, target);
+  const int saved = omp_get_max_threads();
+  omp_set_num_threads(1);
+  const RegistrationResult a = registerPair(source.cloud, target.cloud, o);
+  omp_set_num_threads(2);
+  const RegistrationResult b = registerPair(source.cloud, target.cloud, o);
+  omp_set_num_threads(saved);
+  EXPECT_TRUE(a.T_target_source.matrix() == b.T_target_source.matrix()) << "not bit-identical";
+}
+
+TEST(RobustPose, GncTlsAndGravityAlignedRansacSurviveHeavyOutliers) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-0.5, 0.5);
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  T.translation() = Eigen::Vector3d(0.2, -0.1, 0.05);
+  std::vector<PointPair> pairs;
+  for (int i = 0; i < 400; ++i) {
+    const Eigen::Vector3d s(u(rng), u(rng), u(rng));
+    pairs.push_back({s, i % 10 < 3 ? Eigen::Vector3d(T * s) : Eigen::Vector3d(u(rng), u(rng), u(rng))});  // 70 % outliers
+  }
+  const RobustPose gnc = gncTruncatedLeastSquares(pairs, 0.01);
+  EXPECT_LT(poseError(gnc.T_target_source, T).rotation_deg, 0.1);
+  const auto hyps = gravityAlignedRansac(pairs, Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitZ(), 0.01, 1);
+  ASSERT_FALSE(hyps.empty());
+  EXPECT_LT(poseError(hyps.front(), T).translation_mm, 1.0);
+}
+
+TEST(VoxelHashMap, FindsTheNearestPointWithinTheRadiusOnly) {
+  std::vector<Eigen::Vector3f> pts{{0, 0, 0}, {0.05f, 0, 0}, {0.5f, 0.5f, 0.5f}};
+  const VoxelHashMap map(pts, 0.1);
+  float d2 = 0;
+  EXPECT_EQ(map.nearest({0.04f, 0, 0}, &d2), 1);
+  EXPECT_NEAR(d2, 0.0001f, 1e-6f);
+  EXPECT_EQ(map.nearest({-0.09f, 0, 0}), 0);
+  EXPECT_EQ(map.nearest({0.3f, 0.3f, 0.3f}), -1);
+}
