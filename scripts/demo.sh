@@ -1,0 +1,30 @@
+#!/usr/bin/env bash
+# The main job: sets everything up, then runs plantrec end to end on a simulated plant.
+#   1. a procedural sugarcane (mesh + true traits)
+#   2. a simulated Kinect v2 scan of it: two orbit rings of 12 views, with ground truth
+#   3. what the scan folder holds, and one preprocessed view as a coloured PLY
+#   4. a pairwise registration of two neighbouring views, checked against the ground truth
+#   5. the whole reconstruction (pose graph, fused model) with its evaluation, when built
+set -euo pipefail
+cd "$(dirname "$0")/.."
+scripts/setup.sh
+BIN=${BUILD_DIR:-build}/cli/plantrec
+OUT=${DEMO_DIR:-demo}
+rm -rf "$OUT"
+mkdir -p "$OUT"
+start=$(date +%s)
+echo "== 1. plant"
+"$BIN" plant --species sugarcane --seed 7 -o "$OUT/sugarcane.glb"
+echo "== 2. simulated scan (2 rings x 12 views)"
+"$BIN" simulate --plant "$OUT/sugarcane.glb" --views 12 --rings 0.6,1.2 --radius 1.4 --seed 7 -o "$OUT/scan"
+cp "$OUT/sugarcane.traits.json" "$OUT/scan/groundtruth/traits.json"
+echo "== 3. scan info and one view"
+"$BIN" info "$OUT/scan"
+"$BIN" cloud "$OUT/scan" --frame 0 --max-depth 2.5 --remove-plane -o "$OUT/view0.ply"
+echo "== 4. registration of views 1 -> 0"
+"$BIN" register "$OUT/scan" --pair 1 0 -o "$OUT/pair_1_0"
+if "$BIN" reconstruct --help >/dev/null 2>&1; then
+  echo "== 5. reconstruction"
+  "$BIN" reconstruct "$OUT/scan" -o "$OUT/model"
+fi
+echo "== done in $(( $(date +%s) - start )) s after the build; outputs in $OUT/"
