@@ -38,6 +38,7 @@ struct Scan {
   double depth_scale = 1000;             // depth units per metre
   double min_depth = 0.0, max_depth = 10.0;  // valid measurement range, metres
   bool mirrored = false;  // images stored mirrored (left-right); the reader un-mirrors them
+  std::string rig = "unknown";  // "orbit", "turntable" (camera fixed, plant turning), "handheld", "unknown"
   std::vector<FrameFiles> frames;
   std::filesystem::path groundtruth_dir;  // native layout: groundtruth/ if present
 

@@ -14,6 +14,7 @@ void addCloudCommand(CLI::App& app);
 void addPlantCommand(CLI::App& app);
 void addSimulateCommand(CLI::App& app);
 void addRegisterCommand(CLI::App& app);
+void addReconstructCommand(CLI::App& app);
 
 // Parses "a,b,c" into exactly n numbers; throws CLI::ValidationError naming the flag.
 std::vector<double> parseNumberList(const std::string& text, size_t n, const std::string& flag);

@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   plantrec::cli::addPlantCommand(app);
   plantrec::cli::addSimulateCommand(app);
   plantrec::cli::addRegisterCommand(app);
+  plantrec::cli::addReconstructCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,3 +1,4 @@
-# Placeholder until the module's issue lands: the target exists so the layout is real.
-add_library(plantrec_fuse INTERFACE)
-target_link_libraries(plantrec_fuse INTERFACE plantrec_capture)
+plantrec_add_module(fuse
+  SOURCES pose_graph.cpp reconstruction.cpp reconstruction_output.cpp tsdf_volume.cpp
+  DEPS plantrec_register plantrec_capture)
+target_link_libraries(plantrec_fuse PRIVATE Ceres::ceres nlohmann_json::nlohmann_json)

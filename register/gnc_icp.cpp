@@ -21,6 +21,29 @@ RegistrationResult detail::registerGncIcp(const PointCloud& source, const PointC
   estimateNormals(tgt, 2.5 * v, Eigen::Vector3f::Zero());
   clock.lap("downsample + normals");
 
+  // A given guess first: when ICP from it fits well, the global search is not needed.
+  if (o.initial_guess) {
+    const IcpOutcome c = pointToPlaneScale(src, tgt, *o.initial_guess, IcpScale{v, 3 * v, 30});
+    RegistrationResult trial;
+    trial.T_target_source = c.T_target_source;
+    QualityOptions q = o.quality;
+    q.inlier_distance = 1.5 * v;
+    assessAlignment(src, tgt, q, trial, o.target_view ? &*o.target_view : nullptr);
+    clock.lap("initial guess");
+    if (trial.verdict == Verdict::Ok && trial.inlier_ratio > 0.8) {
+      const IcpOutcome fine = refinePointToPlane(source, target, c.T_target_source, coarseToFine(v / 2, o.fine_voxel));
+      r.iterations = c.iterations + fine.iterations;
+      r.T_target_source = fine.T_target_source;
+      clock.lap("refinement");
+      assessOnGrid(source, target, o.fine_voxel, o, r);
+      clock.lap("assessment");
+      if (r.verdict == Verdict::Ok) return r;
+      const std::vector<StageTime> times = r.times;  // not good enough after all: search globally
+      r = RegistrationResult{};
+      r.times = times;
+    }
+  }
+
   // Global hypothesis from features (Rusu's FPFH at radius 5 voxels, as Open3D's pipeline).
   std::vector<Eigen::Isometry3d> hypotheses;
   std::vector<PointPair> pairs;

@@ -7,7 +7,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 PACKAGES=(
-  build-essential cmake pkg-config
+  build-essential cmake
   libeigen3-dev        # Eigen 3.4
   libpcl-dev           # PCL 1.13 (pulls VTK, Boost, FLANN, qhull)
   libopencv-dev        # OpenCV 4.6 (PNG/JPEG I/O, image filters)
@@ -17,7 +17,6 @@ PACKAGES=(
   nlohmann-json3-dev   # JSON
   libcli11-dev         # command line
   libgtest-dev libgmock-dev    # tests
-  libbenchmark-dev     # benchmark executable
 )
 
 missing=()

@@ -71,7 +71,8 @@ Scan simulateScan(const SurfaceModel& plant, const PlantTraits* traits, const Sc
   if (!room.mesh.triangles.empty()) scene.add(room, false);
   scene.commit();
 
-  const Scan meta = simulatedScanMetadata(m, o.registered_color);
+  Scan meta = simulatedScanMetadata(m, o.registered_color);
+  meta.rig = turntable ? "turntable" : (o.orbit->jitter_position > 0 || o.orbit->jitter_aim_deg > 0 ? "handheld" : "orbit");
   fs::create_directories(out);
   ScanWriter writer(out, meta, ".jpg");
   const fs::path gt = out / "groundtruth";

@@ -1,0 +1,158 @@
+// plantrec reconstruct SCAN -o OUT, and plantrec evaluate OUT --truth SCAN/groundtruth.
+#include <chrono>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+
+#include "capture/atomic_file.hpp"
+#include "capture/ply_io.hpp"
+#include "capture/surface_model.hpp"
+#include "capture/trajectory.hpp"
+#include "cli/commands.hpp"
+#include "eval/reconstruction_evaluation.hpp"
+#include "fuse/reconstruction.hpp"
+#include "fuse/reconstruction_output.hpp"
+
+namespace plantrec::cli {
+namespace {
+
+struct ReconstructArgs {
+  ScanArgument scan;
+  std::string output, method = "gnc-icp";
+  double voxel = 0.01, fine_voxel = 0.004, tsdf_voxel = 0.003, truncation = 0.012, max_depth = 2.5;
+  uint64_t seed = 1;
+  bool no_ceiling = false, static_background = false;
+};
+
+void printModel(const char* name, const ModelError& m) {
+  std::printf("  %-14s chamfer %.2f mm", name, m.chamfer_mm);
+  for (const auto& s : m.scores) std::printf(" | F@%.0fmm %.3f (P %.3f R %.3f)", s.tau_mm, s.f, s.precision, s.recall);
+  std::printf("\n");
+}
+
+void printEvaluation(const ReconstructionEvaluation& e) {
+  std::printf("ground truth\n  trajectory     ATE %.2f mm, worst view %.3f deg / %.2f mm\n", e.trajectory.ate_rmse_mm,
+              e.trajectory.max_rotation_deg, e.trajectory.max_translation_mm);
+  if (e.mesh) printModel("mesh", *e.mesh);
+  if (e.cloud) printModel("cloud", *e.cloud);
+  if (e.ceiling_mesh) printModel("mesh, true poses", *e.ceiling_mesh);
+  if (e.ceiling_cloud) printModel("cloud, true poses", *e.ceiling_cloud);
+}
+
+TriangleMesh truthMesh(const std::filesystem::path& dir) {
+  if (std::filesystem::exists(dir / "mesh.ply")) return readPlyMesh(dir / "mesh.ply");
+  return loadSurfaceModel(dir / "mesh.glb").mesh;
+}
+
+void runReconstruct(const ReconstructArgs& a) {
+  const Scan scan = a.scan.open();
+  ReconstructionOptions o;
+  o.registration.method = registrationMethodFromName(a.method);
+  o.registration.voxel = a.voxel;
+  o.registration.fine_voxel = a.fine_voxel;
+  o.registration.seed = a.seed;
+  o.tsdf.voxel = a.tsdf_voxel;
+  o.tsdf.truncation = a.truncation;
+  o.tsdf.max_depth = a.max_depth;
+  o.max_depth = a.max_depth;
+  if (a.static_background) o.static_background = true;
+  std::string last;
+  o.progress = [&](const std::string& stage, int done, int total) {
+    if (stage != last && !last.empty()) std::fprintf(stderr, "\n");
+    last = stage;
+    std::fprintf(stderr, "\r  %-14s %d/%d", stage.c_str(), done, total);
+  };
+  const auto start = std::chrono::steady_clock::now();
+  const Reconstruction rec = reconstructScan(scan, o);
+  std::fprintf(stderr, "\n");
+  std::optional<ReconstructionEvaluation> ev;
+  if (scan.hasTruthPoses() && !scan.groundtruth_dir.empty()) {
+    std::vector<Eigen::Isometry3d> truth;
+    for (const auto& f : scan.frames) truth.push_back(*f.T_world_cam_truth);
+    const TriangleMesh gt = truthMesh(scan.groundtruth_dir);
+    ev = evaluateReconstruction(rec.T_world_cam, truth, rec.registered, &rec.mesh, &rec.cloud, gt);
+    if (!a.no_ceiling) {
+      ReconstructionOptions quiet = o;
+      quiet.progress = nullptr;
+      const Reconstruction ceiling = fuseWithPoses(scan, truth, quiet);
+      const auto c = evaluateReconstruction(truth, truth, {}, &ceiling.mesh, &ceiling.cloud, gt);
+      ev->ceiling_mesh = c.mesh;
+      ev->ceiling_cloud = c.cloud;
+    }
+  }
+  nlohmann::json evj;
+  if (ev) evj = evaluationJson(*ev);
+  writeReconstruction(a.output, rec, scan, ev ? &evj : nullptr);
+  const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  int kept = 0, rejected = 0, loops = 0;
+  for (const auto& e : rec.edges) (e.kept ? kept : rejected)++, loops += e.edge.loop_closure;
+  int registered = 0;
+  for (bool r : rec.registered) registered += r;
+  std::printf("reconstruction of %s (%s%s)\n", a.scan.folder.c_str(), layoutName(scan.layout), rec.turntable ? ", turntable" : "");
+  std::printf("  views          %zu, registered %d%s\n", scan.frames.size(), registered,
+              rec.components.size() > 1 ? (", " + std::to_string(rec.components.size() - 1) + " unregistered group(s)").c_str() : "");
+  std::printf("  edges          %zu (%d loop closures): %d kept, %d rejected by the pose graph\n", rec.edges.size(), loops, kept, rejected);
+  for (const auto& e : rec.edges)
+    if (!e.kept) std::printf("    rejected     %d -> %d%s\n", e.edge.source, e.edge.target, e.injected ? " (injected)" : "");
+  std::printf("  time           %.2f s:", total);
+  for (const auto& t : rec.times) std::printf(" %s %.2f;", t.stage.c_str(), t.seconds);
+  std::printf("\n  model          %zu cloud points, %zu mesh triangles\n", rec.cloud.size(), rec.mesh.triangles.size());
+  for (const auto& w : rec.warnings) std::printf("  warning        %s\n", w.c_str());
+  if (ev) printEvaluation(*ev);
+  std::printf("wrote %s/{trajectory.log, cloud.ply, mesh.ply, mesh.glb, report.json}\n", a.output.c_str());
+}
+
+struct EvaluateArgs {
+  std::string output, truth;
+};
+
+void runEvaluate(const EvaluateArgs& a) {
+  const std::filesystem::path out = a.output, gt = a.truth;
+  const auto est = readRedwoodLog(out / "trajectory.log");
+  const auto truth = readRedwoodLog(gt / "trajectory.log");
+  if (est.size() != truth.size())
+    throw std::runtime_error((out / "trajectory.log").string() + ": " + std::to_string(est.size()) + " poses, but the truth has " +
+                             std::to_string(truth.size()));
+  std::vector<bool> registered(est.size(), true);
+  nlohmann::json report;
+  if (std::filesystem::exists(out / "report.json")) {
+    report = nlohmann::json::parse(readFileBytes(out / "report.json"));
+    for (int v : report.value("unregistered_views", std::vector<int>{})) registered[size_t(v)] = false;
+  }
+  std::optional<TriangleMesh> mesh;
+  std::optional<PointCloud> cloud;
+  if (std::filesystem::exists(out / "mesh.ply")) mesh = readPlyMesh(out / "mesh.ply");
+  if (std::filesystem::exists(out / "cloud.ply")) cloud = readPlyCloud(out / "cloud.ply");
+  const auto ev = evaluateReconstruction(est, truth, registered, mesh ? &*mesh : nullptr, cloud ? &*cloud : nullptr, truthMesh(gt));
+  printEvaluation(ev);
+  report["evaluation"] = evaluationJson(ev);
+  writeFileAtomic(out / "report.json", report.dump(2) + "\n");
+}
+
+}  // namespace
+
+void addReconstructCommand(CLI::App& app) {
+  auto* cmd = app.add_subcommand("reconstruct", "register all views of a scan, solve the pose graph, fuse the plant model");
+  static ReconstructArgs a;
+  a.scan.addTo(cmd);
+  cmd->add_option("-o,--output", a.output, "output folder")->required();
+  cmd->add_option("--method", a.method, "pairwise registration: gnc-icp, paper, icp")->capture_default_str();
+  cmd->add_option("--voxel", a.voxel, "registration feature voxel, m")->capture_default_str();
+  cmd->add_option("--fine-voxel", a.fine_voxel, "finest ICP voxel, m")->capture_default_str();
+  cmd->add_option("--tsdf-voxel", a.tsdf_voxel, "TSDF voxel, m")->capture_default_str();
+  cmd->add_option("--truncation", a.truncation, "TSDF truncation, m")->capture_default_str();
+  cmd->add_option("--max-depth", a.max_depth, "crop: depth beyond this is background, m")->capture_default_str();
+  cmd->add_option("--seed", a.seed, "random seed")->capture_default_str();
+  cmd->add_flag("--static-background", a.static_background,
+                "fixed camera (turntable): remove what stays in place (default: when scan.json says rig turntable)");
+  cmd->add_flag("--no-ceiling", a.no_ceiling, "skip the fusion on the true poses (the ceiling) when evaluating");
+  cmd->callback([] { runReconstruct(a); });
+
+  auto* ev = app.add_subcommand("evaluate", "errors of a reconstruction against ground truth (also written to report.json)");
+  static EvaluateArgs e;
+  ev->add_option("OUT", e.output, "the output folder of plantrec reconstruct")->required();
+  ev->add_option("--truth", e.truth, "the scan's groundtruth/ folder (trajectory.log, mesh.ply or mesh.glb)")->required();
+  ev->callback([] { runEvaluate(e); });
+}
+
+}  // namespace plantrec::cli

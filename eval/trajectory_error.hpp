@@ -1,0 +1,24 @@
+// Trajectory errors: absolute trajectory error after a rigid (Umeyama) alignment of the camera
+// centres, and per-view rotation and translation errors after that alignment.
+#pragma once
+
+#include <Eigen/Geometry>
+#include <vector>
+
+#include "eval/pose_error.hpp"
+
+namespace plantrec {
+
+struct TrajectoryError {
+  double ate_rmse_mm = 0;                 // camera centres, after alignment
+  std::vector<PoseError> per_view;        // after alignment
+  double max_rotation_deg = 0, max_translation_mm = 0;
+  Eigen::Isometry3d T_truth_estimate = Eigen::Isometry3d::Identity();  // the alignment
+};
+
+// `estimate` and `truth` are T_world_cam of the same views; views with `use[i] == false`
+// (e.g. unregistered) are left out of the alignment and the figures (empty: all used).
+TrajectoryError trajectoryError(const std::vector<Eigen::Isometry3d>& estimate, const std::vector<Eigen::Isometry3d>& truth,
+                                const std::vector<bool>& use = {});
+
+}  // namespace plantrec

@@ -1,0 +1,45 @@
+// A pose graph over the views of a scan, solved with Ceres: SE(3) nodes (unit quaternion on
+// its manifold + translation), relative-pose edges weighted by their information matrices
+// under a Cauchy loss, the first view (or the known poses) fixing the gauge, and a pruning
+// pass that switches off edges the solution disagrees with and solves again.
+#pragma once
+
+#include <Eigen/Geometry>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace plantrec {
+
+struct PoseGraphEdge {
+  int source = 0, target = 0;                   // views i (moved) and j
+  Eigen::Isometry3d T_target_source;            // measured: maps view i's frame into view j's
+  Eigen::Matrix<double, 6, 6> information = Eigen::Matrix<double, 6, 6>::Identity();  // (rotation, translation)
+  bool loop_closure = false;
+  std::string note;                             // e.g. the pairwise verdict
+};
+
+struct PoseGraphOptions {
+  double cauchy_scale = 1.0;        // on the whitened residual
+  double prune_rotation_deg = 3.0;  // an edge off the solution by more than this ...
+  double prune_translation_m = 0.03;  // ... or this is switched off
+  int prune_passes = 3;
+  std::vector<std::optional<Eigen::Isometry3d>> priors;  // known T_world_cam per view (poses.txt)
+  double prior_weight = 1e4;
+};
+
+struct PoseGraphResult {
+  std::vector<Eigen::Isometry3d> T_world_cam;  // optimised, in the frame of view 0 (or of the priors)
+  std::vector<bool> edge_kept;
+  std::vector<double> edge_rotation_error_deg, edge_translation_error_m;  // measured vs solution
+  std::vector<std::vector<int>> components;   // views connected by kept edges; [0] holds view 0
+  int iterations = 0;
+  std::string solver_report;
+};
+
+// `initial` holds one T_world_cam per view. Views without kept edges to view 0's component
+// keep their initial pose and are listed in their own components.
+PoseGraphResult optimizePoseGraph(const std::vector<Eigen::Isometry3d>& initial, const std::vector<PoseGraphEdge>& edges,
+                                  const PoseGraphOptions& options = {});
+
+}  // namespace plantrec

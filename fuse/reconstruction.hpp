@@ -1,0 +1,67 @@
+// The whole reconstruction of one plant from a scan folder: preprocess every view, register
+// neighbours (odometry) and overlapping views (loop closures, chosen from the current pose
+// estimate), solve the pose graph, then fuse the registered views into a TSDF mesh and a
+// cleaned point cloud.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "capture/scan.hpp"
+#include "capture/view_preprocessing.hpp"
+#include "fuse/pose_graph.hpp"
+#include "fuse/tsdf_volume.hpp"
+#include "register/registration.hpp"
+
+namespace plantrec {
+
+struct ReconstructionOptions {
+  ReconstructionOptions() {
+    preprocessing.remove_plane = true;   // plants stand on floors and tables
+    preprocessing.voxel_size = 0.002;    // before outlier removal and normals: 3-4x fewer points
+  }
+  RegistrationOptions registration;        // method, voxels, seed
+  ViewPreprocessingOptions preprocessing;  // defaults: sensor range up to max_depth, floor removed
+  double max_depth = 2.5;                  // m
+  TsdfOptions tsdf;
+  double cloud_voxel = 0.002;              // fused cloud grid, m
+  double loop_closure_max_angle_deg = 50;  // between the optical axes
+  int loop_closures_per_view = 3;
+  // A fixed camera before a turntable (scan.json "rig": "turntable", or set here): what stays
+  // in place from frame to frame (room, pot, turntable) is removed before registration.
+  std::optional<bool> static_background;
+  std::function<void(const std::string& stage, int done, int total)> progress;
+};
+
+struct ReconstructionEdge {
+  PoseGraphEdge edge;
+  RegistrationResult pairwise;
+  bool kept = false;                 // by the pose graph
+  bool injected = false;             // added by a caller (tests), not measured
+};
+
+struct Reconstruction {
+  std::vector<Eigen::Isometry3d> T_world_cam;  // per view; frame of view 0, or of the known poses
+  std::vector<bool> registered;                // in view 0's component of the pose graph
+  std::vector<ReconstructionEdge> edges;
+  std::vector<std::vector<int>> components;
+  bool turntable = false;
+  PointCloud cloud;
+  TriangleMesh mesh;
+  std::vector<StageTime> times;
+  std::vector<std::string> warnings;
+};
+
+// Throws std::runtime_error with the scan's name for a scan that cannot be reconstructed (one
+// frame, no depth in any frame). `extra_edges` are added to the measured ones (for tests that
+// inject a wrong edge).
+Reconstruction reconstructScan(const Scan& scan, const ReconstructionOptions& options,
+                               const std::vector<PoseGraphEdge>& extra_edges = {});
+
+// The same preprocessing and fusion with given poses (e.g. the ground truth: the ceiling that
+// the sensor allows); no registration.
+Reconstruction fuseWithPoses(const Scan& scan, const std::vector<Eigen::Isometry3d>& T_world_cam,
+                             const ReconstructionOptions& options);
+
+}  // namespace plantrec

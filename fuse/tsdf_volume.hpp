@@ -1,0 +1,43 @@
+// A truncated signed distance volume on a sparse voxel hash (blocks of 8³ voxels allocated
+// where depth is seen), integrated frame by frame and meshed by marching tetrahedra.
+// Two-sided: each voxel keeps two TSDFs, one for the views on the side it was first seen from
+// and one for the opposite side, so that a leaf thinner than a voxel, seen from both sides,
+// is not averaged away (the two sides' signed distances would cancel in one TSDF).
+#pragma once
+
+#include <Eigen/Geometry>
+#include <memory>
+#include <opencv2/core.hpp>
+#include <unordered_map>
+
+#include "capture/camera.hpp"
+#include "capture/triangle_mesh.hpp"
+
+namespace plantrec {
+
+struct TsdfOptions {
+  double voxel = 0.003;       // m
+  double truncation = 0.012;  // m
+  double max_depth = 2.5;     // m: farther measurements are not integrated
+  bool two_sided = true;
+};
+
+class TsdfVolume {
+ public:
+  explicit TsdfVolume(const TsdfOptions& options);
+  ~TsdfVolume();
+  TsdfVolume(TsdfVolume&&) noexcept;
+  // depth CV_16UC1 (depth_scale units per metre); colour CV_8UC3 BGR registered to the depth
+  // pixels, or empty. Weight 1/z²: near measurements count more.
+  void integrate(const cv::Mat& depth, double depth_scale, const CameraIntrinsics& K, const Eigen::Isometry3d& T_world_cam,
+                 const cv::Mat& color = cv::Mat());
+  // Zero crossings of both sides' TSDFs where every corner has weight >= min_weight.
+  TriangleMesh extractMesh(double min_weight = 0.0) const;
+  size_t blockCount() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace plantrec
