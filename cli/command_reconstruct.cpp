@@ -20,7 +20,7 @@ struct ReconstructArgs {
   std::string output, method = "gnc-icp";
   double voxel = 0.01, fine_voxel = 0.004, tsdf_voxel = 0.003, truncation = 0.012, max_depth = 2.5;
   uint64_t seed = 1;
-  bool no_ceiling = false, static_background = false;
+  bool no_ceiling = false, static_background = false, keep_plane = false;
 };
 
 void printModel(const char* name, const ModelError& m) {
@@ -55,6 +55,7 @@ void runReconstruct(const ReconstructArgs& a) {
   o.tsdf.max_depth = a.max_depth;
   o.max_depth = a.max_depth;
   if (a.static_background) o.static_background = true;
+  if (a.keep_plane) o.preprocessing.remove_plane = false;
   std::string last;
   o.progress = [&](const std::string& stage, int done, int total) {
     if (stage != last && !last.empty()) std::fprintf(stderr, "\n");
@@ -145,6 +146,7 @@ void addReconstructCommand(CLI::App& app) {
   cmd->add_option("--seed", a.seed, "random seed")->capture_default_str();
   cmd->add_flag("--static-background", a.static_background,
                 "fixed camera (turntable): remove what stays in place (default: when scan.json says rig turntable)");
+  cmd->add_flag("--keep-plane", a.keep_plane, "do not remove the dominant plane (rooms: the floor is part of the scene)");
   cmd->add_flag("--no-ceiling", a.no_ceiling, "skip the fusion on the true poses (the ceiling) when evaluating");
   cmd->callback([] { runReconstruct(a); });
 

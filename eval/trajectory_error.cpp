@@ -1,5 +1,6 @@
 #include "eval/trajectory_error.hpp"
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <cmath>
 #include <stdexcept>
@@ -14,9 +15,13 @@ TrajectoryError trajectoryError(const std::vector<Eigen::Isometry3d>& est, const
     if (use.empty() || use[i]) idx.push_back(i);
   TrajectoryError out;
   if (idx.empty()) return out;
-  if (idx.size() >= 3) {
-    Eigen::Matrix3Xd a(3, idx.size()), b(3, idx.size());
-    for (size_t k = 0; k < idx.size(); ++k) a.col(long(k)) = est[idx[k]].translation(), b.col(long(k)) = truth[idx[k]].translation();
+  // Umeyama needs camera centres that span a plane: for a short, nearly straight trajectory the
+  // rotation about its line is undetermined, so the estimate is anchored on its first view.
+  Eigen::Matrix3Xd a(3, idx.size()), b(3, idx.size());
+  for (size_t k = 0; k < idx.size(); ++k) a.col(long(k)) = est[idx[k]].translation(), b.col(long(k)) = truth[idx[k]].translation();
+  const Eigen::Matrix3Xd centred = b.colwise() - b.rowwise().mean();
+  const Eigen::Vector3d spread = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(centred * centred.transpose() / double(idx.size())).eigenvalues();
+  if (idx.size() >= 3 && spread(1) > 1e-4) {  // second axis of the centres over 1 cm (std)
     out.T_truth_estimate.matrix() = Eigen::umeyama(a, b, false);  // Umeyama 1991, no scale
   } else {
     out.T_truth_estimate = truth[idx[0]] * est[idx[0]].inverse();  // too few centres: anchor on the first

@@ -65,7 +65,7 @@ RegistrationResult detail::registerGncIcp(const PointCloud& source, const PointC
   const Eigen::Vector3d up = o.target_up.value_or(Eigen::Vector3d(0, -1, 0)).normalized();
   const Eigen::Vector3d source_up = o.source_up.value_or(Eigen::Vector3d(0, -1, 0)).normalized();
   for (const auto& h : gravityAlignedRansac(pairs, source_up, up, 2 * v, o.seed)) hypotheses.push_back(h);
-  if (hypotheses.empty()) hypotheses.push_back(Eigen::Isometry3d::Identity());
+  hypotheses.push_back(Eigen::Isometry3d::Identity());  // no motion: frames of a sequence
   const std::vector<Eigen::Isometry3d>& candidates = hypotheses;
   clock.lap("gravity-aligned ransac");
 

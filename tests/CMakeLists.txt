@@ -26,4 +26,5 @@ plantrec_add_test(test_sim SOURCES test_sim_sensor.cpp test_sim_plants.cpp test_
                   DEPS plantrec_sim OpenMP::OpenMP_CXX)
 plantrec_add_test(test_register SOURCES test_register.cpp
                   DEPS plantrec_register plantrec_sim plantrec_eval OpenMP::OpenMP_CXX)
+plantrec_add_test(test_fuse SOURCES test_fuse.cpp DEPS plantrec_fuse plantrec_eval plantrec_sim)
 plantrec_add_test(test_cli SOURCES test_cli.cpp DEPS plantrec_capture)

@@ -1,0 +1,94 @@
+// Whole reconstructions of simulated scans: time per stage, per-view errors, F-score at 5 mm
+// against the same fusion on the true poses, TSDF integration time per frame.
+#include <cstdio>
+
+#include "bench/bench_util.hpp"
+#include "capture/pixel_rays.hpp"
+#include "capture/surface_model.hpp"
+#include "eval/reconstruction_evaluation.hpp"
+#include "fuse/reconstruction.hpp"
+#include "sim/plant_generator.hpp"
+#include "sim/scan_simulation.hpp"
+
+namespace plantrec::bench {
+namespace {
+
+struct Case {
+  const char* name;
+  const char* species;
+  double noise;
+  int rings;          // orbit rings of `views` views; 0: turntable of `views` steps
+  int views;
+  Surroundings scene;
+};
+
+}  // namespace
+
+void benchFusion(const BenchOptions& opt) {
+  std::vector<Case> cases{{"sugarcane orbit 2x12", "sugarcane", 1.0, 2, 12, Surroundings::Floor},
+                          {"sugarcane orbit 2x12, 2x noise", "sugarcane", 2.0, 2, 12, Surroundings::Floor},
+                          {"maize orbit 2x12", "maize", 1.0, 2, 12, Surroundings::Floor},
+                          {"sugarcane 8 views at 45 deg", "sugarcane", 1.0, 1, 8, Surroundings::Floor},
+                          {"sugarcane turntable 24, clutter", "sugarcane", 1.0, 0, 24, Surroundings::Clutter}};
+  if (opt.quick) cases.resize(1);
+  std::printf("\n## Reconstruction of simulated scans (%d threads)\n\n", threads());
+  std::printf("| scan | views registered | worst view error | ATE | F@5mm cloud (ceiling) | F@5mm mesh (ceiling) | time: preprocess / odometry / loops / graph / tsdf / cloud | total |\n");
+  std::printf("|---|---|---|---|---|---|---|---|\n");
+  const std::filesystem::path root = std::filesystem::temp_directory_path() / "plantrec-bench-fuse";
+  double tsdf_per_frame = 0;
+  int tsdf_frames = 0;
+  for (const Case& c : cases) {
+    const GeneratedPlant plant = generatePlant(plantSpecies(c.species), opt.seed + 30);
+    ScanSimulationOptions so;
+    so.sensor.noise_scale = c.noise;
+    so.surroundings = c.scene;
+    so.seed = opt.seed;
+    if (c.rings > 0) {
+      OrbitPlan p;
+      p.views_per_ring = c.views;
+      p.ring_heights = c.rings == 2 ? std::vector<double>{0.6, 1.2} : std::vector<double>{0.8};
+      so.orbit = p;
+    } else {
+      TurntablePlan t;
+      t.steps = c.views;
+      so.turntable = t;
+    }
+    const std::filesystem::path dir = root / c.name;
+    std::filesystem::remove_all(dir);
+    const Scan scan = simulateScan(plant.model, &plant.traits, so, dir);
+    ReconstructionOptions o;
+    o.registration.seed = opt.seed;
+    Reconstruction rec;
+    const double total = timeOnce([&] { rec = reconstructScan(scan, o); });
+    std::vector<Eigen::Isometry3d> truth;
+    for (const auto& f : scan.frames) truth.push_back(*f.T_world_cam_truth);
+    const auto ev = evaluateReconstruction(rec.T_world_cam, truth, rec.registered, &rec.mesh, &rec.cloud, plant.model.mesh);
+    const Reconstruction ceil = fuseWithPoses(scan, truth, o);
+    const auto cev = evaluateReconstruction(truth, truth, {}, &ceil.mesh, &ceil.cloud, plant.model.mesh);
+    int registered = 0;
+    for (bool r : rec.registered) registered += r;
+    auto t = [&](const char* stage) {
+      for (const auto& s : rec.times)
+        if (s.stage == stage) return s.seconds;
+      return 0.0;
+    };
+    std::printf("| %s | %d/%zu | %.3f deg, %.2f mm | %.2f mm | %.3f (%.3f) | %.3f (%.3f) | %.1f / %.1f / %.1f / %.2f / %.1f / %.1f s | %.1f s |\n",
+                c.name, registered, scan.frames.size(), ev.trajectory.max_rotation_deg, ev.trajectory.max_translation_mm,
+                ev.trajectory.ate_rmse_mm, ev.cloud->scores[0].f, cev.cloud->scores[0].f, ev.mesh->scores[0].f,
+                cev.mesh->scores[0].f, t("load + preprocess"), t("odometry"), t("loop closures"), t("pose graph"),
+                t("tsdf + mesh"), t("fused cloud"), total);
+    // TSDF integration alone, per 512x424 frame.
+    TsdfVolume volume(o.tsdf);
+    const Frame f0 = loadFrame(scan, 0);
+    tsdf_per_frame += timeRepeated(opt.seconds / 2, [&] {
+      volume.integrate(f0.depth, scan.depth_scale, scan.depth_intrinsics, truth[0]);
+    }).median;
+    ++tsdf_frames;
+    std::filesystem::remove_all(dir);
+  }
+  std::printf("\nTSDF integration of one raw 512x424 frame (3 mm voxels, 12 mm truncation): %.1f ms (target < 10 ms)\n",
+              1e3 * tsdf_per_frame / tsdf_frames);
+  std::printf("targets: 24 views in under 10 s; every view within 0.5 deg and 3 mm; F@5mm >= 0.98 of the ceiling\n");
+}
+
+}  // namespace plantrec::bench

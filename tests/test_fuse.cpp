@@ -1,0 +1,215 @@
+// fuse/ and eval/: pose graph, fusion, the whole reconstruction against ground truth.
+#include <gtest/gtest.h>
+
+#include "capture/scan.hpp"
+#include "capture/image_io.hpp"
+#include "capture/surface_model.hpp"
+#include "eval/reconstruction_evaluation.hpp"
+#include "fuse/pose_graph.hpp"
+#include "fuse/reconstruction.hpp"
+#include "fuse/tsdf_volume.hpp"
+#include "sim/plant_generator.hpp"
+#include "sim/scan_simulation.hpp"
+#include "test_support.hpp"
+
+using namespace plantrec;
+namespace fs = std::filesystem;
+
+namespace {
+
+Eigen::Isometry3d pose(double yaw, double x, double y) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  T.translation() = Eigen::Vector3d(x, y, 0);
+  return T;
+}
+
+// One simulated orbit scan shared by the tests below (written once).
+const fs::path& orbitScan() {
+  static test::TempDir dir("fuse-orbit");
+  static bool made = false;
+  if (!made) {
+    const auto plant = generatePlant(plantSpecies("sugarcane"), 21);
+    ScanSimulationOptions o;
+    OrbitPlan p;
+    p.views_per_ring = 8;
+    p.ring_heights = {0.8};
+    o.orbit = p;
+    simulateScan(plant.model, &plant.traits, o, dir.path());
+    made = true;
+  }
+  return dir.path();
+}
+
+std::vector<Eigen::Isometry3d> truthOf(const Scan& s) {
+  std::vector<Eigen::Isometry3d> t;
+  for (const auto& f : s.frames) t.push_back(*f.T_world_cam_truth);
+  return t;
+}
+
+}  // namespace
+
+TEST(PoseGraph, AWrongEdgeIsSwitchedOffAndTheRestHolds) {
+  // A square of four poses with all relative edges right but one, which is off by 20 cm.
+  const std::vector<Eigen::Isometry3d> truth{pose(0, 0, 0), pose(0.5, 1, 0), pose(1.0, 1, 1), pose(1.5, 0, 1)};
+  std::vector<PoseGraphEdge> edges;
+  for (int i = 0; i < 4; ++i)
+    for (int j = i + 1; j < 4; ++j) {
+      PoseGraphEdge e;
+      e.source = j, e.target = i;
+      e.T_target_source = truth[size_t(i)].inverse() * truth[size_t(j)];
+      e.information *= 1000;
+      edges.push_back(e);
+    }
+  edges[2].T_target_source.translation() += Eigen::Vector3d(0.2, 0, 0);  // 3 -> 0 is wrong
+  std::vector<Eigen::Isometry3d> initial = truth;
+  for (auto& T : initial) T.translation() += Eigen::Vector3d(0.05, -0.03, 0.02);
+  initial[0] = truth[0];
+  const PoseGraphResult r = optimizePoseGraph(initial, edges);
+  EXPECT_FALSE(r.edge_kept[2]);
+  for (size_t e = 0; e < edges.size(); ++e)
+    if (e != 2) EXPECT_TRUE(r.edge_kept[e]) << e;
+  for (size_t i = 0; i < 4; ++i) EXPECT_LT((r.T_world_cam[i].translation() - truth[i].translation()).norm(), 1e-4);
+  ASSERT_EQ(r.components.size(), 1u);
+}
+
+TEST(PoseGraph, ViewsWithoutEdgesAreReportedAsTheirOwnComponent) {
+  std::vector<PoseGraphEdge> edges(1);
+  edges[0].source = 1, edges[0].target = 0, edges[0].T_target_source = pose(0.1, 0.2, 0);
+  const PoseGraphResult r = optimizePoseGraph({pose(0, 0, 0), pose(0, 0, 0), pose(0, 0, 0)}, edges);
+  ASSERT_EQ(r.components.size(), 2u);
+  EXPECT_EQ(r.components[0], (std::vector<int>{0, 1}));
+  EXPECT_EQ(r.components[1], (std::vector<int>{2}));
+}
+
+TEST(TsdfVolume, APlaneSeenByTheCameraIsMeshedWhereItIs) {
+  CameraIntrinsics K;
+  K.width = 160, K.height = 120, K.fx = K.fy = 150, K.cx = 79.5, K.cy = 59.5;
+  TsdfOptions o;
+  o.voxel = 0.005;
+  o.truncation = 0.02;
+  TsdfVolume v(o);
+  v.integrate(test::planeDepth(K, 1.0), 1000.0, K, Eigen::Isometry3d::Identity());
+  const TriangleMesh m = v.extractMesh();
+  ASSERT_GT(m.triangles.size(), 1000u);
+  double worst = 0;
+  for (const auto& p : m.vertices) worst = std::max(worst, std::abs(double(p.z()) - 1.0));
+  EXPECT_LT(worst, 0.004);
+}
+
+TEST(Reconstruction, ASimulatedOrbitScanComesOutWithEveryViewWithinHalfADegreeAnd3Millimetres) {
+  const Scan scan = openScan(orbitScan());
+  const Reconstruction rec = reconstructScan(scan, ReconstructionOptions{});
+  for (bool r : rec.registered) EXPECT_TRUE(r);
+  const auto truth = truthOf(scan);
+  const auto ev = evaluateReconstruction(rec.T_world_cam, truth, rec.registered, &rec.mesh, &rec.cloud,
+                                         loadSurfaceModel(orbitScan() / "groundtruth/mesh.glb").mesh);
+  EXPECT_LT(ev.trajectory.max_rotation_deg, 0.5);
+  EXPECT_LT(ev.trajectory.max_translation_mm, 3.0);
+  ASSERT_TRUE(ev.cloud);
+  EXPECT_GT(ev.cloud->scores[0].f, 0.85) << "F-score of the fused cloud at 5 mm";
+  // And against the same fusion on the true poses, the ceiling.
+  const Reconstruction ceiling = fuseWithPoses(scan, truth, ReconstructionOptions{});
+  const auto cev = evaluateReconstruction(truth, truth, {}, nullptr, &ceiling.cloud,
+                                          loadSurfaceModel(orbitScan() / "groundtruth/mesh.glb").mesh);
+  EXPECT_GT(ev.cloud->scores[0].f, 0.97 * cev.cloud->scores[0].f);
+}
+
+TEST(Reconstruction, AnInjectedWrongEdgeIsRejectedAndTheResultStaysRight) {
+  const Scan scan = openScan(orbitScan());
+  PoseGraphEdge wrong;
+  wrong.source = 4, wrong.target = 0;
+  wrong.T_target_source = pose(1.0, 0.3, 0.1);
+  wrong.information = Eigen::Matrix<double, 6, 6>::Identity() * 5000;
+  const Reconstruction rec = reconstructScan(scan, ReconstructionOptions{}, {wrong});
+  bool found = false;
+  for (const auto& e : rec.edges)
+    if (e.injected) {
+      found = true;
+      EXPECT_FALSE(e.kept) << "the wrong edge was kept";
+    }
+  EXPECT_TRUE(found);
+  const auto ev = trajectoryError(rec.T_world_cam, truthOf(scan), rec.registered);
+  EXPECT_LT(ev.max_rotation_deg, 0.5);
+  EXPECT_LT(ev.max_translation_mm, 3.0);
+}
+
+TEST(Reconstruction, AViewThatSharesNothingIsReportedUnregistered) {
+  // The orbit scan plus a frame of an empty room: it cannot be registered and must not be fused.
+  test::TempDir dir("fuse-stray");
+  fs::copy(orbitScan(), dir.path(), fs::copy_options::recursive);
+  Scan s = openScan(dir.path());
+  FrameFiles stray = s.frames.back();
+  stray.index = int(s.frames.size());
+  stray.depth = dir / "depth/stray.png";
+  stray.color.clear();
+  cv::Mat wall(424, 512, CV_16UC1, cv::Scalar(0));
+  wall(cv::Rect(100, 100, 200, 150)).setTo(1500);  // a box nothing else saw
+  writeImageAtomic(stray.depth, wall);
+  s.frames.push_back(stray);
+  for (auto& f : s.frames) f.T_world_cam_truth.reset(), f.color.clear();
+  const Reconstruction rec = reconstructScan(s, ReconstructionOptions{});
+  EXPECT_FALSE(rec.registered.back());
+  EXPECT_GE(rec.components.size(), 2u);
+  for (size_t i = 0; i + 1 < rec.registered.size(); ++i) EXPECT_TRUE(rec.registered[i]) << i;
+}
+
+TEST(Reconstruction, RedwoodFramesComeOutNearTheirGroundTruth) {
+  const fs::path data = test::sharedData() / "redwood-livingroom";
+  if (!fs::exists(data)) GTEST_SKIP() << "shared data absent";
+  const Scan scan = openScan(data);
+  ReconstructionOptions o;
+  o.max_depth = 3.0;
+  o.preprocessing.remove_plane = false;  // a room: the floor is part of the scene
+  o.preprocessing.voxel_size = 0.01;
+  o.registration.voxel = 0.03;
+  o.registration.fine_voxel = 0.01;
+  o.registration.quality.inlier_distance = 0.012;  // Redwood's simulated noise: RMSE about 4 mm
+  o.tsdf.voxel = 0.01;
+  o.tsdf.truncation = 0.04;
+  const Reconstruction rec = reconstructScan(scan, o);
+  const auto ev = trajectoryError(rec.T_world_cam, truthOf(scan), rec.registered);
+  for (bool r : rec.registered) EXPECT_TRUE(r);
+  EXPECT_LT(ev.max_rotation_deg, 2.0);
+  EXPECT_LT(ev.max_translation_mm, 30.0);
+}
+
+TEST(Reconstruction, BadScansAreRefusedWithTheirName) {
+  test::TempDir one("fuse-one");
+  fs::create_directories(one / "depth");
+  writeImageAtomic(one / "depth/000.png", test::planeDepth(kinectV2DepthIntrinsics(), 1.0));
+  test::writeBytes(one / "camera_intrinsic.json", R"({"width": 512, "height": 424, "intrinsic_matrix": [366,0,0,0,366,0,256,212,1]})");
+  try {
+    reconstructScan(openScan(one.path()), ReconstructionOptions{});
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("at least two frames"), std::string::npos);
+  }
+  writeImageAtomic(one / "depth/000.png", cv::Mat::zeros(424, 512, CV_16UC1));
+  writeImageAtomic(one / "depth/001.png", cv::Mat::zeros(424, 512, CV_16UC1));
+  try {
+    reconstructScan(openScan(one.path()), ReconstructionOptions{});
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("no frame has any valid depth"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Evaluation, TrajectoryErrorIsZeroForARigidlyMovedCopyAndModelErrorSeesAShift) {
+  const std::vector<Eigen::Isometry3d> truth{pose(0, 0, 0), pose(0.3, 1, 0), pose(0.6, 1, 1), pose(0.9, 0, 2)};
+  std::vector<Eigen::Isometry3d> moved;
+  for (const auto& T : truth) moved.push_back(pose(0.4, 3, -2) * T);
+  const TrajectoryError e = trajectoryError(moved, truth);
+  EXPECT_LT(e.max_rotation_deg, 1e-4);
+  EXPECT_LT(e.ate_rmse_mm, 1e-6);
+  TriangleMesh square;
+  square.vertices = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
+  square.triangles = {{0, 1, 2}, {0, 2, 3}};
+  PointCloud on = square.samplePoints(400000, 3), off = on;  // denser than the 2 mm truth samples
+  for (auto& p : off.points) p.z() += 0.007f;
+  EXPECT_GT(modelError(on, square).scores[0].f, 0.99);
+  const ModelError shifted = modelError(off, square);
+  EXPECT_LT(shifted.scores[0].f, 0.01) << "7 mm off is outside 5 mm";
+  EXPECT_GT(shifted.scores[1].f, 0.99) << "and inside 10 mm";
+  EXPECT_NEAR(shifted.chamfer_mm, 7.0, 0.5);
+}
