@@ -5,6 +5,8 @@
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 
+#include <Eigen/Geometry>
+
 #include "capture/point_cloud.hpp"
 
 namespace plantrec::detail {
@@ -29,6 +31,15 @@ inline pcl::PointCloud<pcl::PointNormal>::Ptr toPclPointNormal(const PointCloud&
   out->width = uint32_t(cloud.size());
   out->height = 1;
   return out;
+}
+
+// A PCL 4x4 float transform as a rigid pose, rotation re-orthonormalised.
+inline Eigen::Isometry3d isometryFromPcl(const Eigen::Matrix4f& Mf) {
+  const Eigen::Matrix4d M = Mf.cast<double>();
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = Eigen::Quaterniond(Eigen::Matrix3d(M.topLeftCorner<3, 3>())).normalized().toRotationMatrix();
+  T.translation() = M.topRightCorner<3, 1>();
+  return T;
 }
 
 }  // namespace plantrec::detail

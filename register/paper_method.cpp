@@ -26,8 +26,6 @@
 namespace plantrec {
 namespace detail {
 
-Eigen::Isometry3d pclIcp(const PointCloud& source, const PointCloud& target, const Eigen::Isometry3d& init, int& iterations);
-
 namespace {
 
 constexpr float kAngularResolution = 0.5f * float(M_PI) / 180.f;
@@ -96,10 +94,7 @@ RegistrationResult registerPaper(const PointCloud& source, const PointCloud& tar
   std::srand(unsigned(o.seed));  // SAC-IA draws its samples with std::rand
   pcl::PointCloud<pcl::PointXYZ> aligned;
   sac.align(aligned);
-  Eigen::Isometry3d coarse = Eigen::Isometry3d::Identity();
-  const Eigen::Matrix4d M = sac.getFinalTransformation().cast<double>();
-  coarse.linear() = Eigen::Quaterniond(Eigen::Matrix3d(M.topLeftCorner<3, 3>())).normalized().toRotationMatrix();
-  coarse.translation() = M.topRightCorner<3, 1>();
+  const Eigen::Isometry3d coarse = isometryFromPcl(sac.getFinalTransformation());
   clock.lap("sac-ia");
   r.T_target_source = pclIcp(source, target, coarse, r.iterations);
   clock.lap("icp");

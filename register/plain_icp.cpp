@@ -11,7 +11,6 @@ namespace plantrec {
 
 namespace detail {
 
-// PCL ICP with the settings both baselines use (the paper does not state its own).
 Eigen::Isometry3d pclIcp(const PointCloud& source, const PointCloud& target, const Eigen::Isometry3d& init, int& iterations) {
   // PCL prints "not enough correspondences" to the console; the verdict reports it instead.
   pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
@@ -25,11 +24,7 @@ Eigen::Isometry3d pclIcp(const PointCloud& source, const PointCloud& target, con
   pcl::PointCloud<pcl::PointXYZ> aligned;
   icp.align(aligned, init.matrix().cast<float>());
   iterations += icp.nr_iterations_;
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  const Eigen::Matrix4d M = icp.getFinalTransformation().cast<double>();
-  T.linear() = Eigen::Quaterniond(Eigen::Matrix3d(M.topLeftCorner<3, 3>())).normalized().toRotationMatrix();
-  T.translation() = M.topRightCorner<3, 1>();
-  return T;
+  return isometryFromPcl(icp.getFinalTransformation());
 }
 
 RegistrationResult registerPlainIcp(const PointCloud& source, const PointCloud& target, const RegistrationOptions& o) {

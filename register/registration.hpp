@@ -48,6 +48,9 @@ namespace detail {
 RegistrationResult registerGncIcp(const PointCloud& source, const PointCloud& target, const RegistrationOptions& o);
 RegistrationResult registerPlainIcp(const PointCloud& source, const PointCloud& target, const RegistrationOptions& o);
 RegistrationResult registerPaper(const PointCloud& source, const PointCloud& target, const RegistrationOptions& o);
+// PCL point-to-point ICP with the settings both baselines use (the paper states none):
+// 50 iterations, 5 cm correspondence distance.
+Eigen::Isometry3d pclIcp(const PointCloud& source, const PointCloud& target, const Eigen::Isometry3d& init, int& iterations);
 // Assesses `r.T_target_source` on clouds downsampled at `voxel` with normals.
 void assessOnGrid(const PointCloud& source, const PointCloud& target, double voxel, const RegistrationOptions& o,
                   RegistrationResult& r);
