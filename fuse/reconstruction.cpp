@@ -156,6 +156,14 @@ Reconstruction reconstructScan(const Scan& scan, const ReconstructionOptions& o,
     ro.target_view = TargetView{scan.depth_intrinsics, views[tgt].raw_depth, scan.depth_scale};
     return registerPair(views[src].cloud, views[tgt].cloud, ro);
   };
+  // Ok edges, and edges uncertain only through what noise lowers (fewer coinciding points,
+  // noisier normals) while the free-space and overlap checks passed; the pose graph still
+  // prunes the wrong ones.
+  auto usable = [](const RegistrationResult& r) {
+    return r.verdict == Verdict::Ok ||
+           (r.verdict == Verdict::Uncertain &&
+            (r.reason == "low inlier ratio over the overlap" || r.reason == "surface orientations partly disagree"));
+  };
   auto addEdge = [&](size_t src, size_t tgt, const RegistrationResult& r, bool loop) {
     ReconstructionEdge e;
     e.edge.source = int(src);
@@ -173,7 +181,7 @@ Reconstruction reconstructScan(const Scan& scan, const ReconstructionOptions& o,
   std::optional<Eigen::Isometry3d> step;
   for (size_t i = 1; i < n; ++i) {
     const RegistrationResult r = registerViews(i, i - 1, step);
-    if (r.verdict == Verdict::Ok) {
+    if (usable(r)) {
       addEdge(i, i - 1, r, false);
       step = r.T_target_source;
       T[i] = T[i - 1] * r.T_target_source;
@@ -200,7 +208,7 @@ Reconstruction reconstructScan(const Scan& scan, const ReconstructionOptions& o,
   for (size_t c = 0; c < candidates.size(); ++c) {
     const auto [i, j] = candidates[c];
     const RegistrationResult r = registerViews(i, j, Eigen::Isometry3d(T[j].inverse() * T[i]));
-    if (r.verdict == Verdict::Ok) addEdge(i, j, r, true);
+    if (usable(r)) addEdge(i, j, r, true);
     progress("loop closures", int(c) + 1, int(candidates.size()));
   }
   for (const auto& e : extra) {
