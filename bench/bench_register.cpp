@@ -29,17 +29,14 @@ struct View {
   Eigen::Isometry3d T_world_cam;
 };
 
-// One simulated view, preprocessed as `plantrec register` does (range, flying pixels, floor,
-// outliers; for turntable scans also the central cluster: the static room must go).
-View renderView(RayScene& scene, const TofSensor& sensor, const Scan& meta, const Eigen::Isometry3d& T_world_cam,
-                const Eigen::Isometry3d& T_plant_cam, double turntable_angle, uint64_t seed, int index, bool turntable,
-                double max_depth) {
+// One simulated depth frame; preprocessPair turns a pair of them into clouds.
+View renderView(RayScene& scene, const TofSensor& sensor, const Eigen::Isometry3d& T_world_cam,
+                const Eigen::Isometry3d& T_plant_cam, double turntable_angle, uint64_t seed, int index) {
   scene.setTurntableAngle(turntable_angle);
   View v;
   v.frame.index = index;
   v.frame.depth = sensor.render(scene, T_world_cam, seed, uint64_t(index)).depth;
   v.T_world_cam = T_plant_cam;
-  (void)meta, (void)turntable, (void)max_depth;
   return v;
 }
 
@@ -106,8 +103,8 @@ void paperTable(const BenchOptions& opt) {
   const double sep = 35.0 * M_PI / 180;
   auto eye = [&](double az) { return Eigen::Vector3d(0.95 * std::cos(az), 0.95 * std::sin(az), 0.75); };
   const Eigen::Isometry3d Ts = lookAt(eye(sep), {0, 0, 0.45}), Tt = lookAt(eye(0), {0, 0, 0.45});
-  View src = renderView(scene, sensor, meta, Ts, Ts, 0, opt.seed, 1, false, 1.6);
-  View tgt = renderView(scene, sensor, meta, Tt, Tt, 0, opt.seed, 0, false, 1.6);
+  View src = renderView(scene, sensor, Ts, Ts, 0, opt.seed, 1);
+  View tgt = renderView(scene, sensor, Tt, Tt, 0, opt.seed, 0);
   preprocessPair(src, tgt, meta, false, 1.6);
   const Eigen::Isometry3d truth = tgt.T_world_cam.inverse() * src.T_world_cam;
   std::printf("\n## Registration: the paper's Table 2 on a simulated sugarcane pair (35 deg apart, %zu and %zu points)\n\n",
@@ -162,11 +159,11 @@ void suite(const BenchOptions& opt) {
           const double a = deg * M_PI / 180;
           if (turntable) {
             const Eigen::Isometry3d T_world_cam = lookAt({1.4, 0, 0.8}, {0, 0, 0.45});
-            return renderView(scene, sensor, meta, T_world_cam, Eigen::AngleAxisd(-a, Eigen::Vector3d::UnitZ()) * T_world_cam,
-                              a, seed, index, true, 2.0);
+            return renderView(scene, sensor, T_world_cam, Eigen::AngleAxisd(-a, Eigen::Vector3d::UnitZ()) * T_world_cam, a,
+                              seed, index);
           }
           const Eigen::Isometry3d T = lookAt({1.4 * std::cos(a), 1.4 * std::sin(a), 0.8}, {0, 0, 0.45});
-          return renderView(scene, sensor, meta, T, T, 0, seed, index, false, 2.2);
+          return renderView(scene, sensor, T, T, 0, seed, index);
         };
         for (size_t k = 0; k < separations.size(); ++k) {
           View target = view(0, 0), source = view(separations[k], int(k) + 1);

@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "capture/atomic_file.hpp"
+#include "capture/color_space.hpp"
 #include "capture/ply_io.hpp"
 #include "capture/surface_model.hpp"
 
@@ -20,16 +21,6 @@ namespace fs = std::filesystem;
 namespace {
 
 [[noreturn]] void fail(const fs::path& p, const std::string& why) { throw std::runtime_error(p.string() + ": " + why); }
-
-float srgbToLinear(uint8_t c) {
-  const float x = c / 255.f;
-  return x <= 0.04045f ? x / 12.92f : std::pow((x + 0.055f) / 1.055f, 2.4f);
-}
-uint8_t linearToSrgb(float x) {
-  x = std::clamp(x, 0.f, 1.f);
-  const float s = x <= 0.0031308f ? 12.92f * x : 1.055f * std::pow(x, 1 / 2.4f) - 0.055f;
-  return uint8_t(std::lround(s * 255.f));
-}
 
 // ---------- reading ----------
 

@@ -7,6 +7,7 @@
 
 #include "capture/atomic_file.hpp"
 #include "capture/image_io.hpp"
+#include "capture/intrinsics_json.hpp"
 #include "capture/scan_readers.hpp"
 #include "capture/trajectory.hpp"
 
@@ -19,28 +20,6 @@ namespace {
 
 constexpr const char* kFormat = "plantrec-scan";
 constexpr int kVersion = 1;
-
-json intrinsicsToJson(const CameraIntrinsics& K) {
-  const auto& d = K.distortion;
-  return {{"width", K.width}, {"height", K.height}, {"fx", K.fx}, {"fy", K.fy},
-          {"cx", K.cx},       {"cy", K.cy},         {"distortion", {d.k1, d.k2, d.p1, d.p2, d.k3}}};
-}
-
-CameraIntrinsics intrinsicsFromJson(const json& j) {
-  CameraIntrinsics K;
-  K.width = j.at("width").get<int>();
-  K.height = j.at("height").get<int>();
-  K.fx = j.at("fx").get<double>();
-  K.fy = j.at("fy").get<double>();
-  K.cx = j.at("cx").get<double>();
-  K.cy = j.at("cy").get<double>();
-  if (j.contains("distortion")) {
-    const auto d = j.at("distortion").get<std::vector<double>>();
-    if (d.size() != 5) throw std::invalid_argument("distortion must have 5 values [k1,k2,p1,p2,k3]");
-    K.distortion = {d[0], d[1], d[2], d[3], d[4]};
-  }
-  return K;
-}
 
 std::vector<double> matrixRowMajor(const Eigen::Isometry3d& T) {
   std::vector<double> v;
@@ -79,7 +58,7 @@ Scan detail::readNativeScan(const fs::path& folder) {
     s.mirrored = j.value("mirrored", false);
     s.rig = j.value("rig", std::string("unknown"));
     const json& d = j.at("depth");
-    s.depth_intrinsics = intrinsicsFromJson(d);
+    updateIntrinsicsFromJson(d, s.depth_intrinsics);
     s.depth_scale = d.value("scale", 1000.0);
     s.min_depth = d.value("min_depth", 0.0);
     s.max_depth = d.value("max_depth", 10.0);
@@ -89,7 +68,8 @@ Scan detail::readNativeScan(const fs::path& folder) {
     if (j.contains("color")) {
       const json& c = j.at("color");
       s.color_registered = c.value("registered", false);
-      s.color_intrinsics = s.color_registered ? s.depth_intrinsics : intrinsicsFromJson(c);
+      s.color_intrinsics = s.color_registered ? s.depth_intrinsics : CameraIntrinsics{};
+      if (!s.color_registered) updateIntrinsicsFromJson(c, s.color_intrinsics);
       s.color_intrinsics.validate("color intrinsics");
     }
     if (j.contains("T_depth_color")) {

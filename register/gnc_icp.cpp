@@ -21,6 +21,16 @@ RegistrationResult detail::registerGncIcp(const PointCloud& source, const PointC
   estimateNormals(tgt, 2.5 * v, Eigen::Vector3f::Zero());
   clock.lap("downsample + normals");
 
+  // Refinement coarse to fine from a pose, then the figures on the fine grid.
+  auto finish = [&](const Eigen::Isometry3d& from, int iterations_so_far) {
+    const IcpOutcome fine = refinePointToPlane(source, target, from, coarseToFine(v / 2, o.fine_voxel));
+    r.iterations = iterations_so_far + fine.iterations;
+    r.T_target_source = fine.T_target_source;
+    clock.lap("refinement");
+    assessOnGrid(source, target, o.fine_voxel, o, r);
+    clock.lap("assessment");
+  };
+
   // A given guess first: when ICP from it fits well, the global search is not needed.
   if (o.initial_guess) {
     const IcpOutcome c = pointToPlaneScale(src, tgt, *o.initial_guess, IcpScale{v, 3 * v, 30});
@@ -31,12 +41,7 @@ RegistrationResult detail::registerGncIcp(const PointCloud& source, const PointC
     assessAlignment(src, tgt, q, trial, o.target_view ? &*o.target_view : nullptr);
     clock.lap("initial guess");
     if (trial.verdict == Verdict::Ok && trial.inlier_ratio > 0.8) {
-      const IcpOutcome fine = refinePointToPlane(source, target, c.T_target_source, coarseToFine(v / 2, o.fine_voxel));
-      r.iterations = c.iterations + fine.iterations;
-      r.T_target_source = fine.T_target_source;
-      clock.lap("refinement");
-      assessOnGrid(source, target, o.fine_voxel, o, r);
-      clock.lap("assessment");
+      finish(c.T_target_source, c.iterations);
       if (r.verdict == Verdict::Ok) return r;
       const std::vector<StageTime> times = r.times;  // not good enough after all: search globally
       r = RegistrationResult{};
@@ -101,12 +106,7 @@ RegistrationResult detail::registerGncIcp(const PointCloud& source, const PointC
   }
   clock.lap("coarse icp");
 
-  const IcpOutcome fine = refinePointToPlane(source, target, best, coarseToFine(v / 2, o.fine_voxel));
-  r.iterations += fine.iterations;
-  r.T_target_source = fine.T_target_source;
-  clock.lap("refinement");
-  assessOnGrid(source, target, o.fine_voxel, o, r);
-  clock.lap("assessment");
+  finish(best, r.iterations);
   return r;
 }
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "capture/color_space.hpp"
 #include "capture/pixel_rays.hpp"
 
 namespace plantrec {
@@ -13,10 +14,6 @@ cv::Mat renderColor(const RayScene& scene, const CameraIntrinsics& K, const Eige
   const Eigen::Vector3f origin = T_world_cam.translation().cast<float>();
   const Eigen::Vector3f sky(0, 0, 1);
   cv::Mat img(K.height, K.width, CV_8UC3);
-  auto srgb = [](float x) {
-    x = std::clamp(x, 0.f, 1.f);
-    return uint8_t(std::lround(255.f * (x <= 0.0031308f ? 12.92f * x : 1.055f * std::pow(x, 1 / 2.4f) - 0.055f)));
-  };
 #pragma omp parallel
   {
     std::vector<Eigen::Vector3f> dirs(static_cast<size_t>(K.width));
@@ -36,7 +33,7 @@ cv::Mat renderColor(const RayScene& scene, const CameraIntrinsics& K, const Eige
           const float shade = 0.25f + 0.55f * std::max(0.f, -n.dot(d)) + 0.3f * std::max(0.f, n.dot(sky));
           c = scene.albedo(h) * shade;
         }
-        row[u] = cv::Vec3b(srgb(c.z()), srgb(c.y()), srgb(c.x()));
+        row[u] = cv::Vec3b(linearToSrgb(c.z()), linearToSrgb(c.y()), linearToSrgb(c.x()));
       }
     }
   }

@@ -2,6 +2,8 @@
 
 #include <embree3/rtcore.h>
 
+#include "capture/color_space.hpp"
+
 #include <atomic>
 #include <cmath>
 #include <stdexcept>
@@ -137,10 +139,7 @@ Eigen::Vector3f RayScene::albedo(const SurfaceHit& h) const {
   const TriangleMesh& m = impl_->models[size_t(h.model)].mesh;
   if (m.colors.size() != m.vertices.size()) return materials_[size_t(h.object)].base_color;
   const auto& tri = m.triangles[size_t(h.triangle)];
-  auto lin = [](const Rgb& c) {
-    auto f = [](uint8_t x) { const float s = x / 255.f; return s <= 0.04045f ? s / 12.92f : std::pow((s + 0.055f) / 1.055f, 2.4f); };
-    return Eigen::Vector3f(f(c.r), f(c.g), f(c.b));
-  };
+  auto lin = [](const Rgb& c) { return Eigen::Vector3f(srgbToLinear(c.r), srgbToLinear(c.g), srgbToLinear(c.b)); };
   return (1 - h.u - h.v) * lin(m.colors[size_t(tri[0])]) + h.u * lin(m.colors[size_t(tri[1])]) +
          h.v * lin(m.colors[size_t(tri[2])]);
 }

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "capture/atomic_file.hpp"
+#include "capture/intrinsics_json.hpp"
 #include "capture/trajectory.hpp"
 
 namespace plantrec {
@@ -57,37 +58,14 @@ void TofSensorModel::validate(const std::string& what) const {
   if (!(multipath_bias >= 0) || !(multipath_range > 0)) fail("multipath_bias >= 0 and multipath_range > 0");
 }
 
-namespace {
-
-void readIntrinsics(const json& j, CameraIntrinsics& K) {
-  K.width = j.value("width", K.width);
-  K.height = j.value("height", K.height);
-  K.fx = j.value("fx", K.fx);
-  K.fy = j.value("fy", K.fy);
-  K.cx = j.value("cx", K.cx);
-  K.cy = j.value("cy", K.cy);
-  if (j.contains("distortion")) {
-    const auto d = j.at("distortion").get<std::vector<double>>();
-    if (d.size() != 5) throw std::invalid_argument("distortion must be [k1, k2, p1, p2, k3]");
-    K.distortion = {d[0], d[1], d[2], d[3], d[4]};
-  }
-}
-
-json intrinsicsJson(const CameraIntrinsics& K) {
-  const auto& d = K.distortion;
-  return {{"width", K.width}, {"height", K.height}, {"fx", K.fx}, {"fy", K.fy}, {"cx", K.cx}, {"cy", K.cy},
-          {"distortion", {d.k1, d.k2, d.p1, d.p2, d.k3}}};
-}
-
-}  // namespace
 
 TofSensorModel readSensorPreset(const std::filesystem::path& path) {
   TofSensorModel m;
   try {
     const json j = json::parse(readFileBytes(path));
     m.name = j.value("name", m.name);
-    if (j.contains("depth")) readIntrinsics(j.at("depth"), m.depth);
-    if (j.contains("color")) readIntrinsics(j.at("color"), m.color);
+    if (j.contains("depth")) updateIntrinsicsFromJson(j.at("depth"), m.depth);
+    if (j.contains("color")) updateIntrinsicsFromJson(j.at("color"), m.color);
     if (j.contains("T_color_depth")) {
       const auto v = j.at("T_color_depth").get<std::vector<double>>();
       if (v.size() != 16) throw std::invalid_argument("T_color_depth must be 16 numbers (row-major 4x4)");
@@ -125,8 +103,8 @@ TofSensorModel readSensorPreset(const std::filesystem::path& path) {
 void writeSensorPreset(const std::filesystem::path& path, const TofSensorModel& m) {
   json j;
   j["name"] = m.name;
-  j["depth"] = intrinsicsJson(m.depth);
-  j["color"] = intrinsicsJson(m.color);
+  j["depth"] = intrinsicsToJson(m.depth);
+  j["color"] = intrinsicsToJson(m.color);
   std::vector<double> T;
   for (int r = 0; r < 4; ++r)
     for (int c = 0; c < 4; ++c) T.push_back(m.T_color_depth.matrix()(r, c));

@@ -1,0 +1,28 @@
+#include "capture/intrinsics_json.hpp"
+
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+
+namespace plantrec {
+
+nlohmann::json intrinsicsToJson(const CameraIntrinsics& K) {
+  const auto& d = K.distortion;
+  return {{"width", K.width}, {"height", K.height}, {"fx", K.fx}, {"fy", K.fy},
+          {"cx", K.cx},       {"cy", K.cy},         {"distortion", {d.k1, d.k2, d.p1, d.p2, d.k3}}};
+}
+
+void updateIntrinsicsFromJson(const nlohmann::json& j, CameraIntrinsics& K) {
+  K.width = j.value("width", K.width);
+  K.height = j.value("height", K.height);
+  K.fx = j.value("fx", K.fx);
+  K.fy = j.value("fy", K.fy);
+  K.cx = j.value("cx", K.cx);
+  K.cy = j.value("cy", K.cy);
+  if (j.contains("distortion")) {
+    const auto d = j.at("distortion").get<std::vector<double>>();
+    if (d.size() != 5) throw std::invalid_argument("distortion must have 5 values [k1, k2, p1, p2, k3]");
+    K.distortion = {d[0], d[1], d[2], d[3], d[4]};
+  }
+}
+
+}  // namespace plantrec
