@@ -35,8 +35,6 @@ void benchFusion(const BenchOptions& opt) {
   std::printf("| scan | views registered | worst view error | ATE | F@5mm cloud (ceiling) | F@5mm mesh (ceiling) | time: preprocess / odometry / loops / graph / tsdf / cloud | total |\n");
   std::printf("|---|---|---|---|---|---|---|---|\n");
   const std::filesystem::path root = std::filesystem::temp_directory_path() / "plantrec-bench-fuse";
-  double tsdf_per_frame = 0;
-  int tsdf_frames = 0;
   for (const Case& c : cases) {
     const GeneratedPlant plant = generatePlant(plantSpecies(c.species), opt.seed + 30);
     ScanSimulationOptions so;
@@ -77,18 +75,54 @@ void benchFusion(const BenchOptions& opt) {
                 ev.trajectory.ate_rmse_mm, ev.cloud->scores[0].f, cev.cloud->scores[0].f, ev.mesh->scores[0].f,
                 cev.mesh->scores[0].f, t("load + preprocess"), t("odometry"), t("loop closures"), t("pose graph"),
                 t("tsdf + mesh"), t("fused cloud"), total);
-    // TSDF integration alone, per 512x424 frame.
-    TsdfVolume volume(o.tsdf);
-    const Frame f0 = loadFrame(scan, 0);
-    tsdf_per_frame += timeRepeated(opt.seconds / 2, [&] {
-      volume.integrate(f0.depth, scan.depth_scale, scan.depth_intrinsics, truth[0]);
-    }).median;
-    ++tsdf_frames;
     std::filesystem::remove_all(dir);
   }
-  std::printf("\nTSDF integration of one raw 512x424 frame (3 mm voxels, 12 mm truncation): %.1f ms (target < 10 ms)\n",
-              1e3 * tsdf_per_frame / tsdf_frames);
   std::printf("targets: 24 views in under 10 s; every view within 0.5 deg and 3 mm; F@5mm >= 0.98 of the ceiling\n");
+}
+
+// TSDF integration of one 512x424 frame into a fresh volume: the raw frame (room, floor and
+// all) and the frame as the pipeline fuses it (the pixels on the plant and its pot).
+void benchTsdf(const BenchOptions& opt) {
+  const GeneratedPlant plant = generatePlant(plantSpecies("sugarcane"), opt.seed + 30);
+  ScanSimulationOptions so;
+  so.surroundings = Surroundings::Room;
+  so.seed = opt.seed;
+  OrbitPlan p;
+  p.views_per_ring = 1;
+  p.ring_heights = {0.8};
+  so.orbit = p;
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "plantrec-bench-tsdf";
+  std::filesystem::remove_all(dir);
+  const Scan scan = simulateScan(plant.model, &plant.traits, so, dir);
+  const Frame f0 = loadFrame(scan, 0);
+  const Eigen::Isometry3d T = *scan.frames[0].T_world_cam_truth;
+  const Eigen::AlignedBox3f box = plant.model.mesh.bounds();
+  cv::Mat plant_depth = cv::Mat::zeros(f0.depth.size(), CV_16UC1);
+  const auto rays = pixelRays(scan.depth_intrinsics);
+  for (int v = 0; v < f0.depth.rows; ++v)
+    for (int u = 0; u < f0.depth.cols; ++u) {
+      const uint16_t d = f0.depth.at<uint16_t>(v, u);
+      const Eigen::Vector3f q = T.cast<float>() * (rays[size_t(v) * f0.depth.cols + u] * float(d / scan.depth_scale));
+      if (d && box.exteriorDistance(q) < 0.01f) plant_depth.at<uint16_t>(v, u) = d;
+    }
+  std::printf("\n## TSDF integration of one 512x424 frame (%d threads; 3 mm voxels, 12 mm truncation; target < 10 ms)\n\n",
+              threads());
+  std::printf("| frame | valid pixels | blocks | into a fresh volume | into a volume holding the blocks |\n|---|---|---|---|---|\n");
+  const ReconstructionOptions o;
+  for (int which = 0; which < 2; ++which) {
+    const cv::Mat& depth = which == 0 ? f0.depth : plant_depth;
+    size_t blocks = 0;
+    const Timing t = timeRepeated(opt.seconds, [&] {
+      TsdfVolume volume(o.tsdf);
+      volume.integrate(depth, scan.depth_scale, scan.depth_intrinsics, T);
+      blocks = volume.blockCount();
+    });
+    TsdfVolume warm(o.tsdf);
+    const Timing t_warm = timeRepeated(opt.seconds, [&] { warm.integrate(depth, scan.depth_scale, scan.depth_intrinsics, T); });
+    std::printf("| %s | %d | %zu | %.1f ms | %.1f ms |\n", which == 0 ? "raw (room, floor, plant)" : "plant and pot (as fused)",
+                cv::countNonZero(depth), blocks, 1e3 * t.median, 1e3 * t_warm.median);
+  }
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace plantrec::bench

@@ -50,5 +50,6 @@ inline int threads() { return omp_get_max_threads(); }
 void benchSimulator(const BenchOptions& opt);
 void benchRegistration(const BenchOptions& opt);
 void benchFusion(const BenchOptions& opt);
+void benchTsdf(const BenchOptions& opt);
 
 }  // namespace plantrec::bench

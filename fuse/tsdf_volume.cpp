@@ -3,22 +3,24 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <unordered_set>
+#include <deque>
+#include <unordered_map>
 #include <vector>
 
 #include "capture/pixel_rays.hpp"
+#include "fuse/block_index.hpp"
 
 namespace plantrec {
 namespace {
 
-constexpr int kB = 8;  // voxels per block side
+constexpr int kB = 4;  // voxels per block side
 
 struct Voxel {
   float tsdf[2] = {1.f, 1.f};
   float weight[2] = {0.f, 0.f};
-  float rgb[3] = {0.f, 0.f, 0.f};
   float color_weight = 0.f;
-  Eigen::Vector3f reference = Eigen::Vector3f::Zero();  // first view direction (voxel -> camera)
+  uint16_t rgb[3] = {0, 0, 0};      // colour average, 8.8 fixed point
+  int8_t reference[3] = {0, 0, 0};  // first view direction (voxel -> camera), × 127; 0: not seen yet
 };
 struct Block {
   std::array<Voxel, kB * kB * kB> v;
@@ -27,95 +29,149 @@ struct Block {
 uint64_t blockKey(int x, int y, int z) {
   return (uint64_t(uint32_t(x) & 0x1fffff) << 42) | (uint64_t(uint32_t(y) & 0x1fffff) << 21) | uint64_t(uint32_t(z) & 0x1fffff);
 }
+Eigen::Vector3i blockCoords(uint64_t key) {  // inverse of blockKey: 21-bit two's complement
+  auto field = [&](int shift) {
+    const int v = int((key >> shift) & 0x1fffff);
+    return v >= (1 << 20) ? v - (1 << 21) : v;
+  };
+  return {field(42), field(21), field(0)};
+}
 int floorDiv(int a, int b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
+
+// Brown–Conrady projection (CameraIntrinsics::project) in float, for the voxel loop; pixels
+// by rounding. Points outside the lens' valid field (r² beyond the image corners') are
+// rejected: the distortion polynomial folds them back into the image otherwise.
+struct VoxelProjector {
+  float fx, fy, cx, cy, k1, k2, k3, p1, p2, max_r2;
+  int width, height;
+  explicit VoxelProjector(const CameraIntrinsics& K, const std::vector<Eigen::Vector3f>& rays)
+      : fx(float(K.fx)), fy(float(K.fy)), cx(float(K.cx)), cy(float(K.cy)), k1(float(K.distortion.k1)),
+        k2(float(K.distortion.k2)), k3(float(K.distortion.k3)), p1(float(K.distortion.p1)), p2(float(K.distortion.p2)),
+        max_r2(0.f), width(K.width), height(K.height) {
+    for (const auto& r : {rays.front(), rays[size_t(K.width) - 1], rays[rays.size() - size_t(K.width)], rays.back()})
+      max_r2 = std::max(max_r2, 1.1f * r.head<2>().squaredNorm());
+  }
+  bool operator()(const Eigen::Vector3f& p, int& u, int& v) const {
+    if (!(p.z() > 0)) return false;
+    const float iz = 1.f / p.z(), x = p.x() * iz, y = p.y() * iz;
+    const float r2 = x * x + y * y;
+    if (r2 > max_r2) return false;
+    const float radial = 1 + r2 * (k1 + r2 * (k2 + r2 * k3));
+    const float xd = x * radial + 2 * p1 * x * y + p2 * (r2 + 2 * x * x);
+    const float yd = y * radial + p1 * (r2 + 2 * y * y) + 2 * p2 * x * y;
+    const float uf = fx * xd + cx + 0.5f, vf = fy * yd + cy + 0.5f;
+    if (!(uf >= 0 && vf >= 0 && uf < float(width) && vf < float(height))) return false;
+    u = int(uf), v = int(vf);
+    return true;
+  }
+};
 
 }  // namespace
 
 struct TsdfVolume::Impl {
   TsdfOptions o;
-  std::unordered_map<uint64_t, std::unique_ptr<Block>> blocks;
+  BlockIndex index;            // block key -> position in storage
+  std::deque<Block> storage;   // blocks in allocation order; a deque never moves them
   std::vector<Eigen::Vector3i> order;  // block coordinates in allocation order (deterministic iteration)
 
-  Block* block(const Eigen::Vector3i& b, bool create) {
-    const uint64_t k = blockKey(b.x(), b.y(), b.z());
-    auto it = blocks.find(k);
-    if (it != blocks.end()) return it->second.get();
-    if (!create) return nullptr;
-    order.push_back(b);
-    return (blocks[k] = std::make_unique<Block>()).get();
+  Block* block(const Eigen::Vector3i& b) {  // found or created
+    const uint32_t i = index.insert(blockKey(b.x(), b.y(), b.z()), uint32_t(storage.size()));
+    if (i == storage.size()) storage.emplace_back(), order.push_back(b);
+    return &storage[i];
   }
   const Voxel* voxel(const Eigen::Vector3i& g) const {
     const Eigen::Vector3i b(floorDiv(g.x(), kB), floorDiv(g.y(), kB), floorDiv(g.z(), kB));
-    auto it = blocks.find(blockKey(b.x(), b.y(), b.z()));
-    if (it == blocks.end()) return nullptr;
+    const uint32_t i = index.find(blockKey(b.x(), b.y(), b.z()));
+    if (i == BlockIndex::kNone) return nullptr;
     const Eigen::Vector3i l = g - kB * b;
-    return &it->second->v[size_t((l.z() * kB + l.y()) * kB + l.x())];
+    return &storage[i].v[size_t((l.z() * kB + l.y()) * kB + l.x())];
   }
 };
 
 TsdfVolume::TsdfVolume(const TsdfOptions& options) : impl_(std::make_unique<Impl>()) { impl_->o = options; }
 TsdfVolume::~TsdfVolume() = default;
 TsdfVolume::TsdfVolume(TsdfVolume&&) noexcept = default;
-size_t TsdfVolume::blockCount() const { return impl_->blocks.size(); }
+size_t TsdfVolume::blockCount() const { return impl_->storage.size(); }
 
 void TsdfVolume::integrate(const cv::Mat& depth, double depth_scale, const CameraIntrinsics& K,
                            const Eigen::Isometry3d& T_world_cam, const cv::Mat& color) {
   Impl& s = *impl_;
-  const double vox = s.o.voxel, trunc = s.o.truncation, block_size = vox * kB;
+  const float vox = float(s.o.voxel), trunc = float(s.o.truncation), block_size = vox * kB;
   const auto rays = pixelRays(K);
+  const VoxelProjector project(K, rays);
   const Eigen::Isometry3f T = T_world_cam.cast<float>(), T_inv = T_world_cam.inverse().cast<float>();
   const Eigen::Vector3f cam = T.translation();
-  // 1. Allocate the blocks that the truncation band around each measurement touches.
-  std::vector<Eigen::Vector3i> touched;
-  {
-    std::unordered_set<uint64_t> seen;
-    for (int v = 0; v < K.height; v += 2)
-      for (int u = 0; u < K.width; u += 2) {
-        const double z = depth.at<uint16_t>(v, u) / depth_scale;
-        if (z <= 0 || z > s.o.max_depth) continue;
-        for (double dz : {-trunc, 0.0, trunc}) {
-          const Eigen::Vector3f p = T * (rays[size_t(v) * K.width + u] * float(z + dz));
-          const Eigen::Vector3i b = (p / float(block_size)).array().floor().cast<int>();
-          if (seen.insert(blockKey(b.x(), b.y(), b.z())).second) touched.push_back(b);
-        }
-      }
+  // Depth in metres, 0 where invalid or beyond max_depth.
+  std::vector<float> z_m(size_t(K.width) * K.height, 0.f);
+  for (int v = 0; v < K.height; ++v) {
+    const uint16_t* row = depth.ptr<uint16_t>(v);
+    for (int u = 0; u < K.width; ++u) {
+      const float z = float(row[u] / depth_scale);
+      if (z > 0 && z <= float(s.o.max_depth)) z_m[size_t(v) * K.width + u] = z;
+    }
   }
-  std::sort(touched.begin(), touched.end(), [](const Eigen::Vector3i& a, const Eigen::Vector3i& b) {
-    return std::lexicographical_compare(a.data(), a.data() + 3, b.data(), b.data() + 3);
-  });
-  std::vector<Block*> ptr;
-  for (const auto& b : touched) ptr.push_back(s.block(b, true));
-  // 2. Update every voxel of those blocks from the pixel it projects to (projective distance).
-#pragma omp parallel for schedule(dynamic, 4)
-  for (long bi = 0; bi < long(touched.size()); ++bi) {
-    Block& blk = *ptr[size_t(bi)];
-    const Eigen::Vector3i base = touched[size_t(bi)] * kB;
-    for (int i = 0; i < kB * kB * kB; ++i) {
-      const Eigen::Vector3i g = base + Eigen::Vector3i(i % kB, (i / kB) % kB, i / (kB * kB));
-      const Eigen::Vector3f pw = (g.cast<float>() + Eigen::Vector3f::Constant(0.5f)) * float(vox);
-      const Eigen::Vector3f pc = T_inv * pw;
-      if (pc.z() <= 0) continue;
-      const auto uv = K.project(pc.cast<double>());
-      if (!uv || !K.inImage(*uv)) continue;
-      const int u = int(std::lround(uv->x())), v = int(std::lround(uv->y()));
-      const double d = depth.at<uint16_t>(v, u) / depth_scale;
-      if (d <= 0 || d > s.o.max_depth) continue;
-      const double sdf = d - pc.z();
-      if (sdf < -trunc) continue;  // well behind the surface: unknown
-      const float t = float(std::min(1.0, sdf / trunc));
-      const float w = float(1.0 / (d * d));
-      Voxel& x = blk.v[size_t(i)];
-      const Eigen::Vector3f view = (cam - pw).normalized();
-      if (x.reference.squaredNorm() == 0) x.reference = view;
-      const int side = s.o.two_sided && view.dot(x.reference) < 0 ? 1 : 0;
-      x.tsdf[side] = (x.tsdf[side] * x.weight[side] + t * w) / (x.weight[side] + w);
-      x.weight[side] = std::min(x.weight[side] + w, 1e4f);
-      if (!color.empty() && std::abs(sdf) < trunc) {
-        const cv::Vec3b c = color.at<cv::Vec3b>(v, u);
-        for (int k = 0; k < 3; ++k) x.rgb[k] = (x.rgb[k] * x.color_weight + float(c[2 - k]) * w) / (x.color_weight + w);
-        x.color_weight += w;
+  // 1. The blocks that the truncation band around each measurement touches (every second
+  //    pixel: 2 px are < 6 mm at 1 m, a block 12 mm; five samples across the band), in key
+  //    order, allocated once.
+  std::vector<uint64_t> keys;
+  for (int v = 0; v < K.height; v += 2)
+    for (int u = 0; u < K.width; u += 2) {
+      const float z = z_m[size_t(v) * K.width + u];
+      if (z == 0) continue;
+      for (float dz : {-trunc, -0.5f * trunc, 0.f, 0.5f * trunc, trunc}) {
+        const Eigen::Vector3f p = T * (rays[size_t(v) * K.width + u] * (z + dz));
+        const Eigen::Vector3i b = (p / block_size).array().floor().cast<int>();
+        keys.push_back(blockKey(b.x(), b.y(), b.z()));
       }
     }
+  std::sort(keys.begin(), keys.end());
+  keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+  std::vector<Block*> ptr(keys.size());
+  std::vector<Eigen::Vector3i> coords(keys.size());
+  for (size_t k = 0; k < keys.size(); ++k) ptr[k] = s.block(coords[k] = blockCoords(keys[k]));
+  // 2. Every voxel of those blocks from the pixel it projects to (projective distance
+  //    sdf = d(u,v) - z_cam, truncated to [-trunc, trunc], weight 1/d²). The camera-frame
+  //    position steps by the columns of R_cam_world · voxel along the block's axes.
+  const Eigen::Matrix3f step = T_inv.linear() * vox;
+  const bool with_color = !color.empty();
+  const float inv_trunc = 1.f / trunc;
+  std::vector<float> inv_d2(z_m.size(), 0.f);  // the weight 1/d² per pixel
+  for (size_t k = 0; k < z_m.size(); ++k)
+    if (z_m[k] > 0) inv_d2[k] = 1.f / (z_m[k] * z_m[k]);
+#pragma omp parallel for schedule(dynamic, 8)
+  for (long bi = 0; bi < long(keys.size()); ++bi) {
+    Block& blk = *ptr[size_t(bi)];
+    const Eigen::Vector3f origin = (coords[size_t(bi)] * kB).cast<float>() * vox + Eigen::Vector3f::Constant(0.5f * vox);
+    // Side test per block (its centre's view direction): a block spans < 2° at 1 m.
+    const Eigen::Vector3f view = (cam - (origin + Eigen::Vector3f::Constant(0.5f * (kB - 1) * vox))).normalized();
+    const Eigen::Vector3f pc0 = T_inv * origin;
+    int i = 0;
+    for (int zi = 0; zi < kB; ++zi)
+      for (int yi = 0; yi < kB; ++yi) {
+        Eigen::Vector3f pc = pc0 + step.col(2) * float(zi) + step.col(1) * float(yi);
+        for (int xi = 0; xi < kB; ++xi, ++i, pc += step.col(0)) {
+          int u, v;
+          if (!project(pc, u, v)) continue;
+          const float d = z_m[size_t(v) * K.width + u];
+          if (d == 0) continue;
+          const float sdf = d - pc.z();
+          if (sdf < -trunc) continue;  // well behind the surface: unknown
+          const float t = std::min(1.f, sdf * inv_trunc), w = inv_d2[size_t(v) * K.width + u];
+          Voxel& x = blk.v[size_t(i)];
+          if (x.reference[0] == 0 && x.reference[1] == 0 && x.reference[2] == 0)
+            for (int k = 0; k < 3; ++k) x.reference[k] = int8_t(view[k] * 127.f + (view[k] < 0 ? -0.5f : 0.5f));
+          const int side =
+              s.o.two_sided && view.x() * x.reference[0] + view.y() * x.reference[1] + view.z() * x.reference[2] < 0 ? 1 : 0;
+          x.tsdf[side] = (x.tsdf[side] * x.weight[side] + t * w) / (x.weight[side] + w);
+          x.weight[side] = std::min(x.weight[side] + w, 1e4f);
+          if (with_color && std::abs(sdf) < trunc) {
+            const cv::Vec3b c = color.at<cv::Vec3b>(v, u);
+            for (int k = 0; k < 3; ++k)
+              x.rgb[k] = uint16_t((x.rgb[k] * x.color_weight + 256.f * float(c[2 - k]) * w) / (x.color_weight + w) + 0.5f);
+            x.color_weight += w;
+          }
+        }
+      }
   }
 }
 
@@ -139,7 +195,7 @@ TriangleMesh TsdfVolume::extractMesh(double min_weight) const {
           else {
             sd[c] = x->tsdf[side];
             pos[c] = ((g + Eigen::Vector3i(corner[c][0], corner[c][1], corner[c][2])).cast<float>() + Eigen::Vector3f::Constant(0.5f)) * vox;
-            col[c] = Eigen::Vector3f(x->rgb[0], x->rgb[1], x->rgb[2]);
+            col[c] = Eigen::Vector3f(x->rgb[0], x->rgb[1], x->rgb[2]) / 256.f;
           }
         }
         if (!ok) continue;
@@ -182,14 +238,17 @@ TriangleMesh TsdfVolume::extractMesh(double min_weight) const {
   }
   // Welding: the tetrahedra emit each crossing once per triangle; merge equal vertices
   // (quantised to a micrometre) so the mesh is connected and a third of the size.
-  std::unordered_map<uint64_t, int> index;
+  struct QuantisedHash {
+    size_t operator()(const Eigen::Vector3i& q) const {
+      return size_t(uint32_t(q.x())) * 73856093u ^ size_t(uint32_t(q.y())) * 19349663u ^ size_t(uint32_t(q.z())) * 83492791u;
+    }
+  };
+  std::unordered_map<Eigen::Vector3i, int, QuantisedHash> index;  // exact quantised position -> welded vertex
   TriangleMesh welded;
   std::vector<int> remap(mesh.vertices.size());
   for (size_t i = 0; i < mesh.vertices.size(); ++i) {
     const Eigen::Vector3i q = (mesh.vertices[i] * 1e6f).array().round().cast<int>();
-    const uint64_t key = (uint64_t(uint32_t(q.x())) * 73856093ull) ^ (uint64_t(uint32_t(q.y())) * 19349663ull << 20) ^
-                         (uint64_t(uint32_t(q.z())) * 83492791ull << 40);
-    auto [it, fresh] = index.emplace(key, int(welded.vertices.size()));
+    auto [it, fresh] = index.emplace(q, int(welded.vertices.size()));
     if (fresh) welded.vertices.push_back(mesh.vertices[i]), welded.colors.push_back(mesh.colors[i]);
     remap[i] = it->second;
   }

@@ -1,4 +1,4 @@
-// A truncated signed distance volume on a sparse voxel hash (blocks of 8³ voxels allocated
+// A truncated signed distance volume on a sparse voxel hash (blocks of 4³ voxels allocated
 // where depth is seen), integrated frame by frame and meshed by marching tetrahedra.
 // Two-sided: each voxel keeps two TSDFs, one for the views on the side it was first seen from
 // and one for the opposite side, so that a leaf thinner than a voxel, seen from both sides,
@@ -8,7 +8,6 @@
 #include <Eigen/Geometry>
 #include <memory>
 #include <opencv2/core.hpp>
-#include <unordered_map>
 
 #include "capture/camera.hpp"
 #include "capture/triangle_mesh.hpp"

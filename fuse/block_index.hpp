@@ -1,0 +1,54 @@
+// An open-addressing hash map from a 63-bit block key to a block number: linear probing in a
+// power-of-two table kept at most half full. The TSDF looks blocks up once per allocation
+// sample and eight times per meshed voxel; std::unordered_map's node chains made those
+// lookups the larger part of integrating a frame (see bench `tsdf`).
+#pragma once
+
+#include <cstdint>
+#include <utility>
+#include <vector>
+
+namespace plantrec {
+
+class BlockIndex {
+ public:
+  static constexpr uint32_t kNone = UINT32_MAX;
+
+  // The block number of `key`, or kNone.
+  uint32_t find(uint64_t key) const {
+    if (slots_.empty()) return kNone;
+    for (size_t i = slot(key);; i = (i + 1) & mask_) {
+      if (slots_[i].first == key) return slots_[i].second;
+      if (slots_[i].first == kEmpty) return kNone;
+    }
+  }
+  // Inserts key -> value unless the key is there; returns the stored value.
+  uint32_t insert(uint64_t key, uint32_t value) {
+    if (2 * (size_ + 1) > slots_.size()) grow();
+    for (size_t i = slot(key);; i = (i + 1) & mask_) {
+      if (slots_[i].first == key) return slots_[i].second;
+      if (slots_[i].first == kEmpty) {
+        slots_[i] = {key, value};
+        ++size_;
+        return value;
+      }
+    }
+  }
+  size_t size() const { return size_; }
+
+ private:
+  static constexpr uint64_t kEmpty = UINT64_MAX;  // block keys use 63 bits: never a key
+  size_t slot(uint64_t key) const { return size_t((key * 0x9E3779B97F4A7C15ull) >> 20) & mask_; }
+  void grow() {
+    std::vector<std::pair<uint64_t, uint32_t>> old = std::move(slots_);
+    slots_.assign(old.empty() ? 1024 : 2 * old.size(), {kEmpty, kNone});
+    mask_ = slots_.size() - 1;
+    size_ = 0;
+    for (const auto& [k, v] : old)
+      if (k != kEmpty) insert(k, v);
+  }
+  std::vector<std::pair<uint64_t, uint32_t>> slots_;
+  size_t mask_ = 0, size_ = 0;
+};
+
+}  // namespace plantrec
