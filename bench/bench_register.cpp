@@ -92,42 +92,52 @@ Outcome runMethod(RegistrationMethod m, const View& src, const View& tgt, const 
 }
 
 void paperTable(const BenchOptions& opt) {
-  // A sugarcane close up (0.95 m) so that a view keeps about 78,000 points after preprocessing.
+  // The paper's views hold about 78,000 points. A 512x424 Kinect v2 sees at most ~20,000 points
+  // of one simulated sugarcane plant at any distance (the leaves are narrow; closer crops the
+  // plant), so the pair is taken with the Kinect v2 noise model at twice the resolution
+  // (1024x848, same field of view) from 0.75 m: 77-79k points per view after preprocessing.
   const GeneratedPlant plant = generatePlant(plantSpecies("sugarcane"), 7, 2.0);
   RayScene scene;
   scene.add(plant.model, false);
   scene.add(makeSurroundings(Surroundings::Floor, plant.model.mesh.bounds().min().z(), 1), false);
   scene.commit();
-  const TofSensor sensor{TofSensorModel{}};
+  TofSensorModel model;
+  CameraIntrinsics& K = model.depth;
+  K.width *= 2, K.height *= 2, K.fx *= 2, K.fy *= 2, K.cx = 2 * K.cx + 0.5, K.cy = 2 * K.cy + 0.5;
+  const TofSensor sensor{model};
   const Scan meta = simulatedScanMetadata(sensor.model(), true);
   const double sep = 35.0 * M_PI / 180;
-  auto eye = [&](double az) { return Eigen::Vector3d(0.95 * std::cos(az), 0.95 * std::sin(az), 0.75); };
-  const Eigen::Isometry3d Ts = lookAt(eye(sep), {0, 0, 0.45}), Tt = lookAt(eye(0), {0, 0, 0.45});
+  auto eye = [&](double az) { return Eigen::Vector3d(0.75 * std::cos(az), 0.75 * std::sin(az), 0.75); };
+  const Eigen::Isometry3d Ts = lookAt(eye(sep), {0, 0, 0.5}), Tt = lookAt(eye(0), {0, 0, 0.5});
   View src = renderView(scene, sensor, Ts, Ts, 0, opt.seed, 1);
   View tgt = renderView(scene, sensor, Tt, Tt, 0, opt.seed, 0);
   preprocessPair(src, tgt, meta, false, 1.6);
   const Eigen::Isometry3d truth = tgt.T_world_cam.inverse() * src.T_world_cam;
-  std::printf("\n## Registration: the paper's Table 2 on a simulated sugarcane pair (35 deg apart, %zu and %zu points)\n\n",
-              src.cloud.size(), tgt.cloud.size());
+  std::printf("\n## Registration: the paper's Table 2 on a simulated sugarcane pair (35 deg apart, %zu and %zu points, %dx%d)\n\n",
+              src.cloud.size(), tgt.cloud.size(), K.width, K.height);
   std::printf("| method | paper's error (mean corresponding-point distance) | rotation error | translation error | time | verdict |\n");
   std::printf("|---|---|---|---|---|---|\n");
   std::map<std::string, double> times;
+  std::string stages;
   for (auto m : {RegistrationMethod::Icp, RegistrationMethod::Paper, RegistrationMethod::GncIcp}) {
     RegistrationOptions o;
     o.method = m;
     o.seed = opt.seed;
     o.target_view = TargetView{meta.depth_intrinsics, tgt.frame.depth, 1000.0};
     o.source_up = src.up;
-  o.target_up = tgt.up;
+    o.target_up = tgt.up;
     const RegistrationResult r = registerPair(src.cloud, tgt.cloud, o);
     const PoseError e = poseError(r.T_target_source, truth);
     times[registrationMethodName(m)] = r.totalSeconds();
+    if (m == RegistrationMethod::GncIcp)
+      for (const auto& st : r.times) stages += (stages.empty() ? "" : ", ") + st.stage + " " + std::to_string(int(1e3 * st.seconds)) + " ms";
     std::printf("| %s | %.2f cm | %.3f deg | %.2f mm | %.3f s | %s |\n", registrationMethodName(m),
                 100 * correspondingPointError(src.cloud, r.T_target_source, truth), e.rotation_deg, e.translation_mm,
                 r.totalSeconds(), verdictName(r.verdict));
   }
   std::printf("| paper, as published (PCL 1.8.1, 78,230 points) | icp 3.42 cm, 66.3 s; NARF+FPFH+SAC-IA+ICP 0.78 cm, 187.4 s | | | | |\n");
-  std::printf("\nspeed-up of gnc-icp over paper, same run: %.0fx (target >= 300x)\n", times["paper"] / times["gnc-icp"]);
+  std::printf("\ngnc-icp stages: %s\n", stages.c_str());
+  std::printf("speed-up of gnc-icp over paper, same run: %.0fx (target >= 300x)\n", times["paper"] / times["gnc-icp"]);
 }
 
 void suite(const BenchOptions& opt) {

@@ -119,7 +119,7 @@ void fuseViews(const Scan& scan, const std::vector<PreparedView>& views, const R
     merged.append(c);
     if (o.progress) o.progress("fusion", int(i) + 1, int(n));
   }
-  rec.mesh = volume.extractMesh(o.mesh_min_weight);
+  rec.mesh = volume.extractMesh(o.mesh_min_views);
   clock.lap("tsdf + mesh");
   // The views' normals face their own cameras; moved with the points they stay outward-facing.
   rec.cloud = removeStatisticalOutliers(voxelDownsample(merged, o.cloud_voxel), 20, 2.0);

@@ -25,9 +25,11 @@ struct ReconstructionOptions {
   ViewPreprocessingOptions preprocessing;  // defaults: sensor range up to max_depth, floor removed
   double max_depth = 2.5;                  // m
   TsdfOptions tsdf;
-  // Voxels observed less than this (Σ 1/z² over the views; one view at 1.4 m adds 0.5) give no
-  // surface: on the demo scan 2.0 raises the mesh F@5mm from 0.74 to 0.91 (precision 0.59 -> 0.88).
-  double mesh_min_weight = 2.0;
+  // Voxels seen near the surface by fewer views give no surface: the noise sheets around leaves
+  // seen once go. Mesh F@5mm (bench fuse), min views 1 / 2 / 3: sugarcane 2x12 orbit
+  // 0.74 / 0.90 / 0.93, 8 views at 45° – / 0.95 / 0.83; a count, unlike a weight sum, does not
+  // depend on the camera distance.
+  int mesh_min_views = 2;
   double cloud_voxel = 0.002;              // fused cloud grid, m
   double loop_closure_max_angle_deg = 50;  // between the optical axes
   int loop_closures_per_view = 3;

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "capture/pixel_rays.hpp"
-#include "fuse/block_index.hpp"
+#include "capture/flat_hash_index.hpp"
 
 namespace plantrec {
 namespace {
@@ -21,6 +21,7 @@ struct Voxel {
   float color_weight = 0.f;
   uint16_t rgb[3] = {0, 0, 0};      // colour average, 8.8 fixed point
   int8_t reference[3] = {0, 0, 0};  // first view direction (voxel -> camera), × 127; 0: not seen yet
+  uint8_t views[2] = {0, 0};        // frames that saw the surface within the truncation, per side
 };
 struct Block {
   std::array<Voxel, kB * kB * kB> v;
@@ -70,7 +71,7 @@ struct VoxelProjector {
 
 struct TsdfVolume::Impl {
   TsdfOptions o;
-  BlockIndex index;            // block key -> position in storage
+  FlatHashIndex index;            // block key -> position in storage
   std::deque<Block> storage;   // blocks in allocation order; a deque never moves them
   std::vector<Eigen::Vector3i> order;  // block coordinates in allocation order (deterministic iteration)
 
@@ -82,7 +83,7 @@ struct TsdfVolume::Impl {
   const Voxel* voxel(const Eigen::Vector3i& g) const {
     const Eigen::Vector3i b(floorDiv(g.x(), kB), floorDiv(g.y(), kB), floorDiv(g.z(), kB));
     const uint32_t i = index.find(blockKey(b.x(), b.y(), b.z()));
-    if (i == BlockIndex::kNone) return nullptr;
+    if (i == FlatHashIndex::kNone) return nullptr;
     const Eigen::Vector3i l = g - kB * b;
     return &storage[i].v[size_t((l.z() * kB + l.y()) * kB + l.x())];
   }
@@ -164,6 +165,7 @@ void TsdfVolume::integrate(const cv::Mat& depth, double depth_scale, const Camer
               s.o.two_sided && view.x() * x.reference[0] + view.y() * x.reference[1] + view.z() * x.reference[2] < 0 ? 1 : 0;
           x.tsdf[side] = (x.tsdf[side] * x.weight[side] + t * w) / (x.weight[side] + w);
           x.weight[side] = std::min(x.weight[side] + w, 1e4f);
+          if (sdf < trunc && x.views[side] < 255) ++x.views[side];
           if (with_color && std::abs(sdf) < trunc) {
             const cv::Vec3b c = color.at<cv::Vec3b>(v, u);
             for (int k = 0; k < 3; ++k)
@@ -175,7 +177,7 @@ void TsdfVolume::integrate(const cv::Mat& depth, double depth_scale, const Camer
   }
 }
 
-TriangleMesh TsdfVolume::extractMesh(double min_weight) const {
+TriangleMesh TsdfVolume::extractMesh(int min_views) const {
   const Impl& s = *impl_;
   TriangleMesh mesh;
   const float vox = float(s.o.voxel);
@@ -191,7 +193,7 @@ TriangleMesh TsdfVolume::extractMesh(double min_weight) const {
         bool ok = true;
         for (int c = 0; c < 8 && ok; ++c) {
           const Voxel* x = s.voxel(g + Eigen::Vector3i(corner[c][0], corner[c][1], corner[c][2]));
-          if (!x || x->weight[side] <= min_weight || x->weight[side] == 0.f) ok = false;
+          if (!x || x->weight[side] == 0.f || x->views[side] < min_views) ok = false;
           else {
             sd[c] = x->tsdf[side];
             pos[c] = ((g + Eigen::Vector3i(corner[c][0], corner[c][1], corner[c][2])).cast<float>() + Eigen::Vector3f::Constant(0.5f)) * vox;

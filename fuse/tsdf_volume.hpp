@@ -30,8 +30,9 @@ class TsdfVolume {
   // pixels, or empty. Weight 1/z²: near measurements count more.
   void integrate(const cv::Mat& depth, double depth_scale, const CameraIntrinsics& K, const Eigen::Isometry3d& T_world_cam,
                  const cv::Mat& color = cv::Mat());
-  // Zero crossings of both sides' TSDFs where every corner has weight >= min_weight.
-  TriangleMesh extractMesh(double min_weight = 0.0) const;
+  // Zero crossings of both sides' TSDFs where every corner was seen near the surface (within
+  // the truncation) by at least `min_views` frames.
+  TriangleMesh extractMesh(int min_views = 1) const;
   size_t blockCount() const;
 
  private:

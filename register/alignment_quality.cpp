@@ -23,7 +23,9 @@ Eigen::Matrix<double, 6, 6> informationMatrix(const std::vector<Eigen::Vector3f>
 }
 
 FreeSpaceTest::FreeSpaceTest(const TargetView& view, double margin) : view_(view), margin_(margin) {
-  cv::dilate(view.depth > 0, near_measured_, cv::Mat::ones(11, 11, CV_8U));
+  // "Near a measurement": within 5 pixels of a 512-pixel-wide image, scaled with the resolution.
+  const int k = std::max(3, int(std::lround(11.0 * view.intrinsics.width / 512)) | 1);
+  cv::dilate(view.depth > 0, near_measured_, cv::Mat::ones(k, k, CV_8U));
 }
 
 double FreeSpaceTest::violation(const std::vector<Eigen::Vector3f>& pts) const {

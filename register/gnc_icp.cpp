@@ -21,13 +21,21 @@ RegistrationResult detail::registerGncIcp(const PointCloud& source, const PointC
   estimateNormals(tgt, 2.5 * v, Eigen::Vector3f::Zero());
   clock.lap("downsample + normals");
 
-  // Refinement coarse to fine from a pose, then the figures on the fine grid.
+  // The fine grid with normals, built once: the last ICP scale and the figures are taken on it.
+  PointCloud src_fine, tgt_fine;
   auto finish = [&](const Eigen::Isometry3d& from, int iterations_so_far) {
-    const IcpOutcome fine = refinePointToPlane(source, target, from, coarseToFine(v / 2, o.fine_voxel));
+    if (src_fine.empty()) {
+      // Normals the clouds bring (preprocessing estimates them at full resolution) are averaged
+      // per voxel by the downsampling; only clouds without them get new ones.
+      src_fine = voxelDownsample(source, o.fine_voxel), tgt_fine = voxelDownsample(target, o.fine_voxel);
+      if (!source.hasNormals()) estimateNormals(src_fine, 2.5 * o.fine_voxel, Eigen::Vector3f::Zero());
+      if (!target.hasNormals()) estimateNormals(tgt_fine, 2.5 * o.fine_voxel, Eigen::Vector3f::Zero());
+    }
+    const IcpOutcome fine = pointToPlaneScale(src_fine, tgt_fine, from, IcpScale{o.fine_voxel, 3 * o.fine_voxel, 30});
     r.iterations = iterations_so_far + fine.iterations;
     r.T_target_source = fine.T_target_source;
     clock.lap("refinement");
-    assessOnGrid(source, target, o.fine_voxel, o, r);
+    assessAlignment(src_fine, tgt_fine, o.quality, r, o.target_view ? &*o.target_view : nullptr);
     clock.lap("assessment");
   };
 
@@ -97,10 +105,24 @@ RegistrationResult detail::registerGncIcp(const PointCloud& source, const PointC
   estimateNormals(tgt2, 5 * v, Eigen::Vector3f::Zero());
   Eigen::Isometry3d best = candidates[ranked[0].second];
   double best_score = -1;
-  for (size_t k = 0; k < std::min<size_t>(6, ranked.size()); ++k) {
-    const IcpOutcome w = pointToPlaneScale(src2, tgt2, candidates[ranked[k].second], wide);
+  // Candidates that coincide (within 2° and 2 cm) with one already refined are skipped: the
+  // RANSAC hypotheses come in clusters around the same pose.
+  auto coincide = [](const Eigen::Isometry3d& a, const Eigen::Isometry3d& b, double deg, double m) {
+    const Eigen::Isometry3d d = a.inverse() * b;
+    return Eigen::AngleAxisd(d.linear()).angle() < deg * M_PI / 180 && d.translation().norm() < m;
+  };
+  std::vector<Eigen::Isometry3d> tried, converged;
+  for (size_t k = 0; k < ranked.size() && tried.size() < 6; ++k) {
+    const Eigen::Isometry3d& cand = candidates[ranked[k].second];
+    if (std::any_of(tried.begin(), tried.end(), [&](const auto& t) { return coincide(t, cand, 2.0, 0.02); })) continue;
+    tried.push_back(cand);
+    const IcpOutcome w = pointToPlaneScale(src2, tgt2, cand, wide);
+    r.iterations += w.iterations;
+    if (std::any_of(converged.begin(), converged.end(), [&](const auto& t) { return coincide(t, w.T_target_source, 0.5, 0.005); }))
+      continue;  // converged to a pose already found
+    converged.push_back(w.T_target_source);
     const IcpOutcome c = pointToPlaneScale(src, tgt, w.T_target_source, coarse);
-    r.iterations += w.iterations + c.iterations;
+    r.iterations += c.iterations;
     const double s = score(c.T_target_source);
     if (s > best_score) best_score = s, best = c.T_target_source;
   }

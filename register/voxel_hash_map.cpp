@@ -20,13 +20,14 @@ VoxelHashMap::VoxelHashMap(const std::vector<Eigen::Vector3f>& points, double ma
   }
   std::sort(keyed.begin(), keyed.end());
   order_.resize(keyed.size());
-  cells_.reserve(keyed.size() / 4 + 1);
   for (size_t b = 0; b < keyed.size();) {
     size_t e = b;
     while (e < keyed.size() && keyed[e].first == keyed[b].first) order_[e] = keyed[e].second, ++e;
-    cells_.emplace(keyed[b].first, std::make_pair(uint32_t(b), uint32_t(e)));
+    cells_.insert(keyed[b].first, uint32_t(begin_.size()));
+    begin_.push_back(uint32_t(b));
     b = e;
   }
+  begin_.push_back(uint32_t(keyed.size()));
 }
 
 int VoxelHashMap::nearest(const Eigen::Vector3f& q, float* d2_out) const {
@@ -36,9 +37,9 @@ int VoxelHashMap::nearest(const Eigen::Vector3f& q, float* d2_out) const {
   for (int dx = -1; dx <= 1; ++dx)
     for (int dy = -1; dy <= 1; ++dy)
       for (int dz = -1; dz <= 1; ++dz) {
-        const auto it = cells_.find(key(x + dx, y + dy, z + dz));
-        if (it == cells_.end()) continue;
-        for (uint32_t k = it->second.first; k < it->second.second; ++k) {
+        const uint32_t c = cells_.find(key(x + dx, y + dy, z + dz));
+        if (c == FlatHashIndex::kNone) continue;
+        for (uint32_t k = begin_[c]; k < begin_[c + 1]; ++k) {
           const uint32_t i = order_[k];
           const float d2 = (points_[i] - q).squaredNorm();
           // Ties go to the lower index, so the answer does not depend on the visiting order.

@@ -5,8 +5,9 @@
 
 #include <Eigen/Core>
 #include <cstdint>
-#include <unordered_map>
 #include <vector>
+
+#include "capture/flat_hash_index.hpp"
 
 namespace plantrec {
 
@@ -26,9 +27,9 @@ class VoxelHashMap {
   const std::vector<Eigen::Vector3f>& points_;
   double max_distance_;
   float inv_;
-  // Voxel -> [begin, end) in order_ (points sorted by voxel): compact and cache-friendly.
-  std::unordered_map<uint64_t, std::pair<uint32_t, uint32_t>> cells_;
-  std::vector<uint32_t> order_;
+  // Voxel -> cell c, whose points are order_[begin_[c], begin_[c + 1]) (points sorted by voxel).
+  FlatHashIndex cells_;
+  std::vector<uint32_t> begin_, order_;
 };
 
 }  // namespace plantrec

@@ -1,7 +1,7 @@
-// An open-addressing hash map from a 63-bit block key to a block number: linear probing in a
-// power-of-two table kept at most half full. The TSDF looks blocks up once per allocation
-// sample and eight times per meshed voxel; std::unordered_map's node chains made those
-// lookups the larger part of integrating a frame (see bench `tsdf`).
+// An open-addressing hash map from a 63-bit voxel key to a 32-bit index: linear probing in a
+// power-of-two table kept at most half full. Voxel lookups are the inner loop of TSDF
+// integration (fuse/) and of nearest-neighbour search in ICP (register/); std::unordered_map's
+// node chains made them the larger part of both (bench `tsdf`: integration 14.6 -> 11.5 ms per frame).
 #pragma once
 
 #include <cstdint>
@@ -10,11 +10,11 @@
 
 namespace plantrec {
 
-class BlockIndex {
+class FlatHashIndex {
  public:
   static constexpr uint32_t kNone = UINT32_MAX;
 
-  // The block number of `key`, or kNone.
+  // The value stored for `key`, or kNone.
   uint32_t find(uint64_t key) const {
     if (slots_.empty()) return kNone;
     for (size_t i = slot(key);; i = (i + 1) & mask_) {
@@ -35,9 +35,12 @@ class BlockIndex {
     }
   }
   size_t size() const { return size_; }
+  void reserve(size_t n) {
+    while (2 * n > slots_.size()) grow();
+  }
 
  private:
-  static constexpr uint64_t kEmpty = UINT64_MAX;  // block keys use 63 bits: never a key
+  static constexpr uint64_t kEmpty = UINT64_MAX;  // voxel keys use 63 bits: never a key
   size_t slot(uint64_t key) const { return size_t((key * 0x9E3779B97F4A7C15ull) >> 20) & mask_; }
   void grow() {
     std::vector<std::pair<uint64_t, uint32_t>> old = std::move(slots_);
