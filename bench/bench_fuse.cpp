@@ -1,6 +1,8 @@
 // Whole reconstructions of simulated scans: time per stage, per-view errors, F-score at 5 mm
 // against the same fusion on the true poses, TSDF integration time per frame.
+#include <algorithm>
 #include <cstdio>
+#include <string>
 
 #include "bench/bench_util.hpp"
 #include "capture/pixel_rays.hpp"
@@ -31,6 +33,8 @@ void benchFusion(const BenchOptions& opt) {
                           {"sugarcane 8 views at 45 deg", "sugarcane", 1.0, 1, 8, Surroundings::Floor},
                           {"sugarcane turntable 24, clutter", "sugarcane", 1.0, 0, 24, Surroundings::Clutter}};
   if (opt.quick) cases.resize(1);
+  cases.erase(std::remove_if(cases.begin(), cases.end(), [&](const Case& c) { return std::string(c.name).find(opt.filter) == std::string::npos; }),
+              cases.end());
   std::printf("\n## Reconstruction of simulated scans (%d threads)\n\n", threads());
   std::printf("| scan | views registered | worst view error | ATE | F@5mm cloud (ceiling) | F@5mm mesh (ceiling) | time: preprocess / odometry / loops / graph / tsdf / cloud | total |\n");
   std::printf("|---|---|---|---|---|---|---|---|\n");

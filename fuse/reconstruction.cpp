@@ -1,10 +1,13 @@
 #include "fuse/reconstruction.hpp"
 
+#include <Eigen/Eigenvalues>
+#include <Eigen/QR>
 #include <algorithm>
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
 #include "capture/depth_to_cloud.hpp"
+#include "capture/pixel_rays.hpp"
 #include "capture/preprocess.hpp"
 #include "register/stage_clock.hpp"
 
@@ -16,6 +19,7 @@ struct PreparedView {
   PointCloud cloud;       // camera frame, with normals
   std::optional<Eigen::Vector3d> up;
   cv::Mat raw_depth;      // as recorded, for the free-space test
+  cv::Mat with_static;    // turntable: kept depth before the static background went
 };
 
 // Pixels whose points survived preprocessing, dilated by a pixel: the depth that is fused.
@@ -73,6 +77,7 @@ PreparedScan prepareViews(const Scan& scan, const ReconstructionOptions& o, Reco
     std::vector<cv::Mat> kept;
     for (const auto& v : views) kept.push_back(v.frame.depth.clone());
     if (ps.turntable) {
+      for (size_t i = 0; i < n; ++i) views[i].with_static = kept[i].clone();
       removeStaticBackground(kept, scan.depth_scale);
       for (size_t i = 0; i < n; ++i) {
         const std::optional<Eigen::Vector3d> up = views[i].up;
@@ -89,6 +94,83 @@ PreparedScan prepareViews(const Scan& scan, const ReconstructionOptions& o, Reco
   if (with_depth == 0)
     throw std::runtime_error(scan.root.string() + ": no frame has any valid depth within " + std::to_string(o.max_depth) + " m");
   return ps;
+}
+
+// Turntable scans lose, with the static background, what is round about the turntable axis
+// (pot, stalk base): it looks the same in every frame. Once the views are registered, the axis
+// is the normal through the centre of the circle of camera centres (Kåsa's algebraic circle
+// fit, x² + y² + D x + E y + F = 0, in their best-fit plane); static pixels within
+// `axis_radius` of it and above the turntable's top come back for the fusion.
+void restoreAxisPixels(const Scan& scan, PreparedScan& ps, const std::vector<Eigen::Isometry3d>& T_world_cam,
+                       const std::vector<bool>& registered, const ReconstructionOptions& o, Reconstruction& rec) {
+  std::vector<Eigen::Vector3d> c;
+  for (size_t i = 0; i < T_world_cam.size(); ++i)
+    if (registered[i]) c.push_back(T_world_cam[i].translation());
+  if (c.size() < 5 || !ps.views[0].up) return;
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const auto& p : c) mean += p / double(c.size());
+  Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
+  for (const auto& p : c) C += (p - mean) * (p - mean).transpose();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(C);
+  Eigen::Vector3d n = eig.eigenvectors().col(0);
+  const Eigen::Vector3d e1 = eig.eigenvectors().col(2), e2 = n.cross(e1);
+  Eigen::MatrixXd A(c.size(), 3);
+  Eigen::VectorXd b(c.size());
+  for (size_t k = 0; k < c.size(); ++k) {
+    const double x = (c[k] - mean).dot(e1), y = (c[k] - mean).dot(e2);
+    A.row(Eigen::Index(k)) << x, y, 1;
+    b(Eigen::Index(k)) = -(x * x + y * y);
+  }
+  const Eigen::Vector3d def = A.colPivHouseholderQr().solve(b);
+  const Eigen::Vector3d axis_point = mean - 0.5 * def.x() * e1 - 0.5 * def.y() * e2;
+  const double radius = std::sqrt(std::max(0.0, 0.25 * (def.x() * def.x() + def.y() * def.y()) - def.z()));
+  double rms = 0;
+  for (const auto& p : c) rms += std::pow((p - axis_point - (p - axis_point).dot(n) * n).norm() - radius, 2) / double(c.size());
+  if (!(radius > 0.1) || std::sqrt(rms) > 0.05) {
+    rec.warnings.push_back("turntable axis not found from the camera centres: pot and stalk base stay removed");
+    return;
+  }
+  const Eigen::Vector3d up = T_world_cam[0].linear() * *ps.views[0].up;
+  if (n.dot(up) < 0) n = -n;
+  const auto rays = pixelRays(scan.depth_intrinsics);
+  // Candidates per view; the turntable's top is the lowest 2nd percentile of the static points
+  // in the ring just outside `axis_radius`.
+  std::vector<std::vector<std::pair<int, double>>> cand(ps.views.size());  // pixel, height
+  std::vector<double> ring;
+  for (size_t i = 0; i < ps.views.size(); ++i) {
+    PreparedView& v = ps.views[i];
+    if (!registered[i] || v.with_static.empty()) continue;
+    for (int k = 0; k < int(v.with_static.total()); ++k) {
+      const uint16_t d = v.with_static.at<uint16_t>(k), now = v.frame.depth.at<uint16_t>(k);
+      if (d == 0 || now != 0) continue;
+      const Eigen::Vector3d p = T_world_cam[i] * (rays[size_t(k)].cast<double>() * (d / scan.depth_scale)) - axis_point;
+      const double h = p.dot(n), r = (p - h * n).norm();
+      if (r < o.axis_radius) cand[i].emplace_back(k, h);
+      else if (r < o.axis_radius + 0.05) ring.push_back(h);
+    }
+  }
+  double top = -1e9;
+  if (ring.size() > 50) {
+    std::nth_element(ring.begin(), ring.begin() + long(ring.size() / 50), ring.end());
+    top = ring[ring.size() / 50] + 0.01;
+  }
+  size_t restored = 0;
+  for (size_t i = 0; i < ps.views.size(); ++i) {
+    if (cand[i].empty()) continue;
+    PreparedView& v = ps.views[i];
+    cv::Mat depth = v.frame.depth.clone();
+    for (const auto& [k, h] : cand[i])
+      if (h > top) depth.at<uint16_t>(k) = v.with_static.at<uint16_t>(k), ++restored;
+    Frame f = v.frame;
+    f.depth = depth;
+    ViewPreprocessingOptions p = o.preprocessing;
+    p.max_depth = o.max_depth;
+    p.remove_plane = false;
+    v.cloud = preprocessView(f, scan, p);
+    v.frame.depth = keptDepth(f, v.cloud, scan.depth_intrinsics);
+  }
+  rec.warnings.push_back("turntable axis found (camera circle radius " + std::to_string(radius) + " m): " +
+                         std::to_string(restored) + " static pixels near it restored for fusion");
 }
 
 // TSDF mesh and merged cloud of the registered views.
@@ -159,11 +241,7 @@ Reconstruction reconstructScan(const Scan& scan, const ReconstructionOptions& o,
   // Ok edges, and edges uncertain only through what noise lowers (fewer coinciding points,
   // noisier normals) while the free-space and overlap checks passed; the pose graph still
   // prunes the wrong ones.
-  auto usable = [](const RegistrationResult& r) {
-    return r.verdict == Verdict::Ok ||
-           (r.verdict == Verdict::Uncertain &&
-            (r.reason == "low inlier ratio over the overlap" || r.reason == "surface orientations partly disagree"));
-  };
+  auto usable = [](const RegistrationResult& r) { return r.verdict == Verdict::Ok || uncertainOnlyThroughNoise(r); };
   auto addEdge = [&](size_t src, size_t tgt, const RegistrationResult& r, bool loop) {
     ReconstructionEdge e;
     e.edge.source = int(src);
@@ -235,7 +313,11 @@ Reconstruction reconstructScan(const Scan& scan, const ReconstructionOptions& o,
   for (size_t e = 0; e < rec.edges.size(); ++e) rec.edges[e].kept = g.edge_kept[e];
   clock.lap("pose graph");
 
-  // 5. Fusion of the registered views.
+  // 5. Fusion of the registered views (turntable: with what is round about the axis).
+  if (ps.turntable && o.restore_axis) {
+    restoreAxisPixels(scan, ps, rec.T_world_cam, rec.registered, o, rec);
+    clock.lap("turntable axis");
+  }
   fuseViews(scan, views, o, rec, clock);
   return rec;
 }
@@ -246,11 +328,12 @@ Reconstruction fuseWithPoses(const Scan& scan, const std::vector<Eigen::Isometry
     throw std::invalid_argument(scan.root.string() + ": fuseWithPoses needs one pose per frame");
   Reconstruction rec;
   StageClock clock(rec.times);
-  const PreparedScan ps = prepareViews(scan, o, rec);
+  PreparedScan ps = prepareViews(scan, o, rec);
   rec.turntable = ps.turntable;
   clock.lap("load + preprocess");
   rec.T_world_cam = T_world_cam;
   rec.registered.assign(T_world_cam.size(), true);
+  if (ps.turntable && o.restore_axis) restoreAxisPixels(scan, ps, rec.T_world_cam, rec.registered, o, rec);
   fuseViews(scan, ps.views, o, rec, clock);
   return rec;
 }

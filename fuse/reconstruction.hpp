@@ -36,6 +36,10 @@ struct ReconstructionOptions {
   // A fixed camera before a turntable (scan.json "rig": "turntable", or set here): what stays
   // in place from frame to frame (room, pot, turntable) is removed before registration.
   std::optional<bool> static_background;
+  // ...and once the views are registered, static pixels within this distance of the turntable
+  // axis (pot, stalk base) come back for the fusion.
+  bool restore_axis = true;
+  double axis_radius = 0.15;  // m
   std::function<void(const std::string& stage, int done, int total)> progress;
 };
 

@@ -8,6 +8,10 @@
 #include "register/voxel_hash_map.hpp"
 
 namespace plantrec {
+namespace {
+const char* const kLowInlierRatio = "low inlier ratio over the overlap";
+const char* const kNormalsPartlyDisagree = "surface orientations partly disagree";
+}  // namespace
 
 Eigen::Matrix<double, 6, 6> informationMatrix(const std::vector<Eigen::Vector3f>& q) {
   Eigen::Matrix<double, 6, 6> I = Eigen::Matrix<double, 6, 6>::Zero();
@@ -41,6 +45,11 @@ double FreeSpaceTest::violation(const std::vector<Eigen::Vector3f>& pts) const {
     violated += d == 0 || d / view_.depth_scale > p.z() + margin_;
   }
   return seen ? double(violated) / double(seen) : -1.0;
+}
+
+bool uncertainOnlyThroughNoise(const RegistrationResult& r) {
+  return r.verdict == Verdict::Uncertain &&
+         (r.reason == kLowInlierRatio || r.reason == kNormalsPartlyDisagree);
 }
 
 void assessAlignment(const PointCloud& source, const PointCloud& target, const QualityOptions& o, RegistrationResult& r,
@@ -96,9 +105,9 @@ void assessAlignment(const PointCloud& source, const PointCloud& target, const Q
   if (!(lmax > 0) || lmin < 1e-9 * lmax) return fail(Verdict::Failed, "degenerate geometry: the pose is not constrained");
   if (r.free_space_violation > o.max_free_space)
     return fail(Verdict::Failed, "the target camera saw through the moved source (free-space violation)");
-  if (r.inlier_ratio < o.ok_inlier_ratio) return fail(Verdict::Uncertain, "low inlier ratio over the overlap");
+  if (r.inlier_ratio < o.ok_inlier_ratio) return fail(Verdict::Uncertain, kLowInlierRatio);
   if (r.overlap < o.ok_overlap) return fail(Verdict::Uncertain, "small overlap");
-  if (r.normal_agreement < o.ok_normal_agreement) return fail(Verdict::Uncertain, "surface orientations partly disagree");
+  if (r.normal_agreement < o.ok_normal_agreement) return fail(Verdict::Uncertain, kNormalsPartlyDisagree);
   if (lmin < 1e-4 * lmax) return fail(Verdict::Uncertain, "weakly constrained geometry");
   if (r.free_space_violation > o.ok_free_space) return fail(Verdict::Uncertain, "some free-space violation");
   r.verdict = Verdict::Ok;

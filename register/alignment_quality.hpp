@@ -48,6 +48,11 @@ class FreeSpaceTest {
   cv::Mat near_measured_;  // pixels within 5 px of a measurement: zeros there are dropouts
 };
 
+// An `uncertain` verdict for reasons that sensor noise alone brings (fewer coinciding points,
+// noisier normals) while overlap, free space and geometry passed: such results are usually
+// right at twice the Kinect's noise, and callers (the pose graph) may use them.
+bool uncertainOnlyThroughNoise(const RegistrationResult& r);
+
 // Fills every figure of `result` but the transform, method and times, for the source (its
 // own frame) moved by result.T_target_source onto the target. Both with normals.
 void assessAlignment(const PointCloud& source, const PointCloud& target, const QualityOptions& options,

@@ -50,7 +50,9 @@ RegistrationResult detail::registerGncIcp(const PointCloud& source, const PointC
     clock.lap("initial guess");
     if (trial.verdict == Verdict::Ok && trial.inlier_ratio > 0.8) {
       finish(c.T_target_source, c.iterations);
-      if (r.verdict == Verdict::Ok) return r;
+      // The coarse fit was good; a fine verdict lowered only by noise would come out the same
+      // from the global search (it converges into this basin), so that is not run either.
+      if (r.verdict == Verdict::Ok || uncertainOnlyThroughNoise(r)) return r;
       const std::vector<StageTime> times = r.times;  // not good enough after all: search globally
       r = RegistrationResult{};
       r.times = times;

@@ -115,6 +115,36 @@ TEST(Reconstruction, ASimulatedOrbitScanComesOutWithEveryViewWithinHalfADegreeAn
   EXPECT_GT(ev.cloud->scores[0].f, 0.97 * cev.cloud->scores[0].f);
 }
 
+TEST(Reconstruction, ATurntableScanKeepsThePotAndStalkThatLookStaticAboutTheAxis) {
+  // Removing the static background of a turntable scan also removes what is round about the
+  // axis (pot, stalk base); once the poses are known it comes back, and the turntable disc
+  // under the pot does not.
+  test::TempDir dir("fuse-turntable");
+  const auto plant = generatePlant(plantSpecies("sugarcane"), 23);
+  ScanSimulationOptions so;
+  TurntablePlan t;
+  t.steps = 12;
+  so.turntable = t;
+  simulateScan(plant.model, &plant.traits, so, dir.path());
+  const Scan scan = openScan(dir.path());
+  ASSERT_EQ(scan.rig, "turntable");
+  const auto truth = truthOf(scan);
+  ReconstructionOptions without;
+  without.restore_axis = false;
+  const Reconstruction removed = fuseWithPoses(scan, truth, without), restored = fuseWithPoses(scan, truth, ReconstructionOptions{});
+  const TriangleMesh gt = loadSurfaceModel(dir.path() / "groundtruth/mesh.glb").mesh;
+  const auto a = evaluateReconstruction(truth, truth, {}, nullptr, &removed.cloud, gt);
+  const auto b = evaluateReconstruction(truth, truth, {}, nullptr, &restored.cloud, gt);
+  const FScore& before = a.cloud->scores[1];  // at 10 mm
+  const FScore& after = b.cloud->scores[1];
+  EXPECT_GT(after.recall, before.recall + 0.15) << "recall at 10 mm: " << before.recall << " -> " << after.recall;
+  EXPECT_GT(after.precision, 0.85) << "the turntable disc must stay out";
+  EXPECT_GT(after.f, before.f);
+  bool found = false;
+  for (const auto& w : restored.warnings) found |= w.find("turntable axis found") != std::string::npos;
+  EXPECT_TRUE(found);
+}
+
 TEST(Reconstruction, AnInjectedWrongEdgeIsRejectedAndTheResultStaysRight) {
   const Scan scan = openScan(orbitScan());
   PoseGraphEdge wrong;
