@@ -1,4 +1,6 @@
 // plantrec reconstruct SCAN -o OUT, and plantrec evaluate OUT --truth SCAN/groundtruth.
+#include <unistd.h>
+
 #include <chrono>
 #include <cstdio>
 #include <nlohmann/json.hpp>
@@ -20,7 +22,8 @@ struct ReconstructArgs {
   std::string output, method = "gnc-icp";
   double voxel = 0.01, fine_voxel = 0.004, tsdf_voxel = 0.003, truncation = 0.012, max_depth = 2.5;
   uint64_t seed = 1;
-  bool no_ceiling = false, static_background = false, keep_plane = false;
+  int mesh_min_views = ReconstructionOptions{}.mesh_min_views;
+  bool no_ceiling = false, static_background = false, keep_plane = false, no_axis_restore = false;
 };
 
 void printModel(const char* name, const ModelError& m) {
@@ -56,15 +59,22 @@ void runReconstruct(const ReconstructArgs& a) {
   o.max_depth = a.max_depth;
   if (a.static_background) o.static_background = true;
   if (a.keep_plane) o.preprocessing.remove_plane = false;
+  o.mesh_min_views = a.mesh_min_views;
+  o.restore_axis = !a.no_axis_restore;
   std::string last;
+  const bool terminal = isatty(fileno(stderr));
   o.progress = [&](const std::string& stage, int done, int total) {
+    if (!terminal) {  // a log file: one line per finished stage, no carriage returns
+      if (done == total) std::fprintf(stderr, "  %-14s %d/%d\n", stage.c_str(), done, total);
+      return;
+    }
     if (stage != last && !last.empty()) std::fprintf(stderr, "\n");
     last = stage;
     std::fprintf(stderr, "\r  %-14s %d/%d", stage.c_str(), done, total);
   };
   const auto start = std::chrono::steady_clock::now();
   const Reconstruction rec = reconstructScan(scan, o);
-  std::fprintf(stderr, "\n");
+  if (terminal) std::fprintf(stderr, "\n");
   std::optional<ReconstructionEvaluation> ev;
   if (scan.hasTruthPoses() && !scan.groundtruth_dir.empty()) {
     std::vector<Eigen::Isometry3d> truth;
@@ -147,6 +157,11 @@ void addReconstructCommand(CLI::App& app) {
   cmd->add_flag("--static-background", a.static_background,
                 "fixed camera (turntable): remove what stays in place (default: when scan.json says rig turntable)");
   cmd->add_flag("--keep-plane", a.keep_plane, "do not remove the dominant plane (rooms: the floor is part of the scene)");
+  cmd->add_option("--mesh-min-views", a.mesh_min_views, "mesh only where at least this many views saw the surface")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 255));
+  cmd->add_flag("--no-axis-restore", a.no_axis_restore,
+                "turntable: do not bring back the static pixels about the turntable axis (pot, stalk base) for fusion");
   cmd->add_flag("--no-ceiling", a.no_ceiling, "skip the fusion on the true poses (the ceiling) when evaluating");
   cmd->callback([] { runReconstruct(a); });
 

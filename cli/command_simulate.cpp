@@ -1,4 +1,6 @@
 // plantrec simulate: a simulated Kinect v2 recording of a plant, in the native scan layout.
+#include <unistd.h>
+
 #include <chrono>
 #include <cstdio>
 #include <iostream>
@@ -56,10 +58,12 @@ void runSimulate(const SimulateArgs& a) {
     o.orbit = p;
   }
   const auto start = std::chrono::steady_clock::now();
+  const bool terminal = isatty(fileno(stderr));
   o.progress = [&](int done, int total) {
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    std::fprintf(stderr, "\r  rendering frame %d/%d (%.1f s)", done, total, s);
-    if (done == total) std::fprintf(stderr, "\n");
+    if (terminal) std::fprintf(stderr, "\r  rendering frame %d/%d (%.1f s)", done, total, s);
+    else if (done == total || done % 10 == 0) std::fprintf(stderr, "  rendering frame %d/%d (%.1f s)\n", done, total, s);
+    if (terminal && done == total) std::fprintf(stderr, "\n");
   };
   const Scan scan = simulateScan(plant, traits ? &*traits : nullptr, o, a.output);
   std::cout << "wrote " << a.output << ": " << scan.frames.size() << " frames (" << (a.turntable > 0 ? "turntable" : "orbit")

@@ -2,11 +2,12 @@
 //  - icp:      plain point-to-point ICP (PCL) from the identity or a given guess: the baseline.
 //  - paper:    the sugarcane paper (Wang, Li, Zhou 2020): NARF keypoints on the range image,
 //              FPFH at the keypoints over the whole cloud, SAC-IA, then ICP (all PCL).
-//  - gnc-icp:  the default: FPFH on a voxel grid, mutual matches, FGR tuple test, GNC-TLS
-//              robust pose; that pose (and the initial guess, if given) turned about the up
-//              axis in 10° steps, all scored by inliers and the free-space test; the best few
-//              through coarse ICP, the winner refined by robust point-to-plane ICP coarse to
-//              fine; figures and a verdict from the result.
+//  - gnc-icp:  the default: a given guess first (ICP from it; accepted when it fits); else
+//              FPFH on a voxel grid, mutual matches, FGR tuple test, GNC-TLS robust pose, plus
+//              gravity-aligned 2-point RANSAC hypotheses (about the floor normals), the guess
+//              and the identity, all scored by inliers and the free-space test; the best few
+//              distinct ones through coarse ICP, the winner refined by robust point-to-plane
+//              ICP on the fine grid; figures and a verdict from the result.
 // Clouds are each in their own camera frame (the viewpoint at the origin); the result maps the
 // source onto the target (T_target_source), source first as in PCL and Open3D.
 #pragma once

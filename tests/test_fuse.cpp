@@ -68,7 +68,9 @@ TEST(PoseGraph, AWrongEdgeIsSwitchedOffAndTheRestHolds) {
   const PoseGraphResult r = optimizePoseGraph(initial, edges);
   EXPECT_FALSE(r.edge_kept[2]);
   for (size_t e = 0; e < edges.size(); ++e)
-    if (e != 2) EXPECT_TRUE(r.edge_kept[e]) << e;
+    if (e != 2) {
+      EXPECT_TRUE(r.edge_kept[e]) << e;
+    }
   for (size_t i = 0; i < 4; ++i) EXPECT_LT((r.T_world_cam[i].translation() - truth[i].translation()).norm(), 1e-4);
   ASSERT_EQ(r.components.size(), 1u);
 }

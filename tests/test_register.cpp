@@ -139,7 +139,9 @@ TEST(Registration, ThePaperMethodRunsItsFourStagesAndItsVerdictMatchesItsError) 
   EXPECT_EQ(r.times[2].stage, "sac-ia");
   EXPECT_TRUE(r.T_target_source.matrix().allFinite());
   const PoseError e = poseError(r.T_target_source, truthOf(source, target));
-  if (!e.within(kSuccessRotationDeg, kSuccessTranslationMm)) EXPECT_NE(r.verdict, Verdict::Ok);
+  if (!e.within(kSuccessRotationDeg, kSuccessTranslationMm)) {
+    EXPECT_NE(r.verdict, Verdict::Ok);
+  }
 }
 
 TEST(GncIcp, AGoodInitialGuessIsUsed) {
