@@ -27,6 +27,7 @@ struct View {
   Frame frame;
   std::optional<Eigen::Vector3d> up;
   Eigen::Isometry3d T_world_cam;
+  std::optional<TurntableAxis> axis;  // target of a turntable pair
 };
 
 // One simulated depth frame; preprocessPair turns a pair of them into clouds.
@@ -41,20 +42,26 @@ View renderView(RayScene& scene, const TofSensor& sensor, const Eigen::Isometry3
 }
 
 // Preprocessing as `plantrec register` does it: range, flying pixels, floor, outliers; for
-// turntable pairs first the static background (what does not move between the two frames).
+// turntable pairs the floor first, then the static background (preprocessFixedCameraViews).
 void preprocessPair(View& source, View& target, const Scan& meta, bool turntable, double max_depth) {
-  std::vector<cv::Mat> depths{source.frame.depth.clone(), target.frame.depth.clone()};
-  if (turntable) removeStaticBackground(depths, 1000.0);
+  ViewPreprocessingOptions p;
+  p.max_depth = max_depth;
+  p.remove_plane = true;
+  std::vector<PreprocessedView> views;
+  if (turntable) {
+    const FixedCameraViews fixed = preprocessFixedCameraViews({source.frame, target.frame}, meta, p);
+    views = fixed.views;
+    target.axis = fixed.axis;
+  } else {
+    for (const View* v : {&source, &target}) {
+      ViewPreprocessingReport report;
+      views.push_back({preprocessView(v->frame, meta, p, &report), report.up});
+    }
+  }
   for (int k = 0; k < 2; ++k) {
     View& v = k == 0 ? source : target;
-    Frame f = v.frame;
-    f.depth = depths[size_t(k)];
-    ViewPreprocessingOptions p;
-    p.max_depth = max_depth;
-    p.remove_plane = true;
-    ViewPreprocessingReport report;
-    v.cloud = preprocessView(f, meta, p, &report);
-    if (report.up) v.up = report.up->cast<double>();
+    v.cloud = views[size_t(k)].cloud;
+    if (views[size_t(k)].up) v.up = views[size_t(k)].up->cast<double>();
   }
 }
 
@@ -86,6 +93,7 @@ Outcome runMethod(RegistrationMethod m, const View& src, const View& tgt, const 
   o.target_view = TargetView{meta.depth_intrinsics, tgt.frame.depth, 1000.0};
   o.source_up = src.up;
   o.target_up = tgt.up;
+  o.turntable_axis = tgt.axis;
   const RegistrationResult r = registerPair(src.cloud, tgt.cloud, o);
   const Eigen::Isometry3d truth = tgt.T_world_cam.inverse() * src.T_world_cam;
   return {poseError(r.T_target_source, truth), r.totalSeconds(), r.verdict};
@@ -240,9 +248,10 @@ void bunny(const BenchOptions& opt) {
 }  // namespace
 
 void benchRegistration(const BenchOptions& opt) {
-  paperTable(opt);
-  suite(opt);
-  bunny(opt);
+  auto want = [&](const char* part) { return std::string(part).find(opt.filter) != std::string::npos; };
+  if (want("table 2")) paperTable(opt);
+  if (want("suite")) suite(opt);
+  if (want("bunny")) bunny(opt);
 }
 
 }  // namespace plantrec::bench

@@ -15,7 +15,7 @@ struct BenchOptions {
   double seconds = 2.0;   // per measurement
   bool quick = false;     // smaller suites (for a smoke run)
   uint64_t seed = 1;
-  std::string filter;     // fuse: only the scans whose name contains this
+  std::string filter;     // fuse: only the scans whose name contains this; register: the parts
 };
 
 struct Timing {

@@ -3,6 +3,6 @@ plantrec_add_module(capture
     atomic_file.cpp camera.cpp crop.cpp depth_to_cloud.cpp flying_pixels.cpp image_io.cpp
     gltf_io.cpp intrinsics_json.cpp normals.cpp outlier_removal.cpp pixel_rays.cpp ply_io.cpp point_cloud.cpp random.cpp scan.cpp
     scan_native.cpp scan_open3d.cpp scan_tum.cpp segmentation.cpp surface_model.cpp trajectory.cpp
-    triangle_mesh.cpp view_preprocessing.cpp voxel_downsample.cpp
+    triangle_mesh.cpp turntable_axis.cpp view_preprocessing.cpp voxel_downsample.cpp
   DEPS Eigen3::Eigen opencv_core opencv_imgproc opencv_imgcodecs OpenMP::OpenMP_CXX)
 target_link_libraries(plantrec_capture PRIVATE plantrec_pcl nlohmann_json::nlohmann_json TinyGLTF::TinyGLTF)

@@ -1,5 +1,7 @@
 #include "capture/view_preprocessing.hpp"
 
+#include <opencv2/imgproc.hpp>
+
 namespace plantrec {
 
 PointCloud preprocessView(const Frame& frame, const Scan& scan, const ViewPreprocessingOptions& o,
@@ -30,6 +32,50 @@ PointCloud preprocessView(const Frame& frame, const Scan& scan, const ViewPrepro
   if (o.remove_outliers) cloud = removeStatisticalOutliers(cloud, o.outlier_k, o.outlier_alpha), note("outlier removal", cloud);
   if (o.normal_radius > 0) estimateNormals(cloud, o.normal_radius, Eigen::Vector3f::Zero());
   return cloud;
+}
+
+cv::Mat keptDepth(const Frame& f, const PointCloud& cloud, const CameraIntrinsics& K) {
+  cv::Mat mask = cv::Mat::zeros(f.depth.size(), CV_8U);
+  for (const auto& p : cloud.points) {
+    const auto uv = K.project(p.cast<double>());
+    if (uv && K.inImage(*uv)) mask.at<uint8_t>(int(std::lround(uv->y())), int(std::lround(uv->x()))) = 255;
+  }
+  cv::dilate(mask, mask, cv::Mat::ones(3, 3, CV_8U));
+  cv::Mat out = cv::Mat::zeros(f.depth.size(), CV_16UC1);
+  f.depth.copyTo(out, mask);
+  return out;
+}
+
+FixedCameraViews preprocessFixedCameraViews(const std::vector<Frame>& frames, const Scan& scan,
+                                            const ViewPreprocessingOptions& options) {
+  FixedCameraViews out;
+  out.views.resize(frames.size());
+  std::vector<cv::Mat> kept, moving;
+  for (size_t i = 0; i < frames.size(); ++i) {
+    ViewPreprocessingReport report;
+    const PointCloud first = preprocessView(frames[i], scan, options, &report);
+    out.views[i].up = report.up;
+    kept.push_back(keptDepth(frames[i], first, scan.depth_intrinsics));  // floor, range, outliers gone
+    moving.push_back(kept.back().clone());
+  }
+  removeStaticBackground(moving, scan.depth_scale);
+  ViewPreprocessingOptions second = options;
+  second.remove_plane = false;
+  for (size_t i = 0; i < frames.size(); ++i) {
+    Frame f = frames[i];
+    f.depth = moving[i];
+    out.views[i].cloud = cv::countNonZero(f.depth) ? preprocessView(f, scan, second) : PointCloud{};
+  }
+  if (!frames.empty() && out.views[0].up) {
+    Frame still = frames[0];
+    still.depth = kept[0].clone();
+    still.depth.setTo(0, moving[0] > 0);
+    DepthToCloudOptions d;
+    d.min_depth = scan.min_depth;
+    d.max_depth = options.max_depth.value_or(scan.max_depth);
+    out.axis = axisFromStaticPoints(depthToCloud(still, scan, d), out.views[0].cloud, out.views[0].up->cast<double>());
+  }
+  return out;
 }
 
 }  // namespace plantrec

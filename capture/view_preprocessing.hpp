@@ -8,6 +8,7 @@
 
 #include "capture/depth_to_cloud.hpp"
 #include "capture/preprocess.hpp"
+#include "capture/turntable_axis.hpp"
 
 namespace plantrec {
 
@@ -41,5 +42,27 @@ struct ViewPreprocessingReport {
 // range limits, crop box, dominant plane, central cluster, voxel grid, outliers, normals.
 PointCloud preprocessView(const Frame& frame, const Scan& scan, const ViewPreprocessingOptions& options,
                           ViewPreprocessingReport* report = nullptr);
+
+// The frame's depth at the pixels whose points survived preprocessing (dilated by a pixel).
+cv::Mat keptDepth(const Frame& frame, const PointCloud& cloud, const CameraIntrinsics& K);
+
+struct PreprocessedView {
+  PointCloud cloud;
+  std::optional<Eigen::Vector3f> up;  // the floor's normal in this camera's frame
+};
+
+// Views from a fixed camera (a turntable): each frame preprocessed whole first (the floor's
+// normal is its up; floor, far background and outliers go), then what stays in place from
+// frame to frame goes (removeStaticBackground on the kept pixels), then the rest is
+// preprocessed again without plane removal — a plane fitted after the floor is gone would be
+// a leaf.
+// The turntable's axis is looked for in what was static in the first frame
+// (axisFromStaticPoints: pot rim, disc edge).
+struct FixedCameraViews {
+  std::vector<PreprocessedView> views;
+  std::optional<TurntableAxis> axis;  // in the (one) camera's frame
+};
+FixedCameraViews preprocessFixedCameraViews(const std::vector<Frame>& frames, const Scan& scan,
+                                            const ViewPreprocessingOptions& options);
 
 }  // namespace plantrec

@@ -71,6 +71,7 @@ void runRegister(const RegisterArgs& a) {
   std::optional<Eigen::Isometry3d> truth;
   std::optional<TargetView> target_view;
   std::optional<Eigen::Vector3d> source_up, target_up;
+  std::optional<TurntableAxis> turntable_axis;
   if (a.inputs.size() == 2) {
     if (!a.pair.empty()) throw std::runtime_error("--pair goes with a scan folder, not with two PLY files");
     source = readPlyCloud(a.inputs[0]);
@@ -93,13 +94,18 @@ void runRegister(const RegisterArgs& a) {
       frames.push_back(loadFrame(scan, size_t(i)));
     }
     if (a.static_background) {
-      std::vector<cv::Mat> depths{frames[0].depth, frames[1].depth};
-      removeStaticBackground(depths, scan.depth_scale);
-    }
-    for (int k = 0; k < 2; ++k) {
-      ViewPreprocessingReport report;
-      (k == 0 ? source : target) = preprocessView(frames[size_t(k)], scan, p, &report);
-      if (report.up) (k == 0 ? source_up : target_up) = report.up->cast<double>();
+      const auto fixed = preprocessFixedCameraViews(frames, scan, p);
+      const auto& views = fixed.views;
+      turntable_axis = fixed.axis;
+      source = views[0].cloud, target = views[1].cloud;
+      if (views[0].up) source_up = views[0].up->cast<double>();
+      if (views[1].up) target_up = views[1].up->cast<double>();
+    } else {
+      for (int k = 0; k < 2; ++k) {
+        ViewPreprocessingReport report;
+        (k == 0 ? source : target) = preprocessView(frames[size_t(k)], scan, p, &report);
+        if (report.up) (k == 0 ? source_up : target_up) = report.up->cast<double>();
+      }
     }
     const auto& fs = scan.frames[size_t(a.pair[0])];
     const auto& ft = scan.frames[size_t(a.pair[1])];
@@ -117,6 +123,7 @@ void runRegister(const RegisterArgs& a) {
   o.target_view = target_view;
   o.source_up = source_up;
   o.target_up = target_up;
+  o.turntable_axis = turntable_axis;
   if (!a.init.empty()) o.initial_guess = parseInit(a.init);
   const RegistrationResult r = registerPair(source, target, o);
   std::optional<PoseError> err;
@@ -132,6 +139,12 @@ void runRegister(const RegisterArgs& a) {
     std::printf("verdict       %s%s%s\n", verdictName(r.verdict), r.reason.empty() ? "" : ": ", r.reason.c_str());
     std::printf("inlier ratio  %.3f of the overlap (%zu inliers), overlap %.3f, RMSE %.2f mm, normals agree %.2f\n",
                 r.inlier_ratio, r.inliers, r.overlap, 1000 * r.inlier_rmse, r.normal_agreement);
+    if (turntable_axis)
+      std::printf("turntable     axis through (%.3f, %.3f, %.3f) m, from a circle of radius %.3f m (%zu static points, rms %.1f mm)\n",
+                  turntable_axis->point.x(), turntable_axis->point.y(), turntable_axis->point.z(), turntable_axis->radius,
+                  turntable_axis->support, 1e3 * turntable_axis->rms);
+    else if (a.static_background)
+      std::printf("turntable     no axis found in the static points (no pot rim or disc edge seen)\n");
     if (r.free_space_violation >= 0) std::printf("free space    %.3f of the moved source seen through by the target camera\n", r.free_space_violation);
     std::printf("time          %.3f s (", r.totalSeconds());
     for (size_t i = 0; i < r.times.size(); ++i)

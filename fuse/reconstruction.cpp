@@ -1,7 +1,5 @@
 #include "fuse/reconstruction.hpp"
 
-#include <Eigen/Eigenvalues>
-#include <Eigen/QR>
 #include <algorithm>
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
@@ -9,6 +7,8 @@
 #include "capture/depth_to_cloud.hpp"
 #include "capture/pixel_rays.hpp"
 #include "capture/preprocess.hpp"
+#include "capture/turntable_axis.hpp"
+#include "capture/view_preprocessing.hpp"
 #include "register/stage_clock.hpp"
 
 namespace plantrec {
@@ -21,19 +21,6 @@ struct PreparedView {
   cv::Mat raw_depth;      // as recorded, for the free-space test
   cv::Mat with_static;    // turntable: kept depth before the static background went
 };
-
-// Pixels whose points survived preprocessing, dilated by a pixel: the depth that is fused.
-cv::Mat keptDepth(const Frame& f, const PointCloud& cloud, const CameraIntrinsics& K) {
-  cv::Mat mask = cv::Mat::zeros(f.depth.size(), CV_8U);
-  for (const auto& p : cloud.points) {
-    const auto uv = K.project(p.cast<double>());
-    if (uv && K.inImage(*uv)) mask.at<uint8_t>(int(std::lround(uv->y())), int(std::lround(uv->x()))) = 255;
-  }
-  cv::dilate(mask, mask, cv::Mat::ones(3, 3, CV_8U));
-  cv::Mat out = cv::Mat::zeros(f.depth.size(), CV_16UC1);
-  f.depth.copyTo(out, mask);
-  return out;
-}
 
 struct PreparedScan {
   std::vector<PreparedView> views;
@@ -98,40 +85,21 @@ PreparedScan prepareViews(const Scan& scan, const ReconstructionOptions& o, Reco
 
 // Turntable scans lose, with the static background, what is round about the turntable axis
 // (pot, stalk base): it looks the same in every frame. Once the views are registered, the axis
-// is the normal through the centre of the circle of camera centres (Kåsa's algebraic circle
-// fit, x² + y² + D x + E y + F = 0, in their best-fit plane); static pixels within
-// `axis_radius` of it and above the turntable's top come back for the fusion.
+// is the normal through the centre of the circle of camera centres (axisFromCameraCentres);
+// static pixels within `axis_radius` of it and above the turntable's top come back for the fusion.
 void restoreAxisPixels(const Scan& scan, PreparedScan& ps, const std::vector<Eigen::Isometry3d>& T_world_cam,
                        const std::vector<bool>& registered, const ReconstructionOptions& o, Reconstruction& rec) {
   std::vector<Eigen::Vector3d> c;
   for (size_t i = 0; i < T_world_cam.size(); ++i)
     if (registered[i]) c.push_back(T_world_cam[i].translation());
-  if (c.size() < 5 || !ps.views[0].up) return;
-  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-  for (const auto& p : c) mean += p / double(c.size());
-  Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
-  for (const auto& p : c) C += (p - mean) * (p - mean).transpose();
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(C);
-  Eigen::Vector3d n = eig.eigenvectors().col(0);
-  const Eigen::Vector3d e1 = eig.eigenvectors().col(2), e2 = n.cross(e1);
-  Eigen::MatrixXd A(c.size(), 3);
-  Eigen::VectorXd b(c.size());
-  for (size_t k = 0; k < c.size(); ++k) {
-    const double x = (c[k] - mean).dot(e1), y = (c[k] - mean).dot(e2);
-    A.row(Eigen::Index(k)) << x, y, 1;
-    b(Eigen::Index(k)) = -(x * x + y * y);
-  }
-  const Eigen::Vector3d def = A.colPivHouseholderQr().solve(b);
-  const Eigen::Vector3d axis_point = mean - 0.5 * def.x() * e1 - 0.5 * def.y() * e2;
-  const double radius = std::sqrt(std::max(0.0, 0.25 * (def.x() * def.x() + def.y() * def.y()) - def.z()));
-  double rms = 0;
-  for (const auto& p : c) rms += std::pow((p - axis_point - (p - axis_point).dot(n) * n).norm() - radius, 2) / double(c.size());
-  if (!(radius > 0.1) || std::sqrt(rms) > 0.05) {
+  if (!ps.views[0].up) return;
+  const auto axis = axisFromCameraCentres(c, T_world_cam[0].linear() * *ps.views[0].up);
+  if (!axis || !(axis->radius > 0.1) || axis->rms > 0.05) {
     rec.warnings.push_back("turntable axis not found from the camera centres: pot and stalk base stay removed");
     return;
   }
-  const Eigen::Vector3d up = T_world_cam[0].linear() * *ps.views[0].up;
-  if (n.dot(up) < 0) n = -n;
+  const Eigen::Vector3d axis_point = axis->point, n = axis->direction;
+  const double radius = axis->radius;
   const auto rays = pixelRays(scan.depth_intrinsics);
   // Candidates per view; the turntable's top is the lowest 2nd percentile of the static points
   // in the ring just outside `axis_radius`.

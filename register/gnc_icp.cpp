@@ -98,6 +98,26 @@ RegistrationResult detail::registerGncIcp(const PointCloud& source, const PointC
     const double fsv = free_space ? std::max(0.0, free_space->violation(moved)) : 0.0;
     return double(inliers) * (1.0 - fsv) * (1.0 - fsv);
   };
+  // A turntable: the motion is a turn about its axis. The best turns of a 1° sweep (local maxima
+  // at least 10° apart) join the hypotheses: features on thin leaves are often too few for them.
+  if (o.turntable_axis) {
+    std::vector<double> sweep(360);
+    for (int d = 0; d < 360; ++d) sweep[size_t(d)] = score(o.turntable_axis->turn(d * M_PI / 180));
+    std::vector<std::pair<double, int>> peaks;
+    for (int d = 0; d < 360; ++d)
+      if (sweep[size_t(d)] >= sweep[size_t((d + 359) % 360)] && sweep[size_t(d)] >= sweep[size_t((d + 1) % 360)])
+        peaks.emplace_back(-sweep[size_t(d)], d);
+    std::sort(peaks.begin(), peaks.end());
+    std::vector<int> taken;
+    for (const auto& [neg, d] : peaks) {
+      if (taken.size() == 3) break;
+      if (std::any_of(taken.begin(), taken.end(), [&](int t) { return std::min(std::abs(t - d), 360 - std::abs(t - d)) < 10; }))
+        continue;
+      taken.push_back(d);
+      hypotheses.push_back(o.turntable_axis->turn(d * M_PI / 180));
+    }
+    clock.lap("turntable sweep");
+  }
   std::vector<std::pair<double, size_t>> ranked;
   for (size_t i = 0; i < candidates.size(); ++i) ranked.emplace_back(-score(candidates[i]), i);
   std::stable_sort(ranked.begin(), ranked.end());

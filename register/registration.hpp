@@ -16,6 +16,7 @@
 #include <string>
 
 #include "capture/point_cloud.hpp"
+#include "capture/turntable_axis.hpp"
 #include "register/alignment_quality.hpp"
 #include "register/registration_result.hpp"
 
@@ -39,6 +40,9 @@ struct RegistrationOptions {
   // symmetric about its axis; upright rigs differ mostly by a turn about it). Default: the
   // image's up (−y).
   std::optional<Eigen::Vector3d> source_up, target_up;
+  // A fixed camera before a turntable (capture/turntable_axis.hpp): the motion is a turn about
+  // this axis; gnc-icp adds the best turns of a 1° sweep to its hypotheses.
+  std::optional<TurntableAxis> turntable_axis;
 };
 
 // Never throws for bad geometry: empty, degenerate or unrelated clouds come back with the

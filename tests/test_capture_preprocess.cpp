@@ -4,6 +4,7 @@
 #include <random>
 
 #include "capture/preprocess.hpp"
+#include "capture/turntable_axis.hpp"
 #include "capture/view_preprocessing.hpp"
 #include "test_support.hpp"
 
@@ -133,4 +134,69 @@ TEST(ViewPreprocessing, OutlierAndFlyingPixelStagesReportTheirCounts) {
   EXPECT_LT(log[0].points_after, size_t(512 * 424 - 1));  // the range limit and the edge filter removed pixels
   EXPECT_TRUE(c.hasNormals());
   EXPECT_EQ(log.back().points_after, c.size());
+}
+
+// The turntable axis, from the round static things on the turntable and from camera centres.
+namespace {
+// Camera frame, y down: the axis runs along −y through (0.05, ·, 1.5).
+const Eigen::Vector3d kUp(0, -1, 0), kAxisPoint(0.05, 0.3, 1.5);
+Eigen::Vector3f onAxisFrame(double r, double angle, double height) {
+  return (kAxisPoint + Eigen::Vector3d(r * std::cos(angle), -height, -r * std::sin(angle))).cast<float>();
+}
+}  // namespace
+
+TEST(TurntableAxis, ACircleFitRecoversCentreAndRadiusFromAHalfArc) {
+  std::vector<Eigen::Vector2d> arc;
+  std::mt19937 rng(3);
+  std::normal_distribution<double> noise(0, 0.002);
+  for (int k = 0; k <= 90; ++k) {
+    const double a = M_PI * k / 90;
+    arc.emplace_back(0.3 + 0.12 * std::cos(a) + noise(rng), -0.2 + 0.12 * std::sin(a) + noise(rng));
+  }
+  const auto c = fitCircle(arc);
+  ASSERT_TRUE(c);
+  EXPECT_NEAR(c->centre.x(), 0.3, 0.003);
+  EXPECT_NEAR(c->centre.y(), -0.2, 0.003);
+  EXPECT_NEAR(c->radius, 0.12, 0.003);
+  EXPECT_FALSE(fitCircle({{0, 0}, {1, 1}, {2, 2}})) << "collinear points have no circle";
+}
+
+TEST(TurntableAxis, FoundFromThePotWallNotFromTheDiscTopOrTheClutter) {
+  PointCloud still, moving;
+  for (int h = 0; h < 40; ++h)  // the camera-facing half of a pot wall, radius 0.10 -> 0.13
+    for (int k = 0; k < 60; ++k) still.points.push_back(onAxisFrame(0.10 + 0.03 * h / 40.0, M_PI * (1 + k / 60.0), 0.005 * h));
+  for (int i = 0; i < 40; ++i)  // the disc's top, filled, radius 0.2, under the pot
+    for (int k = 0; k < 40; ++k) still.points.push_back(onAxisFrame(0.1 + 0.1 * i / 40.0, 2 * M_PI * k / 40.0, -0.001));
+  for (int h = 0; h < 30; ++h)  // a tin beside the turntable
+    for (int k = 0; k < 40; ++k) {
+      const double a = M_PI * (1 + k / 40.0);
+      still.points.push_back((kAxisPoint + Eigen::Vector3d(0.45 + 0.05 * std::cos(a), -0.01 * h, 0.1 - 0.05 * std::sin(a))).cast<float>());
+    }
+  for (int k = 0; k < 200; ++k) moving.points.push_back(onAxisFrame(0.2 * (k % 10) / 10.0, k * 0.7, 0.3 + 0.002 * k));
+  const auto axis = axisFromStaticPoints(still, moving, kUp);
+  ASSERT_TRUE(axis);
+  const Eigen::Vector3d d = axis->point - kAxisPoint;
+  EXPECT_LT((d - d.dot(kUp) * kUp).norm(), 0.005) << "axis off by " << d.transpose();
+  EXPECT_GT(axis->radius, 0.095);
+  EXPECT_LT(axis->radius, 0.135);
+  // A turn about it leaves the axis in place and turns the rest.
+  const Eigen::Isometry3d T = axis->turn(M_PI / 2);
+  EXPECT_LT((T * axis->point - axis->point).norm(), 1e-9);
+  EXPECT_NEAR(Eigen::AngleAxisd(T.linear()).angle(), M_PI / 2, 1e-9);
+  EXPECT_FALSE(axisFromStaticPoints(PointCloud{}, moving, kUp)) << "nothing static: no axis";
+}
+
+TEST(TurntableAxis, FoundFromTheCircleOfCameraCentres) {
+  std::vector<Eigen::Vector3d> centres;
+  const Eigen::Vector3d n = Eigen::Vector3d(0.1, -1, 0.05).normalized();
+  const Eigen::Vector3d e1 = n.cross(Eigen::Vector3d::UnitX()).normalized(), e2 = n.cross(e1);
+  const Eigen::Vector3d centre(0.1, 0.3, 1.4);
+  for (int k = 0; k < 12; ++k) centres.push_back(centre + 1.4 * (std::cos(k * M_PI / 6) * e1 + std::sin(k * M_PI / 6) * e2) + 0.8 * n);
+  const auto axis = axisFromCameraCentres(centres, kUp);
+  ASSERT_TRUE(axis);
+  EXPECT_GT(axis->direction.dot(n), 0.9999);
+  const Eigen::Vector3d d = axis->point - centre;
+  EXPECT_LT((d - d.dot(n) * n).norm(), 1e-6);
+  EXPECT_NEAR(axis->radius, 1.4, 1e-6);
+  EXPECT_FALSE(axisFromCameraCentres({centre, centre, centre}, kUp));
 }
