@@ -30,6 +30,14 @@ FreeSpaceTest::FreeSpaceTest(const TargetView& view, double margin) : view_(view
   // "Near a measurement": within 5 pixels of a 512-pixel-wide image, scaled with the resolution.
   const int k = std::max(3, int(std::lround(11.0 * view.intrinsics.width / 512)) | 1);
   cv::dilate(view.depth > 0, near_measured_, cv::Mat::ones(k, k, CV_8U));
+  // A point seen through only at its own pixel may sit on an edge that noise moved by a pixel
+  // (the lateral edge noise is σ ≈ 1.6 px): the nearest depth of the 3x3 neighbourhood (scaled
+  // with the resolution) decides. Invalid pixels count as infinitely far.
+  const int e = std::max(3, int(std::lround(3.0 * view.intrinsics.width / 512)) | 1);
+  cv::Mat far = view.depth.clone();
+  far.setTo(UINT16_MAX, view.depth == 0);
+  cv::erode(far, nearest_depth_, cv::Mat::ones(e, e, CV_8U));
+  nearest_depth_.setTo(0, nearest_depth_ == UINT16_MAX);
 }
 
 double FreeSpaceTest::violation(const std::vector<Eigen::Vector3f>& pts) const {
@@ -39,7 +47,7 @@ double FreeSpaceTest::violation(const std::vector<Eigen::Vector3f>& pts) const {
     const auto uv = K.project(p.cast<double>());
     if (!uv || !K.inImage(*uv)) continue;
     const int u = int(std::lround(uv->x())), v = int(std::lround(uv->y()));
-    const uint16_t d = view_.depth.at<uint16_t>(v, u);
+    const uint16_t d = nearest_depth_.at<uint16_t>(v, u);
     if (d == 0 && near_measured_.at<uint8_t>(v, u)) continue;  // a dropout: says nothing
     ++seen;
     violated += d == 0 || d / view_.depth_scale > p.z() + margin_;

@@ -34,8 +34,9 @@ struct TargetView {
 };
 
 // The free-space test: a point (in the target camera's frame) violates it when the target
-// camera saw through it: its pixel measured a depth more than `margin` behind the point, or
-// measured nothing far (5 px) from any measurement (it looked into empty space).
+// camera saw through it: its pixel and the pixels next to it all measured a depth more than
+// `margin` behind the point (one pixel of slack for noisy edges), or its pixel measured
+// nothing far (5 px) from any measurement (it looked into empty space).
 class FreeSpaceTest {
  public:
   FreeSpaceTest(const TargetView& view, double margin);
@@ -46,6 +47,7 @@ class FreeSpaceTest {
   const TargetView& view_;
   double margin_;
   cv::Mat near_measured_;  // pixels within 5 px of a measurement: zeros there are dropouts
+  cv::Mat nearest_depth_;  // the nearest valid depth within 1 px (0: none): edges are uncertain by a pixel
 };
 
 // An `uncertain` verdict for reasons that sensor noise alone brings (fewer coinciding points,
