@@ -43,13 +43,16 @@ View renderView(RayScene& scene, const TofSensor& sensor, const Eigen::Isometry3
 
 // Preprocessing as `plantrec register` does it: range, flying pixels, floor, outliers; for
 // turntable pairs the floor first, then the static background (preprocessFixedCameraViews).
-void preprocessPair(View& source, View& target, const Scan& meta, bool turntable, double max_depth) {
+void preprocessPair(View& source, View& target, const Scan& meta, bool turntable, double max_depth,
+                    const std::vector<Frame>& background = {}) {
   ViewPreprocessingOptions p;
   p.max_depth = max_depth;
   p.remove_plane = true;
   std::vector<PreprocessedView> views;
   if (turntable) {
-    const FixedCameraViews fixed = preprocessFixedCameraViews({source.frame, target.frame}, meta, p);
+    std::vector<Frame> frames{source.frame, target.frame};
+    frames.insert(frames.end(), background.begin(), background.end());
+    const FixedCameraViews fixed = preprocessFixedCameraViews(frames, meta, p, 2);
     views = fixed.views;
     target.axis = fixed.axis;
   } else {
@@ -183,9 +186,13 @@ void suite(const BenchOptions& opt) {
           const Eigen::Isometry3d T = lookAt({1.4 * std::cos(a), 1.4 * std::sin(a), 0.8}, {0, 0, 0.45});
           return renderView(scene, sensor, T, T, 0, seed, index);
         };
+        // A turntable scan has more frames than the pair: 8 more turns teach the static background.
+        std::vector<Frame> background;
+        if (turntable)
+          for (int b = 0; b < 8; ++b) background.push_back(view(22.5 + 45 * b, 100 + b).frame);
         for (size_t k = 0; k < separations.size(); ++k) {
           View target = view(0, 0), source = view(separations[k], int(k) + 1);
-          preprocessPair(source, target, meta, turntable, turntable ? 2.0 : 2.2);
+          preprocessPair(source, target, meta, turntable, turntable ? 2.0 : 2.2, background);
           ++pairs;
           for (auto m : {RegistrationMethod::Icp, RegistrationMethod::Paper, RegistrationMethod::GncIcp}) {
             const Outcome out = runMethod(m, source, target, meta, seed);

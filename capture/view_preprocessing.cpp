@@ -47,21 +47,21 @@ cv::Mat keptDepth(const Frame& f, const PointCloud& cloud, const CameraIntrinsic
 }
 
 FixedCameraViews preprocessFixedCameraViews(const std::vector<Frame>& frames, const Scan& scan,
-                                            const ViewPreprocessingOptions& options) {
+                                            const ViewPreprocessingOptions& options, size_t views) {
   FixedCameraViews out;
-  out.views.resize(frames.size());
+  out.views.resize(std::min(views, frames.size()));
   std::vector<cv::Mat> kept, moving;
   for (size_t i = 0; i < frames.size(); ++i) {
     ViewPreprocessingReport report;
     const PointCloud first = preprocessView(frames[i], scan, options, &report);
-    out.views[i].up = report.up;
+    if (i < out.views.size()) out.views[i].up = report.up;
     kept.push_back(keptDepth(frames[i], first, scan.depth_intrinsics));  // floor, range, outliers gone
     moving.push_back(kept.back().clone());
   }
   removeStaticBackground(moving, scan.depth_scale);
   ViewPreprocessingOptions second = options;
   second.remove_plane = false;
-  for (size_t i = 0; i < frames.size(); ++i) {
+  for (size_t i = 0; i < out.views.size(); ++i) {
     Frame f = frames[i];
     f.depth = moving[i];
     out.views[i].cloud = cv::countNonZero(f.depth) ? preprocessView(f, scan, second) : PointCloud{};

@@ -2,6 +2,7 @@
 // depth camera's frame. A thin layer over the stages in preprocess.hpp.
 #pragma once
 
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -55,7 +56,9 @@ struct PreprocessedView {
 // normal is its up; floor, far background and outliers go), then what stays in place from
 // frame to frame goes (removeStaticBackground on the kept pixels), then the rest is
 // preprocessed again without plane removal — a plane fitted after the floor is gone would be
-// a leaf.
+// a leaf. The first `views` frames are the views returned; all frames teach the static
+// background: with only two, a pixel where one frame sees a leaf and the other the room keeps
+// both, and the room's pieces ("ghosts" of the other frame's leaves) pull towards no motion.
 // The turntable's axis is looked for in what was static in the first frame
 // (axisFromStaticPoints: pot rim, disc edge).
 struct FixedCameraViews {
@@ -63,6 +66,6 @@ struct FixedCameraViews {
   std::optional<TurntableAxis> axis;  // in the (one) camera's frame
 };
 FixedCameraViews preprocessFixedCameraViews(const std::vector<Frame>& frames, const Scan& scan,
-                                            const ViewPreprocessingOptions& options);
+                                            const ViewPreprocessingOptions& options, size_t views = SIZE_MAX);
 
 }  // namespace plantrec

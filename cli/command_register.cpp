@@ -94,7 +94,12 @@ void runRegister(const RegisterArgs& a) {
       frames.push_back(loadFrame(scan, size_t(i)));
     }
     if (a.static_background) {
-      const auto fixed = preprocessFixedCameraViews(frames, scan, p);
+      // The static background is learnt from up to 12 frames of the scan, not from the pair alone.
+      std::vector<Frame> all = frames;
+      const size_t n = scan.frames.size(), step = std::max<size_t>(1, n / 12);
+      for (size_t i = 0; i < n; i += step)
+        if (int(i) != a.pair[0] && int(i) != a.pair[1]) all.push_back(loadFrame(scan, i));
+      const auto fixed = preprocessFixedCameraViews(all, scan, p, 2);
       const auto& views = fixed.views;
       turntable_axis = fixed.axis;
       source = views[0].cloud, target = views[1].cloud;
