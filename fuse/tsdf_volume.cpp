@@ -3,7 +3,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <deque>
+#include <memory>
+#include <type_traits>
 #include <unordered_map>
 #include <vector>
 
@@ -15,16 +16,36 @@ namespace {
 
 constexpr int kB = 4;  // voxels per block side
 
+// All bytes zero = never seen (a TSDF value without weight is never read): blocks are zeroed
+// memory, allocated in chunks, instead of being constructed one by one.
 struct Voxel {
-  float tsdf[2] = {1.f, 1.f};
-  float weight[2] = {0.f, 0.f};
-  float color_weight = 0.f;
-  uint16_t rgb[3] = {0, 0, 0};      // colour average, 8.8 fixed point
-  int8_t reference[3] = {0, 0, 0};  // first view direction (voxel -> camera), × 127; 0: not seen yet
-  uint8_t views[2] = {0, 0};        // frames that saw the surface within the truncation, per side
+  float tsdf[2];
+  float weight[2];
+  float color_weight;
+  uint16_t rgb[3];       // colour average, 8.8 fixed point
+  int8_t reference[3];   // first view direction (voxel -> camera), × 127; 0: not seen yet
+  uint8_t views[2];      // frames that saw the surface within the truncation, per side
 };
 struct Block {
-  std::array<Voxel, kB * kB * kB> v;
+  Voxel v[kB * kB * kB];
+};
+static_assert(std::is_trivial_v<Block>, "blocks are allocated as zeroed memory");
+
+// Blocks in chunks that never move, zeroed when allocated.
+class BlockPool {
+ public:
+  size_t size() const { return size_; }
+  Block& operator[](size_t i) { return chunks_[i / kChunk][i % kChunk]; }
+  const Block& operator[](size_t i) const { return chunks_[i / kChunk][i % kChunk]; }
+  void add() {
+    if (size_ % kChunk == 0) chunks_.push_back(std::make_unique<Block[]>(kChunk));  // value-initialised: zero
+    ++size_;
+  }
+
+ private:
+  static constexpr size_t kChunk = 256;  // 512 KB
+  std::vector<std::unique_ptr<Block[]>> chunks_;
+  size_t size_ = 0;
 };
 
 uint64_t blockKey(int x, int y, int z) {
@@ -72,12 +93,12 @@ struct VoxelProjector {
 struct TsdfVolume::Impl {
   TsdfOptions o;
   FlatHashIndex index;            // block key -> position in storage
-  std::deque<Block> storage;   // blocks in allocation order; a deque never moves them
+  BlockPool storage;           // blocks in allocation order
   std::vector<Eigen::Vector3i> order;  // block coordinates in allocation order (deterministic iteration)
 
   Block* block(const Eigen::Vector3i& b) {  // found or created
     const uint32_t i = index.insert(blockKey(b.x(), b.y(), b.z()), uint32_t(storage.size()));
-    if (i == storage.size()) storage.emplace_back(), order.push_back(b);
+    if (i == storage.size()) storage.add(), order.push_back(b);
     return &storage[i];
   }
   const Voxel* voxel(const Eigen::Vector3i& g) const {

@@ -103,6 +103,44 @@ TEST(GncIcp, RecoversTheRelativePoseOfSimulatedSugarcaneViewsUpTo60DegreesApart)
   }
 }
 
+TEST(GncIcp, TurntablePairsRegisterAboutTheAxisFoundInTheStaticPot) {
+  // A fixed camera before a turntable with clutter around: the static background (learnt from
+  // the scan's frames) goes, the axis comes from the static pot, a sweep about it seeds the search.
+  test::TempDir dir("register-turntable");
+  const auto plant = generatePlant(plantSpecies("sugarcane"), 13);
+  ScanSimulationOptions so;
+  TurntablePlan t;
+  t.steps = 12;  // 30° steps
+  so.turntable = t;
+  so.surroundings = Surroundings::Clutter;
+  simulateScan(plant.model, &plant.traits, so, dir.path());
+  const Scan scan = openScan(dir.path());
+  std::vector<Frame> frames;
+  for (size_t i = 0; i < scan.frames.size(); ++i) frames.push_back(loadFrame(scan, i));
+  ViewPreprocessingOptions p;
+  p.max_depth = 2.0;
+  p.remove_plane = true;
+  const FixedCameraViews fixed = preprocessFixedCameraViews(frames, scan, p);
+  ASSERT_TRUE(fixed.axis);
+  // The truth: the plant frame's z axis through its origin, in the camera's frame.
+  const Eigen::Isometry3d T_cam_plant = scan.frames[0].T_world_cam_truth->inverse();
+  const Eigen::Vector3d d = fixed.axis->point - T_cam_plant.translation(), n = T_cam_plant.linear().col(2);
+  EXPECT_LT((d - d.dot(n) * n).norm(), 0.01) << "axis off the truth by " << (d - d.dot(n) * n).transpose();
+  EXPECT_GT(fixed.axis->direction.dot(n), std::cos(2 * M_PI / 180));
+  for (size_t j : {1, 2}) {
+    RegistrationOptions o;
+    o.target_view = TargetView{scan.depth_intrinsics, frames[0].depth, scan.depth_scale};
+    o.source_up = fixed.views[j].up->cast<double>();
+    o.target_up = fixed.views[0].up->cast<double>();
+    o.turntable_axis = fixed.axis;
+    const RegistrationResult r = registerPair(fixed.views[j].cloud, fixed.views[0].cloud, o);
+    const PoseError e = poseError(r.T_target_source, scan.frames[0].T_world_cam_truth->inverse() * *scan.frames[j].T_world_cam_truth);
+    EXPECT_LT(e.rotation_deg, 1.0) << 30 * j << " deg apart";
+    EXPECT_LT(e.translation_mm, 10.0) << 30 * j << " deg apart";
+    EXPECT_EQ(r.verdict, Verdict::Ok) << r.reason;
+  }
+}
+
 TEST(Registration, AWrongAlignmentIsFlagged) {
   // Plain ICP from the identity cannot bridge 60 degrees; whatever it converges to, the figures
   // must not call it ok.
