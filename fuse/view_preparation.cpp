@@ -1,0 +1,158 @@
+#include "fuse/view_preparation.hpp"
+
+#include <algorithm>
+#include <opencv2/imgproc.hpp>
+#include <stdexcept>
+
+#include "capture/depth_to_cloud.hpp"
+#include "capture/pixel_rays.hpp"
+#include "capture/preprocess.hpp"
+#include "capture/turntable_axis.hpp"
+#include "capture/view_preprocessing.hpp"
+
+namespace plantrec::detail {
+
+PreparedScan prepareViews(const Scan& scan, const ReconstructionOptions& o, Reconstruction& rec) {
+  const size_t n = scan.frames.size();
+  auto progress = [&](const std::string& s, int d, int t) {
+    if (o.progress) o.progress(s, d, t);
+  };
+  PreparedScan ps;
+  std::vector<PreparedView>& views = ps.views;
+  views.resize(n);
+  for (size_t i = 0; i < n; ++i) {
+    views[i].frame = loadFrame(scan, i);
+    views[i].raw_depth = views[i].frame.depth;
+    progress("load", int(i) + 1, int(n));
+  }
+  auto preprocess = [&](size_t i, const cv::Mat& depth, bool remove_plane) {
+    Frame f = views[i].frame;
+    f.depth = depth;
+    ViewPreprocessingOptions p = o.preprocessing;
+    p.max_depth = o.max_depth;
+    p.remove_plane = remove_plane;
+    ViewPreprocessingReport report;
+    views[i].cloud = cv::countNonZero(f.depth) ? preprocessView(f, scan, p, &report) : PointCloud{};
+    if (report.up) views[i].up = report.up->cast<double>();
+    views[i].frame.depth = keptDepth(f, views[i].cloud, scan.depth_intrinsics);
+  };
+  for (size_t i = 0; i < n; ++i) {
+    preprocess(i, views[i].raw_depth, o.preprocessing.remove_plane);
+    progress("preprocess", int(i) + 1, int(n));
+  }
+  // A fixed camera (turntable): what stays in place from frame to frame (pot, turntable, room)
+  // goes; only what moves is registered and fused. (Detecting it from the images is not safe:
+  // in an orbit at one height a centred, round pot also looks the same in every frame.)
+  ps.turntable = o.static_background.value_or(scan.rig == "turntable");
+  {
+    std::vector<cv::Mat> kept;
+    for (const auto& v : views) kept.push_back(v.frame.depth.clone());
+    if (ps.turntable) {
+      for (size_t i = 0; i < n; ++i) views[i].with_static = kept[i].clone();
+      removeStaticBackground(kept, scan.depth_scale);
+      for (size_t i = 0; i < n; ++i) {
+        const std::optional<Eigen::Vector3d> up = views[i].up;
+        preprocess(i, kept[i], false);
+        views[i].up = up;
+      }
+    }
+  }
+  size_t with_depth = 0;
+  for (size_t i = 0; i < n; ++i) {
+    with_depth += !views[i].cloud.empty();
+    if (views[i].cloud.empty()) rec.warnings.push_back("view " + std::to_string(i) + " has no points after preprocessing");
+  }
+  if (with_depth == 0)
+    throw std::runtime_error(scan.root.string() + ": no frame has any valid depth within " + std::to_string(o.max_depth) + " m");
+  return ps;
+}
+
+void restoreAxisPixels(const Scan& scan, PreparedScan& ps, const std::vector<Eigen::Isometry3d>& T_world_cam,
+                       const std::vector<bool>& registered, const ReconstructionOptions& o, Reconstruction& rec) {
+  std::vector<Eigen::Vector3d> c;
+  for (size_t i = 0; i < T_world_cam.size(); ++i)
+    if (registered[i]) c.push_back(T_world_cam[i].translation());
+  if (!ps.views[0].up) return;
+  const auto axis = axisFromCameraCentres(c, T_world_cam[0].linear() * *ps.views[0].up);
+  if (!axis || !(axis->radius > 0.1) || axis->rms > 0.05) {
+    rec.warnings.push_back("turntable axis not found from the camera centres: pot and stalk base stay removed");
+    return;
+  }
+  const Eigen::Vector3d axis_point = axis->point, n = axis->direction;
+  const double radius = axis->radius;
+  const auto rays = pixelRays(scan.depth_intrinsics);
+  // Candidates per view; the turntable's top is the lowest 2nd percentile of the static points
+  // in the ring just outside `axis_radius`.
+  std::vector<std::vector<std::pair<int, double>>> cand(ps.views.size());  // pixel, height
+  std::vector<double> ring;
+  for (size_t i = 0; i < ps.views.size(); ++i) {
+    PreparedView& v = ps.views[i];
+    if (!registered[i] || v.with_static.empty()) continue;
+    for (int k = 0; k < int(v.with_static.total()); ++k) {
+      const uint16_t d = v.with_static.at<uint16_t>(k), now = v.frame.depth.at<uint16_t>(k);
+      if (d == 0 || now != 0) continue;
+      const Eigen::Vector3d p = T_world_cam[i] * (rays[size_t(k)].cast<double>() * (d / scan.depth_scale)) - axis_point;
+      const double h = p.dot(n), r = (p - h * n).norm();
+      if (r < o.axis_radius) cand[i].emplace_back(k, h);
+      else if (r < o.axis_radius + 0.05) ring.push_back(h);
+    }
+  }
+  double top = -1e9;
+  if (ring.size() > 50) {
+    std::nth_element(ring.begin(), ring.begin() + long(ring.size() / 50), ring.end());
+    top = ring[ring.size() / 50] + 0.01;
+  }
+  size_t restored = 0;
+  for (size_t i = 0; i < ps.views.size(); ++i) {
+    if (cand[i].empty()) continue;
+    PreparedView& v = ps.views[i];
+    cv::Mat depth = v.frame.depth.clone();
+    for (const auto& [k, h] : cand[i])
+      if (h > top) depth.at<uint16_t>(k) = v.with_static.at<uint16_t>(k), ++restored;
+    Frame f = v.frame;
+    f.depth = depth;
+    ViewPreprocessingOptions p = o.preprocessing;
+    p.max_depth = o.max_depth;
+    p.remove_plane = false;
+    v.cloud = preprocessView(f, scan, p);
+    v.frame.depth = keptDepth(f, v.cloud, scan.depth_intrinsics);
+  }
+  rec.warnings.push_back("turntable axis found (camera circle radius " + std::to_string(radius) + " m): " +
+                         std::to_string(restored) + " static pixels near it restored for fusion");
+}
+
+void fuseViews(const Scan& scan, const std::vector<PreparedView>& views, const ReconstructionOptions& o, Reconstruction& rec,
+               StageClock& clock) {
+  const size_t n = views.size();
+  TsdfVolume volume(o.tsdf);
+  PointCloud merged;
+  for (size_t i = 0; i < n; ++i) {
+    if (!rec.registered[i] || views[i].cloud.empty()) continue;
+    cv::Mat color;
+    if (!views[i].frame.color.empty()) {
+      if (scan.color_registered) {
+        color = views[i].frame.color;
+      } else {  // colour per depth pixel through the extrinsic, occlusion-tested
+        DepthToCloudOptions d;
+        d.organized = true;
+        const PointCloud org = depthToCloud(views[i].frame, scan, d);
+        color = cv::Mat::zeros(views[i].frame.depth.size(), CV_8UC3);
+        if (org.hasColors())
+          for (size_t k = 0; k < org.size(); ++k)
+            color.at<cv::Vec3b>(int(k) / color.cols, int(k) % color.cols) = cv::Vec3b(org.colors[k].b, org.colors[k].g, org.colors[k].r);
+      }
+    }
+    volume.integrate(views[i].frame.depth, scan.depth_scale, scan.depth_intrinsics, rec.T_world_cam[i], color);
+    PointCloud c = views[i].cloud;
+    c.transform(rec.T_world_cam[i]);
+    merged.append(c);
+    if (o.progress) o.progress("fusion", int(i) + 1, int(n));
+  }
+  rec.mesh = volume.extractMesh(o.mesh_min_views);
+  clock.lap("tsdf + mesh");
+  // The views' normals face their own cameras; moved with the points they stay outward-facing.
+  rec.cloud = removeStatisticalOutliers(voxelDownsample(merged, o.cloud_voxel), 20, 2.0);
+  clock.lap("fused cloud");
+}
+
+}  // namespace plantrec::detail

@@ -1,0 +1,44 @@
+// The views of a scan made ready for registration and fusion: frames loaded and preprocessed,
+// the static background of a turntable removed (and, once registered, the pot and stalk base
+// about its axis brought back), then the registered views fused into mesh and cloud.
+// Internal to fuse/: reconstruction.cpp is its one user.
+#pragma once
+
+#include <optional>
+#include <vector>
+
+#include "capture/frame.hpp"
+#include "capture/point_cloud.hpp"
+#include "fuse/reconstruction.hpp"
+#include "register/stage_clock.hpp"
+
+namespace plantrec::detail {
+
+struct PreparedView {
+  Frame frame;            // depth masked to what preprocessing kept (the plant)
+  PointCloud cloud;       // camera frame, with normals
+  std::optional<Eigen::Vector3d> up;
+  cv::Mat raw_depth;      // as recorded, for the free-space test
+  cv::Mat with_static;    // turntable: kept depth before the static background went
+};
+
+struct PreparedScan {
+  std::vector<PreparedView> views;
+  bool turntable = false;
+};
+
+// Frames, preprocessing, static background (turntable scans).
+PreparedScan prepareViews(const Scan& scan, const ReconstructionOptions& o, Reconstruction& rec);
+
+// Turntable scans lose, with the static background, what is round about the turntable axis
+// (pot, stalk base): it looks the same in every frame. Once the views are registered, the axis
+// is the normal through the centre of the circle of camera centres (axisFromCameraCentres);
+// static pixels within `axis_radius` of it and above the turntable's top come back for the fusion.
+void restoreAxisPixels(const Scan& scan, PreparedScan& ps, const std::vector<Eigen::Isometry3d>& T_world_cam,
+                       const std::vector<bool>& registered, const ReconstructionOptions& o, Reconstruction& rec);
+
+// TSDF mesh and merged cloud of the registered views.
+void fuseViews(const Scan& scan, const std::vector<PreparedView>& views, const ReconstructionOptions& o, Reconstruction& rec,
+               StageClock& clock);
+
+}  // namespace plantrec::detail
