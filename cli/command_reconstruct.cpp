@@ -20,7 +20,8 @@ namespace {
 struct ReconstructArgs {
   ScanArgument scan;
   std::string output, method = "gnc-icp";
-  double voxel = 0.01, fine_voxel = 0.004, tsdf_voxel = 0.003, truncation = 0.012, max_depth = 2.5;
+  double voxel = 0.01, fine_voxel = ReconstructionOptions{}.registration.fine_voxel, tsdf_voxel = 0.003,
+         truncation = 0.012, max_depth = 2.5;
   uint64_t seed = 1;
   int mesh_min_views = ReconstructionOptions{}.mesh_min_views;
   bool no_ceiling = false, static_background = false, keep_plane = false, no_axis_restore = false;
