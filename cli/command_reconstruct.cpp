@@ -75,6 +75,7 @@ void runReconstruct(const ReconstructArgs& a) {
   };
   const auto start = std::chrono::steady_clock::now();
   const Reconstruction rec = reconstructScan(scan, o);
+  const double reconstruction_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (terminal) std::fprintf(stderr, "\n");
   std::optional<ReconstructionEvaluation> ev;
   if (scan.hasTruthPoses() && !scan.groundtruth_dir.empty()) {
@@ -106,8 +107,10 @@ void runReconstruct(const ReconstructArgs& a) {
   std::printf("  edges          %zu (%d loop closures): %d kept, %d rejected by the pose graph\n", rec.edges.size(), loops, kept, rejected);
   for (const auto& e : rec.edges)
     if (!e.kept) std::printf("    rejected     %d -> %d%s\n", e.edge.source, e.edge.target, e.injected ? " (injected)" : "");
-  std::printf("  time           %.2f s:", total);
+  std::printf("  time           %.2f s:", reconstruction_s);
   for (const auto& t : rec.times) std::printf(" %s %.2f;", t.stage.c_str(), t.seconds);
+  std::printf(" then %s%.2f s", ev ? (a.no_ceiling ? "evaluation + writing " : "evaluation, ceiling + writing ") : "writing ",
+              total - reconstruction_s);
   std::printf("\n  model          %zu cloud points, %zu mesh triangles\n", rec.cloud.size(), rec.mesh.triangles.size());
   for (const auto& w : rec.warnings) std::printf("  warning        %s\n", w.c_str());
   if (ev) printEvaluation(*ev);
