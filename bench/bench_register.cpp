@@ -58,7 +58,10 @@ void preprocessPair(View& source, View& target, const Scan& meta, bool turntable
   } else {
     for (const View* v : {&source, &target}) {
       ViewPreprocessingReport report;
-      views.push_back({preprocessView(v->frame, meta, p, &report), report.up});
+      PreprocessedView pv;
+      pv.cloud = preprocessView(v->frame, meta, p, &report);
+      pv.up = report.up;
+      views.push_back(pv);
     }
   }
   for (int k = 0; k < 2; ++k) {

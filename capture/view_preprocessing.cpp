@@ -47,16 +47,19 @@ cv::Mat keptDepth(const Frame& f, const PointCloud& cloud, const CameraIntrinsic
 }
 
 FixedCameraViews preprocessFixedCameraViews(const std::vector<Frame>& frames, const Scan& scan,
-                                            const ViewPreprocessingOptions& options, size_t views) {
+                                            const ViewPreprocessingOptions& options, size_t views,
+                                            const std::function<void(int, int)>& progress, bool find_axis) {
   FixedCameraViews out;
   out.views.resize(std::min(views, frames.size()));
   std::vector<cv::Mat> kept, moving;
   for (size_t i = 0; i < frames.size(); ++i) {
     ViewPreprocessingReport report;
-    const PointCloud first = preprocessView(frames[i], scan, options, &report);
+    const bool any = cv::countNonZero(frames[i].depth) > 0;
+    const PointCloud first = any ? preprocessView(frames[i], scan, options, &report) : PointCloud{};
     if (i < out.views.size()) out.views[i].up = report.up;
     kept.push_back(keptDepth(frames[i], first, scan.depth_intrinsics));  // floor, range, outliers gone
     moving.push_back(kept.back().clone());
+    if (progress) progress(int(i) + 1, int(frames.size()));
   }
   removeStaticBackground(moving, scan.depth_scale);
   ViewPreprocessingOptions second = options;
@@ -65,8 +68,10 @@ FixedCameraViews preprocessFixedCameraViews(const std::vector<Frame>& frames, co
     Frame f = frames[i];
     f.depth = moving[i];
     out.views[i].cloud = cv::countNonZero(f.depth) ? preprocessView(f, scan, second) : PointCloud{};
+    out.views[i].kept_depth = kept[i];
+    out.views[i].moving_depth = keptDepth(f, out.views[i].cloud, scan.depth_intrinsics);
   }
-  if (!frames.empty() && out.views[0].up) {
+  if (find_axis && !frames.empty() && out.views[0].up) {
     Frame still = frames[0];
     still.depth = kept[0].clone();
     still.depth.setTo(0, moving[0] > 0);

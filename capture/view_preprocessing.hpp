@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -50,6 +51,8 @@ cv::Mat keptDepth(const Frame& frame, const PointCloud& cloud, const CameraIntri
 struct PreprocessedView {
   PointCloud cloud;
   std::optional<Eigen::Vector3f> up;  // the floor's normal in this camera's frame
+  cv::Mat kept_depth;    // preprocessFixedCameraViews: the depth its first pass kept (static parts too)
+  cv::Mat moving_depth;  // ... and the depth behind `cloud` (keptDepth of the second pass)
 };
 
 // Views from a fixed camera (a turntable): each frame preprocessed whole first (the floor's
@@ -65,7 +68,10 @@ struct FixedCameraViews {
   std::vector<PreprocessedView> views;
   std::optional<TurntableAxis> axis;  // in the (one) camera's frame
 };
+// `progress(done, total)` after each frame's first pass (the slow part); `find_axis` false
+// skips the axis (0.2-0.3 s).
 FixedCameraViews preprocessFixedCameraViews(const std::vector<Frame>& frames, const Scan& scan,
-                                            const ViewPreprocessingOptions& options, size_t views = SIZE_MAX);
+                                            const ViewPreprocessingOptions& options, size_t views = SIZE_MAX,
+                                            const std::function<void(int, int)>& progress = {}, bool find_axis = true);
 
 }  // namespace plantrec

@@ -25,36 +25,33 @@ PreparedScan prepareViews(const Scan& scan, const ReconstructionOptions& o, Reco
     views[i].raw_depth = views[i].frame.depth;
     progress("load", int(i) + 1, int(n));
   }
-  auto preprocess = [&](size_t i, const cv::Mat& depth, bool remove_plane) {
-    Frame f = views[i].frame;
-    f.depth = depth;
-    ViewPreprocessingOptions p = o.preprocessing;
-    p.max_depth = o.max_depth;
-    p.remove_plane = remove_plane;
-    ViewPreprocessingReport report;
-    views[i].cloud = cv::countNonZero(f.depth) ? preprocessView(f, scan, p, &report) : PointCloud{};
-    if (report.up) views[i].up = report.up->cast<double>();
-    views[i].frame.depth = keptDepth(f, views[i].cloud, scan.depth_intrinsics);
-  };
-  for (size_t i = 0; i < n; ++i) {
-    preprocess(i, views[i].raw_depth, o.preprocessing.remove_plane);
-    progress("preprocess", int(i) + 1, int(n));
-  }
+  ViewPreprocessingOptions p = o.preprocessing;
+  p.max_depth = o.max_depth;
   // A fixed camera (turntable): what stays in place from frame to frame (pot, turntable, room)
   // goes; only what moves is registered and fused. (Detecting it from the images is not safe:
   // in an orbit at one height a centred, round pot also looks the same in every frame.)
   ps.turntable = o.static_background.value_or(scan.rig == "turntable");
-  {
-    std::vector<cv::Mat> kept;
-    for (const auto& v : views) kept.push_back(v.frame.depth.clone());
-    if (ps.turntable) {
-      for (size_t i = 0; i < n; ++i) views[i].with_static = kept[i].clone();
-      removeStaticBackground(kept, scan.depth_scale);
-      for (size_t i = 0; i < n; ++i) {
-        const std::optional<Eigen::Vector3d> up = views[i].up;
-        preprocess(i, kept[i], false);
-        views[i].up = up;
-      }
+  if (ps.turntable) {
+    std::vector<Frame> frames;
+    for (const auto& v : views) frames.push_back(v.frame);
+    const FixedCameraViews fixed =
+        preprocessFixedCameraViews(frames, scan, p, n, [&](int done, int total) { progress("preprocess", done, total); },
+                                   false);  // the axis comes later, from the registered cameras
+    for (size_t i = 0; i < n; ++i) {
+      const PreprocessedView& f = fixed.views[i];
+      views[i].cloud = f.cloud;
+      if (f.up) views[i].up = f.up->cast<double>();
+      views[i].with_static = f.kept_depth;
+      views[i].frame.depth = f.moving_depth;
+    }
+  } else {
+    for (size_t i = 0; i < n; ++i) {
+      ViewPreprocessingReport report;
+      Frame& f = views[i].frame;
+      views[i].cloud = cv::countNonZero(f.depth) ? preprocessView(f, scan, p, &report) : PointCloud{};
+      if (report.up) views[i].up = report.up->cast<double>();
+      f.depth = keptDepth(f, views[i].cloud, scan.depth_intrinsics);
+      progress("preprocess", int(i) + 1, int(n));
     }
   }
   size_t with_depth = 0;
