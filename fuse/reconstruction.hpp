@@ -23,7 +23,7 @@ struct ReconstructionOptions {
     // Finer than a single pair's default (4 mm): the rotation error of a view moves the plant
     // by error × distance. Bench fuse, fine voxel 4 / 3 / 2 mm: ATE 1.09 / 0.94 / 0.70 mm
     // (2x12 orbit), cloud F@5mm at 2x noise 0.904 / 0.917 / 0.924 (ceiling 0.947); 2 mm put
-    // the turntable's worst view at 3.35 mm, 3 mm at 2.87 mm; +0.1-0.8 s.
+    // the turntable's worst view at 3.35 mm, 3 mm at 2.87 mm; 3 mm costs at most +0.5 s.
     registration.fine_voxel = 0.003;
   }
   RegistrationOptions registration;        // method, voxels, seed

@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include "capture/preprocess.hpp"
 #include "register/voxel_hash_map.hpp"
 
 namespace plantrec {
@@ -61,13 +60,6 @@ NormalEquations buildSystem(const PointCloud& source, const PointCloud& target, 
 
 }  // namespace
 
-std::vector<IcpScale> coarseToFine(double coarse_voxel, double fine_voxel) {
-  std::vector<IcpScale> scales;
-  for (double v = coarse_voxel; v > 0.99 * fine_voxel; v *= 0.5) scales.push_back({v, 3 * v, 30});
-  if (scales.empty()) scales.push_back({fine_voxel, 3 * fine_voxel, 30});
-  return scales;
-}
-
 IcpOutcome pointToPlaneScale(const PointCloud& source, const PointCloud& target, const Eigen::Isometry3d& initial,
                              const IcpScale& scale) {
   IcpOutcome out;
@@ -85,22 +77,6 @@ IcpOutcome pointToPlaneScale(const PointCloud& source, const PointCloud& target,
     if (!dx.allFinite()) break;
     out.T_target_source = increment(dx) * out.T_target_source;
     if (dx.head<3>().norm() < 1e-5 && dx.tail<3>().norm() < 1e-5) break;  // < 0.0006° and 0.01 mm
-  }
-  return out;
-}
-
-IcpOutcome refinePointToPlane(const PointCloud& source, const PointCloud& target, const Eigen::Isometry3d& initial,
-                              const std::vector<IcpScale>& scales) {
-  IcpOutcome out;
-  out.T_target_source = initial;
-  for (const IcpScale& s : scales) {
-    const PointCloud src = voxelDownsample(source, s.voxel);
-    PointCloud tgt = voxelDownsample(target, s.voxel);
-    estimateNormals(tgt, 2.5 * s.voxel, Eigen::Vector3f::Zero());
-    const IcpOutcome o = pointToPlaneScale(src, tgt, out.T_target_source, s);
-    out.T_target_source = o.T_target_source;
-    out.iterations += o.iterations;
-    out.correspondences = o.correspondences;
   }
   return out;
 }

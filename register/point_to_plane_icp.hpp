@@ -1,5 +1,6 @@
-// Robust point-to-plane ICP, coarse to fine: Gauss–Newton on r = n_q · (T p − q) with a
-// Geman–McClure kernel, correspondences by a voxel hash within a shrinking radius.
+// Robust point-to-plane ICP at one scale: Gauss–Newton on r = n_q · (T p − q) with a
+// Geman–McClure kernel, correspondences by a voxel hash within the scale's radius. gnc-icp runs
+// it coarse to fine on grids it builds once.
 #pragma once
 
 #include <Eigen/Geometry>
@@ -10,13 +11,10 @@
 namespace plantrec {
 
 struct IcpScale {
-  double voxel = 0.01;         // downsampling of both clouds at this scale, m
+  double voxel = 0.01;         // the grid both clouds were downsampled to, m
   double max_distance = 0.03;  // correspondence radius, m
   int max_iterations = 30;
 };
-
-// Scales from `coarse_voxel` down by halves to `fine_voxel`, radius 3 voxels each.
-std::vector<IcpScale> coarseToFine(double coarse_voxel, double fine_voxel);
 
 struct IcpOutcome {
   Eigen::Isometry3d T_target_source = Eigen::Isometry3d::Identity();
@@ -24,12 +22,8 @@ struct IcpOutcome {
   size_t correspondences = 0;  // at the last iteration
 };
 
-// Refines `initial`. Target normals are estimated at each scale. Deterministic whatever the
-// thread count (sums are taken block by block in a fixed order).
-IcpOutcome refinePointToPlane(const PointCloud& source, const PointCloud& target, const Eigen::Isometry3d& initial,
-                              const std::vector<IcpScale>& scales);
-
-// One ICP scale on already downsampled clouds (target with normals); the building block.
+// Refines `initial` on already downsampled clouds (target with normals). Deterministic whatever
+// the thread count (sums are taken block by block in a fixed order).
 IcpOutcome pointToPlaneScale(const PointCloud& source, const PointCloud& target, const Eigen::Isometry3d& initial,
                              const IcpScale& scale);
 
