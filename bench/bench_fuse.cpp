@@ -36,7 +36,7 @@ void benchFusion(const BenchOptions& opt) {
   cases.erase(std::remove_if(cases.begin(), cases.end(), [&](const Case& c) { return std::string(c.name).find(opt.filter) == std::string::npos; }),
               cases.end());
   std::printf("\n## Reconstruction of simulated scans (%d threads)\n\n", threads());
-  std::printf("| scan | views registered | worst view error | ATE | F@5mm cloud (ceiling) | F@5mm mesh (ceiling) | time: preprocess / odometry / loops / graph / tsdf / cloud | total |\n");
+  std::printf("| scan | views registered | worst view error | ATE | F@5mm cloud (ceiling) | F@5mm mesh (ceiling) | time: preprocess / odometry / loops / graph / refine / tsdf / cloud | total |\n");
   std::printf("|---|---|---|---|---|---|---|---|\n");
   const std::filesystem::path root = std::filesystem::temp_directory_path() / "plantrec-bench-fuse";
   for (const Case& c : cases) {
@@ -74,11 +74,11 @@ void benchFusion(const BenchOptions& opt) {
         if (s.stage == stage) return s.seconds;
       return 0.0;
     };
-    std::printf("| %s | %d/%zu | %.3f deg, %.2f mm | %.2f mm | %.3f (%.3f) | %.3f (%.3f) | %.1f / %.1f / %.1f / %.2f / %.1f / %.1f s | %.1f s |\n",
+    std::printf("| %s | %d/%zu | %.3f deg, %.2f mm | %.2f mm | %.3f (%.3f) | %.3f (%.3f) | %.1f / %.1f / %.1f / %.2f / %.2f / %.1f / %.1f s | %.1f s |\n",
                 c.name, registered, scan.frames.size(), ev.trajectory.max_rotation_deg, ev.trajectory.max_translation_mm,
                 ev.trajectory.ate_rmse_mm, ev.cloud->scores[0].f, cev.cloud->scores[0].f, ev.mesh->scores[0].f,
                 cev.mesh->scores[0].f, t("load + preprocess"), t("odometry"), t("loop closures"), t("pose graph"),
-                t("tsdf + mesh"), t("fused cloud"), total);
+                t("multiview refinement"), t("tsdf + mesh"), t("fused cloud"), total);
     std::filesystem::remove_all(dir);
   }
   std::printf("targets: 24 views in under 10 s; every view within 0.5 deg and 3 mm; F@5mm >= 0.98 of the ceiling\n");

@@ -118,7 +118,21 @@ Reconstruction reconstructScan(const Scan& scan, const ReconstructionOptions& o,
   for (size_t e = 0; e < rec.edges.size(); ++e) rec.edges[e].kept = g.edge_kept[e];
   clock.lap("pose graph");
 
-  // 5. Fusion of the registered views (turntable: with what is round about the axis).
+  // 5. Each view once more onto the overlapping others, placed with the graph's poses.
+  if (o.refinement.rounds > 0) {
+    MultiviewRefinementOptions mo = o.refinement;
+    mo.fix_first = !scan.hasKnownPoses();
+    std::vector<PointCloud> clouds;
+    for (const auto& v : views) clouds.push_back(v.cloud);
+    const MultiviewRefinementResult m = refineViewsAgainstModel(clouds, rec.T_world_cam, rec.registered, mo);
+    rec.T_world_cam = m.T_world_cam;
+    if (m.corrections_rejected > 0)
+      rec.warnings.push_back("multiview refinement: " + std::to_string(m.corrections_rejected) +
+                             " corrections larger than a refinement were not applied");
+    clock.lap("multiview refinement");
+  }
+
+  // 6. Fusion of the registered views (turntable: with what is round about the axis).
   if (ps.turntable && o.restore_axis) {
     detail::restoreAxisPixels(scan, ps, rec.T_world_cam, rec.registered, o, rec);
     clock.lap("turntable axis");

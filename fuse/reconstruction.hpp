@@ -10,6 +10,7 @@
 
 #include "capture/scan.hpp"
 #include "capture/view_preprocessing.hpp"
+#include "fuse/multiview_refinement.hpp"
 #include "fuse/pose_graph.hpp"
 #include "fuse/tsdf_volume.hpp"
 #include "register/registration.hpp"
@@ -38,6 +39,8 @@ struct ReconstructionOptions {
   double cloud_voxel = 0.002;              // fused cloud grid, m
   double loop_closure_max_angle_deg = 50;  // between the optical axes
   int loop_closures_per_view = 3;
+  // After the pose graph, each view onto the overlapping others (multiview_refinement.hpp).
+  MultiviewRefinementOptions refinement;
   // A fixed camera before a turntable (scan.json "rig": "turntable", or set here): what stays
   // in place from frame to frame (room, pot, turntable) is removed before registration.
   std::optional<bool> static_background;

@@ -8,7 +8,7 @@
 namespace plantrec {
 
 VoxelHashMap::VoxelHashMap(const std::vector<Eigen::Vector3f>& points, double max_distance)
-    : points_(points), max_distance_(max_distance), inv_(float(1.0 / max_distance)) {
+    : max_distance_(max_distance), inv_(float(1.0 / max_distance)) {
   if (!(max_distance > 0)) throw std::invalid_argument("VoxelHashMap: the search radius must be positive");
   std::vector<std::pair<uint64_t, uint32_t>> keyed;
   keyed.reserve(points.size());
@@ -20,9 +20,11 @@ VoxelHashMap::VoxelHashMap(const std::vector<Eigen::Vector3f>& points, double ma
   }
   std::sort(keyed.begin(), keyed.end());
   order_.resize(keyed.size());
+  sorted_.resize(keyed.size());
   for (size_t b = 0; b < keyed.size();) {
     size_t e = b;
-    while (e < keyed.size() && keyed[e].first == keyed[b].first) order_[e] = keyed[e].second, ++e;
+    while (e < keyed.size() && keyed[e].first == keyed[b].first)
+      order_[e] = keyed[e].second, sorted_[e] = points[keyed[e].second], ++e;
     cells_.insert(keyed[b].first, uint32_t(begin_.size()));
     begin_.push_back(uint32_t(b));
     b = e;
@@ -31,20 +33,37 @@ VoxelHashMap::VoxelHashMap(const std::vector<Eigen::Vector3f>& points, double ma
 }
 
 int VoxelHashMap::nearest(const Eigen::Vector3f& q, float* d2_out) const {
-  const int x = int(std::floor(q.x() * inv_)), y = int(std::floor(q.y() * inv_)), z = int(std::floor(q.z() * inv_));
+  const Eigen::Vector3f g = q * inv_;
+  const int x = int(std::floor(g.x())), y = int(std::floor(g.y())), z = int(std::floor(g.z()));
+  // Distance from q to the faces of its voxel, below and above along each axis (metres, squared).
+  const float size = float(max_distance_);
+  const float fx = g.x() - float(x), fy = g.y() - float(y), fz = g.z() - float(z);
+  const float lo[3] = {fx * fx * size * size, fy * fy * size * size, fz * fz * size * size};
+  const float hi[3] = {(1 - fx) * (1 - fx) * size * size, (1 - fy) * (1 - fy) * size * size, (1 - fz) * (1 - fz) * size * size};
   float best = float(max_distance_ * max_distance_);
   int best_i = -1;
+  auto visit = [&](int dx, int dy, int dz) {
+    const uint32_t c = cells_.find(key(x + dx, y + dy, z + dz));
+    if (c == FlatHashIndex::kNone) return;
+    for (uint32_t k = begin_[c]; k < begin_[c + 1]; ++k) {
+      const float d2 = (sorted_[k] - q).squaredNorm();
+      if (d2 > best) continue;
+      const uint32_t i = order_[k];
+      // Ties go to the lower index, so the answer does not depend on the visiting order.
+      if (d2 < best || (best_i >= 0 && int(i) < best_i)) best = d2, best_i = int(i);
+    }
+  };
+  visit(0, 0, 0);  // q's own voxel first: its nearest point usually rules out most of the other 26
   for (int dx = -1; dx <= 1; ++dx)
     for (int dy = -1; dy <= 1; ++dy)
       for (int dz = -1; dz <= 1; ++dz) {
-        const uint32_t c = cells_.find(key(x + dx, y + dy, z + dz));
-        if (c == FlatHashIndex::kNone) continue;
-        for (uint32_t k = begin_[c]; k < begin_[c + 1]; ++k) {
-          const uint32_t i = order_[k];
-          const float d2 = (points_[i] - q).squaredNorm();
-          // Ties go to the lower index, so the answer does not depend on the visiting order.
-          if (d2 < best || (d2 == best && best_i >= 0 && int(i) < best_i)) best = d2, best_i = int(i);
-        }
+        if (dx == 0 && dy == 0 && dz == 0) continue;
+        // The squared distance from q to that voxel's box; a voxel farther than the best point
+        // so far cannot hold a nearer one.
+        const float box = (dx < 0 ? lo[0] : dx > 0 ? hi[0] : 0.f) + (dy < 0 ? lo[1] : dy > 0 ? hi[1] : 0.f) +
+                          (dz < 0 ? lo[2] : dz > 0 ? hi[2] : 0.f);
+        if (box > best * 1.0001f) continue;
+        visit(dx, dy, dz);
       }
   if (d2_out) *d2_out = best;
   return best_i;

@@ -13,7 +13,8 @@ namespace plantrec {
 
 class VoxelHashMap {
  public:
-  // Indexes `points` (kept by reference: they must outlive the map) for radius `max_distance`.
+  // Indexes `points` (copied, in voxel order: a cell's points lie side by side in memory) for
+  // radius `max_distance`.
   VoxelHashMap(const std::vector<Eigen::Vector3f>& points, double max_distance);
   // Index of the nearest point within max_distance of q, or -1; squared distance in `d2`.
   int nearest(const Eigen::Vector3f& q, float* d2 = nullptr) const;
@@ -24,12 +25,13 @@ class VoxelHashMap {
     // Packed 21-bit wrapped voxel coordinates: unique within a million voxels per axis.
     return (uint64_t(uint32_t(x) & 0x1fffff) << 42) | (uint64_t(uint32_t(y) & 0x1fffff) << 21) | uint64_t(uint32_t(z) & 0x1fffff);
   }
-  const std::vector<Eigen::Vector3f>& points_;
   double max_distance_;
   float inv_;
-  // Voxel -> cell c, whose points are order_[begin_[c], begin_[c + 1]) (points sorted by voxel).
+  // Voxel -> cell c, whose points are sorted_[begin_[c], begin_[c + 1]), with their indices in
+  // the input at order_[...].
   FlatHashIndex cells_;
   std::vector<uint32_t> begin_, order_;
+  std::vector<Eigen::Vector3f> sorted_;
 };
 
 }  // namespace plantrec

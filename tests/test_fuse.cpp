@@ -5,6 +5,8 @@
 #include "capture/image_io.hpp"
 #include "capture/surface_model.hpp"
 #include "eval/reconstruction_evaluation.hpp"
+#include "eval/pose_error.hpp"
+#include "fuse/multiview_refinement.hpp"
 #include "fuse/pose_graph.hpp"
 #include "fuse/reconstruction.hpp"
 #include "fuse/tsdf_volume.hpp"
@@ -47,7 +49,89 @@ std::vector<Eigen::Isometry3d> truthOf(const Scan& s) {
   return t;
 }
 
+// The faces of a 30 x 20 x 10 cm box on a 3 mm grid, as seen from `views` cameras 30° apart on a
+// circle of 1 m about it (each view holds the whole box, in its camera frame, with normals).
+struct BoxViews {
+  std::vector<PointCloud> clouds;
+  std::vector<Eigen::Isometry3d> T_world_cam;
+};
+BoxViews boxViews(int views) {
+  PointCloud world;
+  const Eigen::Vector3f half(0.15f, 0.10f, 0.05f);
+  for (int axis = 0; axis < 3; ++axis)
+    for (float side : {-1.f, 1.f}) {
+      const int a = (axis + 1) % 3, b = (axis + 2) % 3;
+      for (float s = -half[a]; s <= half[a]; s += 0.003f)
+        for (float t = -half[b]; t <= half[b]; t += 0.003f) {
+          Eigen::Vector3f p, n = Eigen::Vector3f::Zero();
+          p[axis] = side * half[axis], p[a] = s, p[b] = t, n[axis] = side;
+          world.points.push_back(p);
+          world.normals.push_back(n);
+        }
+    }
+  BoxViews out;
+  for (int k = 0; k < views; ++k) {
+    const double phi = k * M_PI / 6;
+    const Eigen::Vector3d c(std::cos(phi), std::sin(phi), 0.3), z = -c.normalized();
+    const Eigen::Vector3d x = Eigen::Vector3d::UnitZ().cross(z).normalized(), y = z.cross(x);
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.linear() << x, y, z;
+    T.translation() = c;
+    PointCloud cam = world;
+    cam.transform(T.inverse());
+    out.clouds.push_back(cam);
+    out.T_world_cam.push_back(T);
+  }
+  return out;
+}
+
+Eigen::Isometry3d nudged(const Eigen::Isometry3d& T, double deg, const Eigen::Vector3d& t) {
+  Eigen::Isometry3d d = Eigen::Isometry3d::Identity();
+  d.linear() = Eigen::AngleAxisd(deg * M_PI / 180, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  d.translation() = t;
+  return T * d;
+}
+
 }  // namespace
+
+TEST(MultiviewRefinement, AViewSlightlyOffComesBackOntoTheOthersAndTheFirstHoldsTheGauge) {
+  const BoxViews box = boxViews(6);
+  std::vector<Eigen::Isometry3d> T = box.T_world_cam;
+  T[3] = nudged(T[3], 0.4, Eigen::Vector3d(0.003, -0.002, 0.001));
+  const MultiviewRefinementOptions o;
+  const auto r = refineViewsAgainstModel(box.clouds, T, std::vector<bool>(6, true), o);
+  EXPECT_EQ(r.corrections_rejected, 0);
+  EXPECT_TRUE(r.T_world_cam[0].isApprox(box.T_world_cam[0]));
+  const PoseError e = poseError(r.T_world_cam[3], box.T_world_cam[3]);
+  EXPECT_LT(e.rotation_deg, 0.05);
+  EXPECT_LT(e.translation_mm, 0.3);
+  // The views that were right stay near: a round measures every correction from the same poses,
+  // so the neighbours of the wrong view (half of their model) follow it by about a tenth of its
+  // 3.7 mm, and the views farther away not at all.
+  for (int v : {1, 2, 4, 5}) {
+    const PoseError ev = poseError(r.T_world_cam[size_t(v)], box.T_world_cam[size_t(v)]);
+    EXPECT_LT(ev.rotation_deg, 0.05) << "view " << v;
+    EXPECT_LT(ev.translation_mm, v == 2 || v == 4 ? 0.5 : 0.05) << "view " << v;
+  }
+}
+
+TEST(MultiviewRefinement, ACorrectionLargerThanARefinementIsNotAppliedAndIsCounted) {
+  const BoxViews box = boxViews(4);
+  std::vector<Eigen::Isometry3d> T = box.T_world_cam;
+  T[2] = nudged(T[2], 0.0, Eigen::Vector3d(0.02, 0, 0));  // 2 cm: more than max_correction_m
+  const auto r = refineViewsAgainstModel(box.clouds, T, std::vector<bool>(4, true), MultiviewRefinementOptions{});
+  EXPECT_GE(r.corrections_rejected, 1);
+  EXPECT_TRUE(r.T_world_cam[2].isApprox(T[2]));
+}
+
+TEST(MultiviewRefinement, UnregisteredViewsNeitherMoveNorPullOnTheOthers) {
+  const BoxViews box = boxViews(4);
+  std::vector<Eigen::Isometry3d> T = box.T_world_cam;
+  T[1] = nudged(T[1], 5.0, Eigen::Vector3d(0.05, 0, 0));  // wrong, and not registered
+  const auto r = refineViewsAgainstModel(box.clouds, T, {true, false, true, true}, MultiviewRefinementOptions{});
+  EXPECT_TRUE(r.T_world_cam[1].isApprox(T[1]));
+  for (int v : {2, 3}) EXPECT_LT(poseError(r.T_world_cam[size_t(v)], box.T_world_cam[size_t(v)]).rotation_deg, 0.01);
+}
 
 TEST(PoseGraph, AWrongEdgeIsSwitchedOffAndTheRestHolds) {
   // A square of four poses with all relative edges right but one, which is off by 20 cm.
