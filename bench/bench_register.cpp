@@ -11,6 +11,7 @@
 #include "capture/trajectory.hpp"
 #include "capture/view_preprocessing.hpp"
 #include "eval/pose_error.hpp"
+#include "register/fpfh_matching.hpp"
 #include "register/registration.hpp"
 #include "sim/plant_generator.hpp"
 #include "sim/ray_scene.hpp"
@@ -140,7 +141,15 @@ void paperTable(const BenchOptions& opt) {
     o.target_view = TargetView{meta.depth_intrinsics, tgt.frame.depth, 1000.0};
     o.source_up = src.up;
     o.target_up = tgt.up;
-    const RegistrationResult r = registerPair(src.cloud, tgt.cloud, o);
+    RegistrationResult r = registerPair(src.cloud, tgt.cloud, o);
+    if (m == RegistrationMethod::GncIcp) {
+      // gnc-icp takes a fraction of a second, where a busy moment of the shared machine weighs:
+      // the run of median time of five (the same result each time: it is deterministic).
+      std::vector<RegistrationResult> runs{r};
+      for (int k = 0; k < 4; ++k) runs.push_back(registerPair(src.cloud, tgt.cloud, o));
+      std::sort(runs.begin(), runs.end(), [](const auto& a, const auto& b) { return a.totalSeconds() < b.totalSeconds(); });
+      r = runs[2];
+    }
     const PoseError e = poseError(r.T_target_source, truth);
     times[registrationMethodName(m)] = r.totalSeconds();
     if (m == RegistrationMethod::GncIcp)
@@ -150,7 +159,14 @@ void paperTable(const BenchOptions& opt) {
                 r.totalSeconds(), verdictName(r.verdict));
   }
   std::printf("| paper, as published (PCL 1.8.1, 78,230 points) | icp 3.42 cm, 66.3 s; NARF+FPFH+SAC-IA+ICP 0.78 cm, 187.4 s | | | | |\n");
-  std::printf("\ngnc-icp stages: %s\n", stages.c_str());
+  std::printf("\ngnc-icp stages (its median run of 5): %s\n", stages.c_str());
+  // FPFH on gnc-icp's 1 cm grid of the source: PCL's FPFHEstimationOMP against fpfh.hpp's.
+  PointCloud grid = voxelDownsample(src.cloud, 0.01);
+  estimateNormals(grid, 0.025, Eigen::Vector3f::Zero());
+  const Timing t_pcl = timeRepeated(opt.seconds, [&] { pclFpfh(grid, grid, 0.05); });
+  const Timing t_own = timeRepeated(opt.seconds, [&] { fpfhFeatures(grid, 0.05); });
+  std::printf("FPFH of %zu points (5 cm radius): PCL %.1f ms, plantrec %.1f ms (%.1fx)\n", grid.size(), 1e3 * t_pcl.median,
+              1e3 * t_own.median, t_pcl.median / t_own.median);
   std::printf("speed-up of gnc-icp over paper, same run: %.0fx (target >= 300x)\n", times["paper"] / times["gnc-icp"]);
 }
 

@@ -6,6 +6,7 @@
 #include <numeric>
 #include <stdexcept>
 
+#include "capture/flat_hash_index.hpp"
 #include "capture/preprocess.hpp"
 
 namespace plantrec {
@@ -23,31 +24,42 @@ uint64_t voxelKey(const Eigen::Vector3f& p, float inv) {
 PointCloud voxelDownsample(const PointCloud& cloud, double voxel_size) {
   if (!(voxel_size > 0)) throw std::invalid_argument("voxelDownsample: voxel size must be positive");
   const float inv = float(1.0 / voxel_size);
-  std::vector<std::pair<uint64_t, uint32_t>> keyed;
-  keyed.reserve(cloud.size());
-  for (size_t i = 0; i < cloud.size(); ++i)
-    if (cloud.points[i].allFinite()) keyed.emplace_back(voxelKey(cloud.points[i], inv), uint32_t(i));
-  std::sort(keyed.begin(), keyed.end());  // (key, index): a total order, so deterministic
-  PointCloud out;
   const bool n = cloud.hasNormals(), c = cloud.hasColors();
-  for (size_t b = 0; b < keyed.size();) {
-    size_t e = b;
-    Eigen::Vector3d sum = Eigen::Vector3d::Zero(), nsum = Eigen::Vector3d::Zero(), csum = Eigen::Vector3d::Zero();
-    for (; e < keyed.size() && keyed[e].first == keyed[b].first; ++e) {
-      const uint32_t i = keyed[e].second;
-      sum += cloud.points[i].cast<double>();
-      if (n) nsum += cloud.normals[i].cast<double>();
-      if (c) csum += Eigen::Vector3d(cloud.colors[i].r, cloud.colors[i].g, cloud.colors[i].b);
-    }
-    const double cnt = double(e - b);
-    out.points.push_back((sum / cnt).cast<float>());
-    if (n) out.normals.push_back(nsum.norm() > 0 ? Eigen::Vector3f((nsum.normalized()).cast<float>())
-                                                 : cloud.normals[keyed[b].second]);
+  // Sums per voxel in input order (one hash pass, no sort of the points); the voxels then come
+  // out in key order: the same cloud whatever the thread count or the input's memory layout.
+  struct Sums {
+    Eigen::Vector3d p = Eigen::Vector3d::Zero(), n = Eigen::Vector3d::Zero(), c = Eigen::Vector3d::Zero();
+    uint32_t count = 0, first = 0;
+  };
+  FlatHashIndex index;
+  index.reserve(cloud.size() / 4 + 16);
+  std::vector<uint64_t> keys;
+  std::vector<Sums> sums;
+  for (size_t i = 0; i < cloud.size(); ++i) {
+    if (!cloud.points[i].allFinite()) continue;
+    const uint64_t key = voxelKey(cloud.points[i], inv);
+    const uint32_t v = index.insert(key, uint32_t(sums.size()));
+    if (v == sums.size()) keys.push_back(key), sums.emplace_back(), sums.back().first = uint32_t(i);
+    Sums& s = sums[v];
+    s.p += cloud.points[i].cast<double>();
+    if (n) s.n += cloud.normals[i].cast<double>();
+    if (c) s.c += Eigen::Vector3d(cloud.colors[i].r, cloud.colors[i].g, cloud.colors[i].b);
+    ++s.count;
+  }
+  std::vector<uint32_t> order(sums.size());
+  std::iota(order.begin(), order.end(), 0u);
+  std::sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) { return keys[a] < keys[b]; });
+  PointCloud out;
+  out.points.reserve(sums.size());
+  for (uint32_t v : order) {
+    const Sums& s = sums[v];
+    const double cnt = double(s.count);
+    out.points.push_back((s.p / cnt).cast<float>());
+    if (n) out.normals.push_back(s.n.norm() > 0 ? Eigen::Vector3f(s.n.normalized().cast<float>()) : cloud.normals[s.first]);
     if (c) {
-      const Eigen::Vector3d m = csum / cnt;
+      const Eigen::Vector3d m = s.c / cnt;
       out.colors.push_back({uint8_t(std::lround(m.x())), uint8_t(std::lround(m.y())), uint8_t(std::lround(m.z()))});
     }
-    b = e;
   }
   return out;
 }

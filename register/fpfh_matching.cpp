@@ -40,7 +40,7 @@ void nearestFeatures(const std::vector<Fpfh>& from, const std::vector<Fpfh>& to,
 
 }  // namespace
 
-std::vector<Fpfh> computeFpfh(const PointCloud& keypoints, const PointCloud& surface, double radius) {
+std::vector<Fpfh> pclFpfh(const PointCloud& keypoints, const PointCloud& surface, double radius) {
   std::vector<Fpfh> out(keypoints.size());
   if (keypoints.empty() || surface.empty()) return out;
   pcl::FPFHEstimationOMP<pcl::PointNormal, pcl::PointNormal, pcl::FPFHSignature33> est;

@@ -1,4 +1,5 @@
-// FPFH features (PCL, Rusu 2009) and their correspondences between two clouds.
+// FPFH correspondences between two clouds; and PCL's FPFH estimation, the reference that
+// fpfh.hpp's own is measured against (tests, bench register).
 #pragma once
 
 #include <array>
@@ -6,14 +7,13 @@
 #include <vector>
 
 #include "capture/point_cloud.hpp"
+#include "register/fpfh.hpp"
 
 namespace plantrec {
 
-using Fpfh = std::array<float, 33>;
-
 // FPFH of `keypoints` (with normals) over the neighbours within `radius` in `surface`
 // (with normals); pass the same cloud twice to describe every point.
-std::vector<Fpfh> computeFpfh(const PointCloud& keypoints, const PointCloud& surface, double radius);
+std::vector<Fpfh> pclFpfh(const PointCloud& keypoints, const PointCloud& surface, double radius);
 
 // Pairs (source index, target index) of nearest features; `mutual` keeps only pairs that are
 // each other's nearest; `max_ratio` < 1 applies Lowe's ratio test in the source direction.

@@ -63,7 +63,7 @@ RegistrationResult detail::registerGncIcp(const PointCloud& source, const PointC
   std::vector<Eigen::Isometry3d> hypotheses;
   std::vector<PointPair> pairs;
   if (src.size() >= 10 && tgt.size() >= 10) {
-    const auto fs = computeFpfh(src, src, 5 * v), ft = computeFpfh(tgt, tgt, 5 * v);
+    const auto fs = fpfhFeatures(src, 5 * v), ft = fpfhFeatures(tgt, 5 * v);
     clock.lap("fpfh");
     const auto matches = matchFeatures(fs, ft, true);
     for (const auto& [i, j] : matches)
@@ -90,19 +90,23 @@ RegistrationResult detail::registerGncIcp(const PointCloud& source, const PointC
   std::optional<FreeSpaceTest> free_space;
   if (o.target_view) free_space.emplace(*o.target_view, o.quality.free_space_margin);
   const VoxelHashMap near(tgt.points, 5 * v);
-  auto score = [&](const Eigen::Isometry3d& T) {
+  auto scoreOf = [&](const PointCloud& points, const Eigen::Isometry3d& T) {
     const Eigen::Isometry3f Tf = T.cast<float>();
-    std::vector<Eigen::Vector3f> moved(src.size());
+    std::vector<Eigen::Vector3f> moved(points.size());
     size_t inliers = 0;
-    for (size_t i = 0; i < src.size(); ++i) moved[i] = Tf * src.points[i], inliers += near.nearest(moved[i]) >= 0;
+    for (size_t i = 0; i < points.size(); ++i) moved[i] = Tf * points.points[i], inliers += near.hasNeighbour(moved[i]);
     const double fsv = free_space ? std::max(0.0, free_space->violation(moved)) : 0.0;
     return double(inliers) * (1.0 - fsv) * (1.0 - fsv);
   };
+  auto score = [&](const Eigen::Isometry3d& T) { return scoreOf(src, T); };
+  // The ranking of the many hypotheses (and the turntable sweep) takes the grid twice as coarse
+  // (a third of the points).
+  PointCloud src2 = voxelDownsample(src, 2 * v), tgt2 = voxelDownsample(tgt, 2 * v);
   // A turntable: the motion is a turn about its axis. The best turns of a 1° sweep (local maxima
   // at least 10° apart) join the hypotheses: features on thin leaves are often too few for them.
   if (o.turntable_axis) {
     std::vector<double> sweep(360);
-    for (int d = 0; d < 360; ++d) sweep[size_t(d)] = score(o.turntable_axis->turn(d * M_PI / 180));
+    for (int d = 0; d < 360; ++d) sweep[size_t(d)] = scoreOf(src2, o.turntable_axis->turn(d * M_PI / 180));
     std::vector<std::pair<double, int>> peaks;
     for (int d = 0; d < 360; ++d)
       if (sweep[size_t(d)] >= sweep[size_t((d + 359) % 360)] && sweep[size_t(d)] >= sweep[size_t((d + 1) % 360)])
@@ -119,11 +123,10 @@ RegistrationResult detail::registerGncIcp(const PointCloud& source, const PointC
     clock.lap("turntable sweep");
   }
   std::vector<std::pair<double, size_t>> ranked;
-  for (size_t i = 0; i < candidates.size(); ++i) ranked.emplace_back(-score(candidates[i]), i);
+  for (size_t i = 0; i < candidates.size(); ++i) ranked.emplace_back(-scoreOf(src2, candidates[i]), i);
   std::stable_sort(ranked.begin(), ranked.end());
 
   const IcpScale wide{2 * v, 6 * v, 20}, coarse{v, 3 * v, 30};
-  PointCloud src2 = voxelDownsample(src, 2 * v), tgt2 = voxelDownsample(tgt, 2 * v);
   estimateNormals(tgt2, 5 * v, Eigen::Vector3f::Zero());
   Eigen::Isometry3d best = candidates[ranked[0].second];
   double best_score = -1;
@@ -143,6 +146,9 @@ RegistrationResult detail::registerGncIcp(const PointCloud& source, const PointC
     if (std::any_of(converged.begin(), converged.end(), [&](const auto& t) { return coincide(t, w.T_target_source, 0.5, 0.005); }))
       continue;  // converged to a pose already found
     converged.push_back(w.T_target_source);
+    // The coarse scale refines within 3 voxels: it does not double a candidate's score, so one
+    // that scores under half the best so far after the wide scale is not refined further.
+    if (best_score > 0 && score(w.T_target_source) < 0.5 * best_score) continue;
     const IcpOutcome c = pointToPlaneScale(src, tgt, w.T_target_source, coarse);
     r.iterations += c.iterations;
     const double s = score(c.T_target_source);

@@ -76,7 +76,7 @@ IcpOutcome pointToPlaneScale(const PointCloud& source, const PointCloud& target,
     const Vector6d dx = H.ldlt().solve(-ne.g);
     if (!dx.allFinite()) break;
     out.T_target_source = increment(dx) * out.T_target_source;
-    if (dx.head<3>().norm() < 1e-5 && dx.tail<3>().norm() < 1e-5) break;  // < 0.0006° and 0.01 mm
+    if (dx.head<3>().norm() < 1e-4 && dx.tail<3>().norm() < 1e-4) break;  // < 0.006° and 0.1 mm
   }
   return out;
 }

@@ -69,4 +69,19 @@ int VoxelHashMap::nearest(const Eigen::Vector3f& q, float* d2_out) const {
   return best_i;
 }
 
+bool VoxelHashMap::hasNeighbour(const Eigen::Vector3f& q) const {
+  const Eigen::Vector3f g = q * inv_;
+  const int x = int(std::floor(g.x())), y = int(std::floor(g.y())), z = int(std::floor(g.z()));
+  const float r2 = float(max_distance_ * max_distance_);
+  for (int dx = -1; dx <= 1; ++dx)
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dz = -1; dz <= 1; ++dz) {
+        const uint32_t c = cells_.find(key(x + dx, y + dy, z + dz));
+        if (c == FlatHashIndex::kNone) continue;
+        for (uint32_t k = begin_[c]; k < begin_[c + 1]; ++k)
+          if ((sorted_[k] - q).squaredNorm() <= r2) return true;
+      }
+  return false;
+}
+
 }  // namespace plantrec

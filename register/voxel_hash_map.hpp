@@ -18,6 +18,8 @@ class VoxelHashMap {
   VoxelHashMap(const std::vector<Eigen::Vector3f>& points, double max_distance);
   // Index of the nearest point within max_distance of q, or -1; squared distance in `d2`.
   int nearest(const Eigen::Vector3f& q, float* d2 = nullptr) const;
+  // Whether any point lies within max_distance of q (stops at the first one found).
+  bool hasNeighbour(const Eigen::Vector3f& q) const;
   double maxDistance() const { return max_distance_; }
 
  private:

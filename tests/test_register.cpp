@@ -9,6 +9,8 @@
 #include "capture/trajectory.hpp"
 #include "capture/view_preprocessing.hpp"
 #include "eval/pose_error.hpp"
+#include "capture/preprocess.hpp"
+#include "register/fpfh_matching.hpp"
 #include "register/registration.hpp"
 #include "register/robust_pose.hpp"
 #include "register/voxel_hash_map.hpp"
@@ -284,4 +286,46 @@ TEST(VoxelHashMap, FindsTheNearestPointWithinTheRadiusOnly) {
   EXPECT_NEAR(d2, 0.0001f, 1e-6f);
   EXPECT_EQ(map.nearest({-0.09f, 0, 0}), 0);
   EXPECT_EQ(map.nearest({0.3f, 0.3f, 0.3f}), -1);
+}
+
+TEST(VoxelHashMap, AnswersAsABruteForceSearchDoes) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> u(-0.2f, 0.2f);
+  std::vector<Eigen::Vector3f> pts(3000);
+  for (auto& p : pts) p = {u(rng), u(rng), u(rng)};
+  const float radius = 0.03f;
+  const VoxelHashMap map(pts, radius);
+  for (int q = 0; q < 2000; ++q) {
+    const Eigen::Vector3f x(u(rng), u(rng), u(rng));
+    int best = -1;
+    float best_d2 = radius * radius;
+    for (size_t i = 0; i < pts.size(); ++i) {
+      const float d2 = (pts[i] - x).squaredNorm();
+      if (d2 < best_d2) best_d2 = d2, best = int(i);
+    }
+    ASSERT_EQ(map.nearest(x), best) << "query " << q;
+  }
+}
+
+TEST(Fpfh, OurDescriptorsAreThoseOfPcl) {
+  const SimulatedPlant plant(41);
+  PointCloud grid = voxelDownsample(plant.view(0).cloud, 0.01);
+  estimateNormals(grid, 0.025, Eigen::Vector3f::Zero());
+  ASSERT_GT(grid.size(), 500u);
+  const auto ours = fpfhFeatures(grid, 0.05), pcl = pclFpfh(grid, grid, 0.05);
+  ASSERT_EQ(ours.size(), pcl.size());
+  // Each descriptor sums to 300 (three histograms of 100): compare the L1 distance with that.
+  // A pair whose angle falls on a bin edge may land in the next bin by float rounding (PCL
+  // computes in a different order): a few descriptors differ by a percent or two, no more.
+  double worst = 0, mean = 0;
+  size_t off = 0;
+  for (size_t i = 0; i < ours.size(); ++i) {
+    double l1 = 0;
+    for (size_t k = 0; k < 33; ++k) l1 += std::abs(ours[i][k] - pcl[i][k]);
+    worst = std::max(worst, l1 / 300), mean += l1 / 300 / double(ours.size());
+    off += l1 / 300 > 0.005;
+  }
+  EXPECT_LT(mean, 0.001);
+  EXPECT_LT(worst, 0.03);
+  EXPECT_LT(double(off), 0.01 * double(ours.size()));
 }
