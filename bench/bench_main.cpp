@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   app.add_option("--seconds", opt.seconds, "time per measurement")->capture_default_str();
   app.add_flag("--quick", opt.quick, "smaller suites");
   app.add_option("--filter", opt.filter, "fuse: only the scans whose name contains this text (e.g. 'noise'); register: 'table 2', 'suite' or 'bunny'");
+  app.add_option("--methods", opt.methods, "register suite: the methods to run, comma-separated")->capture_default_str();
   app.add_option("--threads", threads, "thread cap (0 = all cores)");
   CLI11_PARSE(app, argc, argv);
   if (threads > 0) omp_set_num_threads(threads);

@@ -214,7 +214,12 @@ void suite(const BenchOptions& opt) {
           preprocessPair(source, target, meta, turntable, turntable ? 2.0 : 2.2, background);
           ++pairs;
           for (auto m : {RegistrationMethod::Icp, RegistrationMethod::Paper, RegistrationMethod::GncIcp}) {
+            if (("," + opt.methods + ",").find("," + std::string(registrationMethodName(m)) + ",") == std::string::npos) continue;
             const Outcome out = runMethod(m, source, target, meta, seed);
+            if (!out.success())
+              std::fprintf(stderr, "\n  %s failed: %s seed %d, %s, noise %.0fx, %.0f deg: %.2f deg / %.1f mm, verdict %s",
+                           registrationMethodName(m), species.c_str(), 100 + p, turntable ? "turntable" : "orbit", noise,
+                           separations[k], out.err.rotation_deg, out.err.translation_mm, verdictName(out.verdict));
             Cell& c = cells[{std::string(registrationMethodName(m)) + (turntable ? " | turntable" : " | orbit"), int(separations[k])}];
             ++c.n;
             c.rot.push_back(out.err.rotation_deg);
@@ -236,6 +241,7 @@ void suite(const BenchOptions& opt) {
   std::printf("| method | scan | separation | success | median rotation error | median translation error | median time | failures flagged |\n");
   std::printf("|---|---|---|---|---|---|---|---|\n");
   for (const char* m : {"icp", "paper", "gnc-icp"})
+    if (("," + opt.methods + ",").find("," + std::string(m) + ",") != std::string::npos)
     for (const char* kind : {" | orbit", " | turntable"})
       for (double s : separations) {
       const Cell& c = cells[{std::string(m) + kind, int(s)}];

@@ -16,6 +16,7 @@ struct BenchOptions {
   bool quick = false;     // smaller suites (for a smoke run)
   uint64_t seed = 1;
   std::string filter;     // fuse: only the scans whose name contains this; register: the parts
+  std::string methods = "icp,paper,gnc-icp";  // register suite: the methods to run
 };
 
 struct Timing {

@@ -56,7 +56,8 @@ PointCloud depthToCloud(const Frame& frame, const Scan& scan, const DepthToCloud
   if (frame.depth.type() != CV_16UC1 || frame.depth.cols != K.width || frame.depth.rows != K.height)
     throw std::invalid_argument("depthToCloud: frame " + std::to_string(frame.index) +
                                 ": depth image does not match the depth intrinsics");
-  const auto rays = pixelRays(K);
+  const auto rays_table = sharedPixelRays(K);
+  const std::vector<Eigen::Vector3f>& rays = *rays_table;
   const bool registered_color = opt.with_color && !frame.color.empty() && scan.color_registered;
   PointCloud cloud;
   std::vector<int> pixel;  // pixel index of each point, for colour lookup

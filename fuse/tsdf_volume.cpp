@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdlib>
+#include <new>
 #include <memory>
 #include <type_traits>
 #include <unordered_map>
@@ -31,20 +33,29 @@ struct Block {
 };
 static_assert(std::is_trivial_v<Block>, "blocks are allocated as zeroed memory");
 
-// Blocks in chunks that never move, zeroed when allocated.
+// Blocks in chunks that never move, zeroed when allocated: by calloc, which takes a chunk of
+// this size as fresh zero pages from the system (no memset; the pages fault in where the
+// integration's threads first write them). Bench tsdf, fresh volume: 11.4 -> see the note.
 class BlockPool {
  public:
   size_t size() const { return size_; }
-  Block& operator[](size_t i) { return chunks_[i / kChunk][i % kChunk]; }
-  const Block& operator[](size_t i) const { return chunks_[i / kChunk][i % kChunk]; }
+  Block& operator[](size_t i) { return chunks_[i / kChunk].get()[i % kChunk]; }
+  const Block& operator[](size_t i) const { return chunks_[i / kChunk].get()[i % kChunk]; }
   void add() {
-    if (size_ % kChunk == 0) chunks_.push_back(std::make_unique<Block[]>(kChunk));  // value-initialised: zero
+    if (size_ % kChunk == 0) {
+      Block* chunk = static_cast<Block*>(std::calloc(kChunk, sizeof(Block)));
+      if (!chunk) throw std::bad_alloc();
+      chunks_.emplace_back(chunk);
+    }
     ++size_;
   }
 
  private:
+  struct Free {
+    void operator()(Block* b) const { std::free(b); }
+  };
   static constexpr size_t kChunk = 256;  // 512 KB
-  std::vector<std::unique_ptr<Block[]>> chunks_;
+  std::vector<std::unique_ptr<Block, Free>> chunks_;
   size_t size_ = 0;
 };
 
@@ -119,7 +130,8 @@ void TsdfVolume::integrate(const cv::Mat& depth, double depth_scale, const Camer
                            const Eigen::Isometry3d& T_world_cam, const cv::Mat& color) {
   Impl& s = *impl_;
   const float vox = float(s.o.voxel), trunc = float(s.o.truncation), block_size = vox * kB;
-  const auto rays = pixelRays(K);
+  const auto rays_table = sharedPixelRays(K);
+  const std::vector<Eigen::Vector3f>& rays = *rays_table;
   const VoxelProjector project(K, rays);
   const Eigen::Isometry3f T = T_world_cam.cast<float>(), T_inv = T_world_cam.inverse().cast<float>();
   const Eigen::Vector3f cam = T.translation();
@@ -148,6 +160,7 @@ void TsdfVolume::integrate(const cv::Mat& depth, double depth_scale, const Camer
     }
   std::sort(keys.begin(), keys.end());
   keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+  s.index.reserve(s.storage.size() + keys.size());  // one rehash at most, not one per doubling
   std::vector<Block*> ptr(keys.size());
   std::vector<Eigen::Vector3i> coords(keys.size());
   for (size_t k = 0; k < keys.size(); ++k) ptr[k] = s.block(coords[k] = blockCoords(keys[k]));

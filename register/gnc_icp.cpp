@@ -99,8 +99,9 @@ RegistrationResult detail::registerGncIcp(const PointCloud& source, const PointC
     return double(inliers) * (1.0 - fsv) * (1.0 - fsv);
   };
   auto score = [&](const Eigen::Isometry3d& T) { return scoreOf(src, T); };
-  // The ranking of the many hypotheses (and the turntable sweep) takes the grid twice as coarse
-  // (a third of the points).
+  // The turntable sweep (360 scores) takes the grid twice as coarse, a third of the points; the
+  // ranking of the hypotheses does not (on that grid one turntable pair in the suite ranked a
+  // wrong candidate first and failed).
   PointCloud src2 = voxelDownsample(src, 2 * v), tgt2 = voxelDownsample(tgt, 2 * v);
   // A turntable: the motion is a turn about its axis. The best turns of a 1° sweep (local maxima
   // at least 10° apart) join the hypotheses: features on thin leaves are often too few for them.
@@ -123,7 +124,7 @@ RegistrationResult detail::registerGncIcp(const PointCloud& source, const PointC
     clock.lap("turntable sweep");
   }
   std::vector<std::pair<double, size_t>> ranked;
-  for (size_t i = 0; i < candidates.size(); ++i) ranked.emplace_back(-scoreOf(src2, candidates[i]), i);
+  for (size_t i = 0; i < candidates.size(); ++i) ranked.emplace_back(-scoreOf(src, candidates[i]), i);
   std::stable_sort(ranked.begin(), ranked.end());
 
   const IcpScale wide{2 * v, 6 * v, 20}, coarse{v, 3 * v, 30};

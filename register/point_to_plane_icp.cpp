@@ -66,6 +66,7 @@ IcpOutcome pointToPlaneScale(const PointCloud& source, const PointCloud& target,
   out.T_target_source = initial;
   if (source.empty() || target.size() < 3 || !target.hasNormals()) return out;
   const VoxelHashMap map(target.points, scale.max_distance);
+  double last_step = 0;
   for (int it = 0; it < scale.max_iterations; ++it) {
     const NormalEquations ne = buildSystem(source, target, map, out.T_target_source.cast<float>(), scale.max_distance / 3);
     ++out.iterations;
@@ -76,7 +77,14 @@ IcpOutcome pointToPlaneScale(const PointCloud& source, const PointCloud& target,
     const Vector6d dx = H.ldlt().solve(-ne.g);
     if (!dx.allFinite()) break;
     out.T_target_source = increment(dx) * out.T_target_source;
-    if (dx.head<3>().norm() < 1e-4 && dx.tail<3>().norm() < 1e-4) break;  // < 0.006° and 0.1 mm
+    // Converged when the motion still to come is below 1e-5 (0.0006°, 0.01 mm): with steps
+    // shrinking by a rate ρ = |dx_k| / |dx_k-1| it is |dx_k| ρ / (1 − ρ), a geometric tail. A
+    // fixed threshold on the step instead either wastes iterations where ICP converges fast or
+    // stops too soon where it crawls (a 1e-4 step threshold cost one turntable pair in the suite).
+    const double step = std::max(dx.head<3>().norm(), dx.tail<3>().norm());
+    const double rate = last_step > 0 ? step / last_step : 1.0;
+    if (step < 1e-5 || (rate < 0.9 && step * rate / (1 - rate) < 1e-5)) break;
+    last_step = step;
   }
   return out;
 }
