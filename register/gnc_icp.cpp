@@ -17,8 +17,11 @@ RegistrationResult detail::registerGncIcp(const PointCloud& source, const PointC
   StageClock clock(r.times);
   const double v = o.voxel;
   PointCloud src = voxelDownsample(source, v), tgt = voxelDownsample(target, v);
-  estimateNormals(src, 2.5 * v, Eigen::Vector3f::Zero());
-  estimateNormals(tgt, 2.5 * v, Eigen::Vector3f::Zero());
+  // Normals the clouds bring (preprocessing estimates them at full resolution) are averaged per
+  // voxel by the downsampling; only clouds without them get new ones. Suite: orbit pairs 90°
+  // apart register 100 % with the averaged normals, 80 % with PCA normals on the 1 cm grid.
+  if (!src.hasNormals()) estimateNormals(src, 2.5 * v, Eigen::Vector3f::Zero());
+  if (!tgt.hasNormals()) estimateNormals(tgt, 2.5 * v, Eigen::Vector3f::Zero());
   clock.lap("downsample + normals");
 
   // The fine grid with normals, built once: the last ICP scale and the figures are taken on it.

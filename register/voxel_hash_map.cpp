@@ -73,13 +73,27 @@ bool VoxelHashMap::hasNeighbour(const Eigen::Vector3f& q) const {
   const Eigen::Vector3f g = q * inv_;
   const int x = int(std::floor(g.x())), y = int(std::floor(g.y())), z = int(std::floor(g.z()));
   const float r2 = float(max_distance_ * max_distance_);
+  auto any = [&](int dx, int dy, int dz) {
+    const uint32_t c = cells_.find(key(x + dx, y + dy, z + dz));
+    if (c == FlatHashIndex::kNone) return false;
+    for (uint32_t k = begin_[c]; k < begin_[c + 1]; ++k)
+      if ((sorted_[k] - q).squaredNorm() <= r2) return true;
+    return false;
+  };
+  if (any(0, 0, 0)) return true;  // q's own voxel: the likeliest
+  // The other 26 unless q is farther from their box than the radius (as in nearest()).
+  const float size2 = float(max_distance_ * max_distance_);
+  const float fx = g.x() - float(x), fy = g.y() - float(y), fz = g.z() - float(z);
+  const float lo[3] = {fx * fx * size2, fy * fy * size2, fz * fz * size2};
+  const float hi[3] = {(1 - fx) * (1 - fx) * size2, (1 - fy) * (1 - fy) * size2, (1 - fz) * (1 - fz) * size2};
   for (int dx = -1; dx <= 1; ++dx)
     for (int dy = -1; dy <= 1; ++dy)
       for (int dz = -1; dz <= 1; ++dz) {
-        const uint32_t c = cells_.find(key(x + dx, y + dy, z + dz));
-        if (c == FlatHashIndex::kNone) continue;
-        for (uint32_t k = begin_[c]; k < begin_[c + 1]; ++k)
-          if ((sorted_[k] - q).squaredNorm() <= r2) return true;
+        if (dx == 0 && dy == 0 && dz == 0) continue;
+        const float box = (dx < 0 ? lo[0] : dx > 0 ? hi[0] : 0.f) + (dy < 0 ? lo[1] : dy > 0 ? hi[1] : 0.f) +
+                          (dz < 0 ? lo[2] : dz > 0 ? hi[2] : 0.f);
+        if (box > r2 * 1.0001f) continue;
+        if (any(dx, dy, dz)) return true;
       }
   return false;
 }
