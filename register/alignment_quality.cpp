@@ -61,7 +61,7 @@ bool uncertainOnlyThroughNoise(const RegistrationResult& r) {
 }
 
 void assessAlignment(const PointCloud& source, const PointCloud& target, const QualityOptions& o, RegistrationResult& r,
-                     const TargetView* view) {
+                     const TargetView* view, const FreeSpaceTest* free_space) {
   r.inliers = 0;
   r.inlier_ratio = r.overlap = r.inlier_rmse = r.normal_agreement = 0;
   r.information.setZero();
@@ -96,7 +96,8 @@ void assessAlignment(const PointCloud& source, const PointCloud& target, const Q
   if (view && !view->depth.empty()) {
     std::vector<Eigen::Vector3f> moved(source.size());
     for (size_t i = 0; i < source.size(); ++i) moved[i] = T * source.points[i];
-    r.free_space_violation = FreeSpaceTest(*view, o.free_space_margin).violation(moved);
+    r.free_space_violation =
+        free_space ? free_space->violation(moved) : FreeSpaceTest(*view, o.free_space_margin).violation(moved);
   }
   r.inlier_ratio = in_overlap ? double(r.inliers) / in_overlap : 0.0;
   r.inlier_rmse = r.inliers ? std::sqrt(se / r.inliers) : 0.0;

@@ -56,9 +56,12 @@ class FreeSpaceTest {
 bool uncertainOnlyThroughNoise(const RegistrationResult& r);
 
 // Fills every figure of `result` but the transform, method and times, for the source (its
-// own frame) moved by result.T_target_source onto the target. Both with normals.
+// own frame) moved by result.T_target_source onto the target. Both with normals. A caller
+// that assesses several results against one view may pass the view's FreeSpaceTest, built
+// once with options.free_space_margin.
 void assessAlignment(const PointCloud& source, const PointCloud& target, const QualityOptions& options,
-                     RegistrationResult& result, const TargetView* view = nullptr);
+                     RegistrationResult& result, const TargetView* view = nullptr,
+                     const FreeSpaceTest* free_space = nullptr);
 
 // Open3D's information matrix of point-to-point correspondences: Σ Gᵀ G with
 // G = [−[q]ₓ | I] at each inlier target point q, in (rotation, translation) order.

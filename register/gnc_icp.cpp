@@ -11,12 +11,28 @@
 #include "register/voxel_hash_map.hpp"
 
 namespace plantrec {
+namespace {
+
+// Source and target work side by side (each is serial inside: downsampling).
+template <typename F, typename G>
+void bothClouds(F&& f, G&& g) {
+#pragma omp parallel sections
+  {
+#pragma omp section
+    f();
+#pragma omp section
+    g();
+  }
+}
+
+}  // namespace
 
 RegistrationResult detail::registerGncIcp(const PointCloud& source, const PointCloud& target, const RegistrationOptions& o) {
   RegistrationResult r;
   StageClock clock(r.times);
   const double v = o.voxel;
-  PointCloud src = voxelDownsample(source, v), tgt = voxelDownsample(target, v);
+  PointCloud src, tgt;
+  bothClouds([&] { src = voxelDownsample(source, v); }, [&] { tgt = voxelDownsample(target, v); });
   // Normals the clouds bring (preprocessing estimates them at full resolution) are averaged per
   // voxel by the downsampling; only clouds without them get new ones. Suite: orbit pairs 90°
   // apart register 100 % with the averaged normals, 80 % with PCA normals on the 1 cm grid.
@@ -24,13 +40,20 @@ RegistrationResult detail::registerGncIcp(const PointCloud& source, const PointC
   if (!tgt.hasNormals()) estimateNormals(tgt, 2.5 * v, Eigen::Vector3f::Zero());
   clock.lap("downsample + normals");
 
+  // The target camera's free-space test, built once for every score and assessment.
+  std::optional<FreeSpaceTest> free_space;
+  if (o.target_view && !o.target_view->depth.empty()) free_space.emplace(*o.target_view, o.quality.free_space_margin);
+  const TargetView* view = o.target_view ? &*o.target_view : nullptr;
+  const FreeSpaceTest* fst = free_space ? &*free_space : nullptr;
+
   // The fine grid with normals, built once: the last ICP scale and the figures are taken on it.
   PointCloud src_fine, tgt_fine;
   auto finish = [&](const Eigen::Isometry3d& from, int iterations_so_far) {
     if (src_fine.empty()) {
       // Normals the clouds bring (preprocessing estimates them at full resolution) are averaged
       // per voxel by the downsampling; only clouds without them get new ones.
-      src_fine = voxelDownsample(source, o.fine_voxel), tgt_fine = voxelDownsample(target, o.fine_voxel);
+      bothClouds([&] { src_fine = voxelDownsample(source, o.fine_voxel); },
+                 [&] { tgt_fine = voxelDownsample(target, o.fine_voxel); });
       if (!source.hasNormals()) estimateNormals(src_fine, 2.5 * o.fine_voxel, Eigen::Vector3f::Zero());
       if (!target.hasNormals()) estimateNormals(tgt_fine, 2.5 * o.fine_voxel, Eigen::Vector3f::Zero());
     }
@@ -38,7 +61,7 @@ RegistrationResult detail::registerGncIcp(const PointCloud& source, const PointC
     r.iterations = iterations_so_far + fine.iterations;
     r.T_target_source = fine.T_target_source;
     clock.lap("refinement");
-    assessAlignment(src_fine, tgt_fine, o.quality, r, o.target_view ? &*o.target_view : nullptr);
+    assessAlignment(src_fine, tgt_fine, o.quality, r, view, fst);
     clock.lap("assessment");
   };
 
@@ -49,7 +72,7 @@ RegistrationResult detail::registerGncIcp(const PointCloud& source, const PointC
     trial.T_target_source = c.T_target_source;
     QualityOptions q = o.quality;
     q.inlier_distance = 1.5 * v;
-    assessAlignment(src, tgt, q, trial, o.target_view ? &*o.target_view : nullptr);
+    assessAlignment(src, tgt, q, trial, view, fst);
     clock.lap("initial guess");
     if (trial.verdict == Verdict::Ok && trial.inlier_ratio > 0.8) {
       finish(c.T_target_source, c.iterations);
@@ -90,8 +113,6 @@ RegistrationResult detail::registerGncIcp(const PointCloud& source, const PointC
   // Quick score of every candidate: source points within 5 voxels of the target (wide, so that
   // a candidate a few centimetres off still scores), discounted by the share the target camera
   // saw through. The best few go through coarse ICP, first at twice the voxel size.
-  std::optional<FreeSpaceTest> free_space;
-  if (o.target_view) free_space.emplace(*o.target_view, o.quality.free_space_margin);
   const VoxelHashMap near(tgt.points, 5 * v);
   auto scoreOf = [&](const PointCloud& points, const Eigen::Isometry3d& T) {
     const Eigen::Isometry3f Tf = T.cast<float>();
@@ -102,9 +123,7 @@ RegistrationResult detail::registerGncIcp(const PointCloud& source, const PointC
     return double(inliers) * (1.0 - fsv) * (1.0 - fsv);
   };
   auto score = [&](const Eigen::Isometry3d& T) { return scoreOf(src, T); };
-  // The turntable sweep (360 scores) takes the grid twice as coarse, a third of the points; the
-  // ranking of the hypotheses does not (on that grid one turntable pair in the suite ranked a
-  // wrong candidate first and failed).
+  // The turntable sweep (360 scores) takes the grid twice as coarse, a third of the points.
   PointCloud src2 = voxelDownsample(src, 2 * v), tgt2 = voxelDownsample(tgt, 2 * v);
   // A turntable: the motion is a turn about its axis. The best turns of a 1° sweep (local maxima
   // at least 10° apart) join the hypotheses: features on thin leaves are often too few for them.
@@ -126,9 +145,15 @@ RegistrationResult detail::registerGncIcp(const PointCloud& source, const PointC
     }
     clock.lap("turntable sweep");
   }
+  // Ranking in two rounds: every hypothesis on the 2-voxel grid, then the best 8 again on the
+  // 1-voxel grid, which orders them (ranked on the coarse grid alone, one turntable pair of the
+  // suite put a wrong candidate first and failed).
   std::vector<std::pair<double, size_t>> ranked;
-  for (size_t i = 0; i < candidates.size(); ++i) ranked.emplace_back(-scoreOf(src, candidates[i]), i);
+  for (size_t i = 0; i < candidates.size(); ++i) ranked.emplace_back(-scoreOf(src2, candidates[i]), i);
   std::stable_sort(ranked.begin(), ranked.end());
+  const size_t finals = std::min<size_t>(8, ranked.size());
+  for (size_t k = 0; k < finals; ++k) ranked[k].first = -scoreOf(src, candidates[ranked[k].second]);
+  std::stable_sort(ranked.begin(), ranked.begin() + long(finals));
 
   const IcpScale wide{2 * v, 6 * v, 20}, coarse{v, 3 * v, 30};
   estimateNormals(tgt2, 5 * v, Eigen::Vector3f::Zero());
