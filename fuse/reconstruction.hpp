@@ -22,10 +22,11 @@ struct ReconstructionOptions {
     preprocessing.remove_plane = true;   // plants stand on floors and tables
     preprocessing.voxel_size = 0.002;    // before outlier removal and normals: 3-4x fewer points
     // Finer than a single pair's default (4 mm): the rotation error of a view moves the plant
-    // by error × distance. Bench fuse, fine voxel 4 / 3 / 2 mm: ATE 1.09 / 0.94 / 0.70 mm
-    // (2x12 orbit), cloud F@5mm at 2x noise 0.904 / 0.917 / 0.924 (ceiling 0.947); 2 mm put
-    // the turntable's worst view at 3.35 mm, 3 mm at 2.87 mm; 3 mm costs at most +0.5 s.
-    registration.fine_voxel = 0.003;
+    // by error × distance, and the pairwise errors carry a bias that grows with the grid (see
+    // the note of issue 5). Bench fuse, fine voxel 3 / 2 mm: ATE 0.70 / 0.53 mm (2x12 orbit),
+    // 1.31 / 1.13 mm (2x noise; cloud F@5mm 0.915 / 0.922, ceiling 0.947), turntable 0.61 /
+    // 0.55 mm; 2 mm costs +0.5 to +1.2 s per 24 views.
+    registration.fine_voxel = 0.002;
   }
   RegistrationOptions registration;        // method, voxels, seed
   ViewPreprocessingOptions preprocessing;  // defaults: sensor range up to max_depth, floor removed
