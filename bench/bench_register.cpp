@@ -141,9 +141,7 @@ void paperTable(const BenchOptions& opt) {
     o.target_view = TargetView{meta.depth_intrinsics, tgt.frame.depth, 1000.0};
     o.source_up = src.up;
     o.target_up = tgt.up;
-    if (getenv("GNC_ONLY") && m != RegistrationMethod::GncIcp) continue;
     RegistrationResult r = registerPair(src.cloud, tgt.cloud, o);
-    if (getenv("GNC_ONLY")) for (int k = 0; k < 30; ++k) registerPair(src.cloud, tgt.cloud, o);
     if (m == RegistrationMethod::GncIcp) {
       // gnc-icp takes a fraction of a second, where a busy moment of the shared machine weighs:
       // the run of median time of five (the same result each time: it is deterministic).
@@ -165,7 +163,6 @@ void paperTable(const BenchOptions& opt) {
   // FPFH on gnc-icp's 1 cm grid of the source: PCL's FPFHEstimationOMP against fpfh.hpp's.
   PointCloud grid = voxelDownsample(src.cloud, 0.01);
   estimateNormals(grid, 0.025, Eigen::Vector3f::Zero());
-  if (getenv("GNC_ONLY")) return;
   const Timing t_pcl = timeRepeated(opt.seconds, [&] { pclFpfh(grid, grid, 0.05); });
   const Timing t_own = timeRepeated(opt.seconds, [&] { fpfhFeatures(grid, 0.05); });
   std::printf("FPFH of %zu points (5 cm radius): PCL %.1f ms, plantrec %.1f ms (%.1fx)\n", grid.size(), 1e3 * t_pcl.median,

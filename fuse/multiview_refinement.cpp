@@ -32,7 +32,7 @@ PointCloud modelAround(size_t i, const std::vector<PointCloud>& grids, const std
 
 }  // namespace
 
-MultiviewRefinementResult refineViewsAgainstModel(const std::vector<PointCloud>& clouds,
+MultiviewRefinementResult refineViewsAgainstModel(const std::vector<const PointCloud*>& clouds,
                                                   const std::vector<Eigen::Isometry3d>& T_world_cam,
                                                   const std::vector<bool>& registered,
                                                   const MultiviewRefinementOptions& o) {
@@ -41,7 +41,7 @@ MultiviewRefinementResult refineViewsAgainstModel(const std::vector<PointCloud>&
   const size_t n = clouds.size();
   std::vector<PointCloud> grids(n);
   for (size_t i = 0; i < n; ++i)
-    if (registered[i] && clouds[i].hasNormals()) grids[i] = voxelDownsample(clouds[i], o.voxel);
+    if (registered[i] && clouds[i] && clouds[i]->hasNormals()) grids[i] = voxelDownsample(*clouds[i], o.voxel);
   const double max_rad = o.max_correction_deg * M_PI / 180;
   for (int round = 0; round < o.rounds; ++round) {
     std::vector<Eigen::Isometry3d> next = out.T_world_cam;

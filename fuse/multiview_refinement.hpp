@@ -28,8 +28,8 @@ struct MultiviewRefinementResult {
   int corrections_rejected = 0;     // over all rounds
 };
 
-// `clouds` in their camera frames with normals; only `registered` views take part.
-MultiviewRefinementResult refineViewsAgainstModel(const std::vector<PointCloud>& clouds,
+// `clouds` (one per view, in its camera frame, with normals); only `registered` views take part.
+MultiviewRefinementResult refineViewsAgainstModel(const std::vector<const PointCloud*>& clouds,
                                                   const std::vector<Eigen::Isometry3d>& T_world_cam,
                                                   const std::vector<bool>& registered,
                                                   const MultiviewRefinementOptions& options);

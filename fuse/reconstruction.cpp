@@ -122,8 +122,8 @@ Reconstruction reconstructScan(const Scan& scan, const ReconstructionOptions& o,
   if (o.refinement.rounds > 0) {
     MultiviewRefinementOptions mo = o.refinement;
     mo.fix_first = !scan.hasKnownPoses();
-    std::vector<PointCloud> clouds;
-    for (const auto& v : views) clouds.push_back(v.cloud);
+    std::vector<const PointCloud*> clouds;
+    for (const auto& v : views) clouds.push_back(&v.cloud);
     const MultiviewRefinementResult m = refineViewsAgainstModel(clouds, rec.T_world_cam, rec.registered, mo);
     rec.T_world_cam = m.T_world_cam;
     if (m.corrections_rejected > 0)

@@ -49,9 +49,7 @@ RegistrationResult detail::registerGncIcp(const PointCloud& source, const PointC
   // The fine grid with normals, built once: the last ICP scale and the figures are taken on it.
   PointCloud src_fine, tgt_fine;
   auto finish = [&](const Eigen::Isometry3d& from, int iterations_so_far) {
-    if (src_fine.empty()) {
-      // Normals the clouds bring (preprocessing estimates them at full resolution) are averaged
-      // per voxel by the downsampling; only clouds without them get new ones.
+    if (src_fine.empty()) {  // normals as on the 1-voxel grid: averaged where the clouds bring them
       bothClouds([&] { src_fine = voxelDownsample(source, o.fine_voxel); },
                  [&] { tgt_fine = voxelDownsample(target, o.fine_voxel); });
       if (!source.hasNormals()) estimateNormals(src_fine, 2.5 * o.fine_voxel, Eigen::Vector3f::Zero());

@@ -7,6 +7,24 @@
 
 namespace plantrec {
 
+namespace {
+
+// Squared distances from a query to the faces of its voxel (below and above, per axis), so that
+// the squared distance to the box of a neighbouring voxel (dx, dy, dz) is the sum over its axes.
+struct FaceDistances {
+  float lo[3], hi[3];
+  FaceDistances(const Eigen::Vector3f& g, int x, int y, int z, float size2) {
+    const float f[3] = {g.x() - float(x), g.y() - float(y), g.z() - float(z)};
+    for (int a = 0; a < 3; ++a) lo[a] = f[a] * f[a] * size2, hi[a] = (1 - f[a]) * (1 - f[a]) * size2;
+  }
+  float toNeighbour(int dx, int dy, int dz) const {
+    return (dx < 0 ? lo[0] : dx > 0 ? hi[0] : 0.f) + (dy < 0 ? lo[1] : dy > 0 ? hi[1] : 0.f) +
+           (dz < 0 ? lo[2] : dz > 0 ? hi[2] : 0.f);
+  }
+};
+
+}  // namespace
+
 VoxelHashMap::VoxelHashMap(const std::vector<Eigen::Vector3f>& points, double max_distance)
     : max_distance_(max_distance), inv_(float(1.0 / max_distance)) {
   if (!(max_distance > 0)) throw std::invalid_argument("VoxelHashMap: the search radius must be positive");
@@ -35,11 +53,7 @@ VoxelHashMap::VoxelHashMap(const std::vector<Eigen::Vector3f>& points, double ma
 int VoxelHashMap::nearest(const Eigen::Vector3f& q, float* d2_out) const {
   const Eigen::Vector3f g = q * inv_;
   const int x = int(std::floor(g.x())), y = int(std::floor(g.y())), z = int(std::floor(g.z()));
-  // Distance from q to the faces of its voxel, below and above along each axis (metres, squared).
-  const float size = float(max_distance_);
-  const float fx = g.x() - float(x), fy = g.y() - float(y), fz = g.z() - float(z);
-  const float lo[3] = {fx * fx * size * size, fy * fy * size * size, fz * fz * size * size};
-  const float hi[3] = {(1 - fx) * (1 - fx) * size * size, (1 - fy) * (1 - fy) * size * size, (1 - fz) * (1 - fz) * size * size};
+  const FaceDistances faces(g, x, y, z, float(max_distance_ * max_distance_));
   float best = float(max_distance_ * max_distance_);
   int best_i = -1;
   auto visit = [&](int dx, int dy, int dz) {
@@ -58,11 +72,8 @@ int VoxelHashMap::nearest(const Eigen::Vector3f& q, float* d2_out) const {
     for (int dy = -1; dy <= 1; ++dy)
       for (int dz = -1; dz <= 1; ++dz) {
         if (dx == 0 && dy == 0 && dz == 0) continue;
-        // The squared distance from q to that voxel's box; a voxel farther than the best point
-        // so far cannot hold a nearer one.
-        const float box = (dx < 0 ? lo[0] : dx > 0 ? hi[0] : 0.f) + (dy < 0 ? lo[1] : dy > 0 ? hi[1] : 0.f) +
-                          (dz < 0 ? lo[2] : dz > 0 ? hi[2] : 0.f);
-        if (box > best * 1.0001f) continue;
+        // A voxel whose box is farther than the best point so far cannot hold a nearer one.
+        if (faces.toNeighbour(dx, dy, dz) > best * 1.0001f) continue;
         visit(dx, dy, dz);
       }
   if (d2_out) *d2_out = best;
@@ -82,17 +93,12 @@ bool VoxelHashMap::hasNeighbour(const Eigen::Vector3f& q) const {
   };
   if (any(0, 0, 0)) return true;  // q's own voxel: the likeliest
   // The other 26 unless q is farther from their box than the radius (as in nearest()).
-  const float size2 = float(max_distance_ * max_distance_);
-  const float fx = g.x() - float(x), fy = g.y() - float(y), fz = g.z() - float(z);
-  const float lo[3] = {fx * fx * size2, fy * fy * size2, fz * fz * size2};
-  const float hi[3] = {(1 - fx) * (1 - fx) * size2, (1 - fy) * (1 - fy) * size2, (1 - fz) * (1 - fz) * size2};
+  const FaceDistances faces(g, x, y, z, r2);
   for (int dx = -1; dx <= 1; ++dx)
     for (int dy = -1; dy <= 1; ++dy)
       for (int dz = -1; dz <= 1; ++dz) {
         if (dx == 0 && dy == 0 && dz == 0) continue;
-        const float box = (dx < 0 ? lo[0] : dx > 0 ? hi[0] : 0.f) + (dy < 0 ? lo[1] : dy > 0 ? hi[1] : 0.f) +
-                          (dz < 0 ? lo[2] : dz > 0 ? hi[2] : 0.f);
-        if (box > r2 * 1.0001f) continue;
+        if (faces.toNeighbour(dx, dy, dz) > r2 * 1.0001f) continue;
         if (any(dx, dy, dz)) return true;
       }
   return false;

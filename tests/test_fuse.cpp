@@ -54,6 +54,11 @@ std::vector<Eigen::Isometry3d> truthOf(const Scan& s) {
 struct BoxViews {
   std::vector<PointCloud> clouds;
   std::vector<Eigen::Isometry3d> T_world_cam;
+  std::vector<const PointCloud*> views() const {
+    std::vector<const PointCloud*> v;
+    for (const auto& c : clouds) v.push_back(&c);
+    return v;
+  }
 };
 BoxViews boxViews(int views) {
   PointCloud world;
@@ -99,7 +104,7 @@ TEST(MultiviewRefinement, AViewSlightlyOffComesBackOntoTheOthersAndTheFirstHolds
   std::vector<Eigen::Isometry3d> T = box.T_world_cam;
   T[3] = nudged(T[3], 0.4, Eigen::Vector3d(0.003, -0.002, 0.001));
   const MultiviewRefinementOptions o;
-  const auto r = refineViewsAgainstModel(box.clouds, T, std::vector<bool>(6, true), o);
+  const auto r = refineViewsAgainstModel(box.views(), T, std::vector<bool>(6, true), o);
   EXPECT_EQ(r.corrections_rejected, 0);
   EXPECT_TRUE(r.T_world_cam[0].isApprox(box.T_world_cam[0]));
   const PoseError e = poseError(r.T_world_cam[3], box.T_world_cam[3]);
@@ -119,7 +124,7 @@ TEST(MultiviewRefinement, ACorrectionLargerThanARefinementIsNotAppliedAndIsCount
   const BoxViews box = boxViews(4);
   std::vector<Eigen::Isometry3d> T = box.T_world_cam;
   T[2] = nudged(T[2], 0.0, Eigen::Vector3d(0.02, 0, 0));  // 2 cm: more than max_correction_m
-  const auto r = refineViewsAgainstModel(box.clouds, T, std::vector<bool>(4, true), MultiviewRefinementOptions{});
+  const auto r = refineViewsAgainstModel(box.views(), T, std::vector<bool>(4, true), MultiviewRefinementOptions{});
   EXPECT_GE(r.corrections_rejected, 1);
   EXPECT_TRUE(r.T_world_cam[2].isApprox(T[2]));
 }
@@ -128,7 +133,7 @@ TEST(MultiviewRefinement, UnregisteredViewsNeitherMoveNorPullOnTheOthers) {
   const BoxViews box = boxViews(4);
   std::vector<Eigen::Isometry3d> T = box.T_world_cam;
   T[1] = nudged(T[1], 5.0, Eigen::Vector3d(0.05, 0, 0));  // wrong, and not registered
-  const auto r = refineViewsAgainstModel(box.clouds, T, {true, false, true, true}, MultiviewRefinementOptions{});
+  const auto r = refineViewsAgainstModel(box.views(), T, {true, false, true, true}, MultiviewRefinementOptions{});
   EXPECT_TRUE(r.T_world_cam[1].isApprox(T[1]));
   for (int v : {2, 3}) EXPECT_LT(poseError(r.T_world_cam[size_t(v)], box.T_world_cam[size_t(v)]).rotation_deg, 0.01);
 }
