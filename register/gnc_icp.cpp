@@ -55,9 +55,26 @@ RegistrationResult detail::registerGncIcp(const PointCloud& source, const PointC
       if (!source.hasNormals()) estimateNormals(src_fine, 2.5 * o.fine_voxel, Eigen::Vector3f::Zero());
       if (!target.hasNormals()) estimateNormals(tgt_fine, 2.5 * o.fine_voxel, Eigen::Vector3f::Zero());
     }
-    const IcpOutcome fine = pointToPlaneScale(src_fine, tgt_fine, from, IcpScale{o.fine_voxel, 3 * o.fine_voxel, 30});
+    const IcpScale fine_scale{o.fine_voxel, 3 * o.fine_voxel, 30};
+    const IcpOutcome fine = pointToPlaneScale(src_fine, tgt_fine, from, fine_scale);
     r.iterations = iterations_so_far + fine.iterations;
     r.T_target_source = fine.T_target_source;
+    // A turntable moves the plant by a turn about its axis: one degree of freedom where the
+    // free fit has six to spend on noise. The turn that fits best replaces the free pose when
+    // its robust cost is within 2 % of the free one's; an axis found off (a few pairs of the
+    // suite: up to 4 cm) fits worse and the free pose stays. Suite, turntable pairs 45° apart:
+    // median 0.122° / 2.74 mm -> 0.075° / 1.40 mm (always the turn: 70-90 % registered; within
+    // 0.5 %: 0.117° / 2.74 mm; within 5 %: as 2 %).
+    if (o.turntable_axis) {
+      const TurntableAxis& ax = *o.turntable_axis;
+      const Eigen::AngleAxisd aa(fine.T_target_source.linear());
+      const double theta0 = aa.angle() * (aa.axis().dot(ax.direction) >= 0 ? 1 : -1);
+      const IcpOutcome turn = pointToPlaneAboutAxis(src_fine, tgt_fine, ax.point, ax.direction, theta0, fine_scale);
+      r.iterations += turn.iterations;
+      if (pointToPlaneCost(src_fine, tgt_fine, turn.T_target_source, fine_scale) <=
+          1.02 * pointToPlaneCost(src_fine, tgt_fine, fine.T_target_source, fine_scale))
+        r.T_target_source = turn.T_target_source;
+    }
     clock.lap("refinement");
     assessAlignment(src_fine, tgt_fine, o.quality, r, view, fst);
     clock.lap("assessment");

@@ -89,4 +89,71 @@ IcpOutcome pointToPlaneScale(const PointCloud& source, const PointCloud& target,
   return out;
 }
 
+IcpOutcome pointToPlaneAboutAxis(const PointCloud& source, const PointCloud& target, const Eigen::Vector3d& a,
+                                 const Eigen::Vector3d& w, double initial_angle, const IcpScale& scale, double* angle_out) {
+  auto turn = [&](double theta) {
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.linear() = Eigen::AngleAxisd(theta, w).toRotationMatrix();
+    T.translation() = a - T.linear() * a;
+    return T;
+  };
+  IcpOutcome out;
+  double theta = initial_angle;
+  out.T_target_source = turn(theta);
+  if (source.empty() || target.size() < 3 || !target.hasNormals()) return out;
+  const VoxelHashMap map(target.points, scale.max_distance);
+  const double s2 = std::pow(scale.max_distance / 3, 2);
+  constexpr size_t kBlock = 2048;
+  const size_t blocks = (source.size() + kBlock - 1) / kBlock;
+  for (int it = 0; it < scale.max_iterations; ++it) {
+    const Eigen::Isometry3f T = out.T_target_source.cast<float>();
+    std::vector<Eigen::Vector3d> partial(blocks, Eigen::Vector3d::Zero());  // Σ w J², Σ w J r, n
+#pragma omp parallel for schedule(static)
+    for (long b = 0; b < long(blocks); ++b) {
+      Eigen::Vector3d& acc = partial[size_t(b)];
+      for (size_t i = size_t(b) * kBlock; i < std::min(source.size(), size_t(b + 1) * kBlock); ++i) {
+        const Eigen::Vector3f p = T * source.points[i];
+        const int j = map.nearest(p);
+        if (j < 0) continue;
+        const Eigen::Vector3d pd = p.cast<double>(), n = target.normals[size_t(j)].cast<double>();
+        const double r = n.dot(pd - target.points[size_t(j)].cast<double>());
+        const double J = n.dot(w.cross(pd - a));
+        const double wt = std::pow(s2 / (s2 + r * r), 2);
+        acc += Eigen::Vector3d(wt * J * J, wt * J * r, 1);
+      }
+    }
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    for (const auto& p : partial) sum += p;  // block order: any thread count, the same sums
+    ++out.iterations;
+    out.correspondences = size_t(sum.z());
+    if (sum.z() < 3 || !(sum.x() > 0)) break;
+    const double step = -sum.y() / sum.x();
+    theta += step;
+    out.T_target_source = turn(theta);
+    if (std::abs(step) < 1e-6) break;
+  }
+  if (angle_out) *angle_out = theta;
+  return out;
+}
+
+double pointToPlaneCost(const PointCloud& source, const PointCloud& target, const Eigen::Isometry3d& T_target_source,
+                        const IcpScale& scale) {
+  if (source.empty() || target.empty() || !target.hasNormals()) return 1.0;
+  const VoxelHashMap map(target.points, scale.max_distance);
+  const Eigen::Isometry3f T = T_target_source.cast<float>();
+  const double s2 = std::pow(scale.max_distance / 3, 2);
+  double cost = 0;
+  for (size_t i = 0; i < source.size(); ++i) {
+    const Eigen::Vector3f p = T * source.points[i];
+    const int j = map.nearest(p);
+    if (j < 0) {
+      cost += 1;
+      continue;
+    }
+    const double r = target.normals[size_t(j)].cast<double>().dot((p - target.points[size_t(j)]).cast<double>());
+    cost += r * r / (s2 + r * r);
+  }
+  return cost / double(source.size());
+}
+
 }  // namespace plantrec

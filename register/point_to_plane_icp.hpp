@@ -27,4 +27,17 @@ struct IcpOutcome {
 IcpOutcome pointToPlaneScale(const PointCloud& source, const PointCloud& target, const Eigen::Isometry3d& initial,
                              const IcpScale& scale);
 
+// The same robust point-to-plane fit with one degree of freedom: the turn θ about a known axis
+// (point a, unit direction ω), p' = R_ω(θ) (p − a) + a, as a turntable moves the plant before
+// a fixed camera. Gauss–Newton on θ with ∂p'/∂θ = ω × (p' − a).
+IcpOutcome pointToPlaneAboutAxis(const PointCloud& source, const PointCloud& target, const Eigen::Vector3d& axis_point,
+                                 const Eigen::Vector3d& axis_direction, double initial_angle, const IcpScale& scale,
+                                 double* angle_out = nullptr);
+
+// The robust cost of a pose at a scale: the mean over the source of the Geman–McClure ρ(r) =
+// r² / (σ² + r²) of its point-to-plane residual (σ = max_distance / 3), 1 for a point without a
+// correspondence. Lets two poses found differently be compared on the same terms.
+double pointToPlaneCost(const PointCloud& source, const PointCloud& target, const Eigen::Isometry3d& T_target_source,
+                        const IcpScale& scale);
+
 }  // namespace plantrec

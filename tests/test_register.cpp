@@ -11,6 +11,7 @@
 #include "eval/pose_error.hpp"
 #include "capture/preprocess.hpp"
 #include "register/fpfh_matching.hpp"
+#include "register/point_to_plane_icp.hpp"
 #include "register/registration.hpp"
 #include "register/robust_pose.hpp"
 #include "register/voxel_hash_map.hpp"
@@ -276,6 +277,49 @@ TEST(RobustPose, GncTlsAndGravityAlignedRansacSurviveHeavyOutliers) {
   const auto hyps = gravityAlignedRansac(pairs, Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitZ(), 0.01, 1);
   ASSERT_FALSE(hyps.empty());
   EXPECT_LT(poseError(hyps.front(), T).translation_mm, 1.0);
+}
+
+// The faces of a 30 x 20 x 10 cm box on a 4 mm grid, with normals.
+PointCloud boxSurface() {
+  PointCloud c;
+  const Eigen::Vector3f half(0.15f, 0.10f, 0.05f);
+  for (int axis = 0; axis < 3; ++axis)
+    for (float side : {-1.f, 1.f}) {
+      const int a = (axis + 1) % 3, b = (axis + 2) % 3;
+      for (float s = -half[a]; s <= half[a]; s += 0.004f)
+        for (float t = -half[b]; t <= half[b]; t += 0.004f) {
+          Eigen::Vector3f p, n = Eigen::Vector3f::Zero();
+          p[axis] = side * half[axis], p[a] = s, p[b] = t, n[axis] = side;
+          c.points.push_back(p + Eigen::Vector3f(0.3f, 0.1f, 1.2f));  // in front of a camera
+          c.normals.push_back(n);
+        }
+    }
+  return c;
+}
+
+TEST(PointToPlaneIcp, ATurnAboutAKnownAxisIsRecoveredFromTwoDegreesOff) {
+  TurntableAxis axis;
+  axis.point = {0.25, 0.3, 1.25};
+  axis.direction = Eigen::Vector3d(0.05, -1, 0.1).normalized();
+  const PointCloud target = boxSurface();
+  PointCloud source = target;
+  const double theta = 0.4;
+  source.transform(axis.turn(theta).inverse());  // so that T_target_source = turn(θ)
+  double found = 0;
+  const IcpOutcome out = pointToPlaneAboutAxis(source, target, axis.point, axis.direction, theta + 2 * M_PI / 180,
+                                               IcpScale{0.004, 0.03, 30}, &found);
+  EXPECT_NEAR(found, theta, 1e-4);
+  EXPECT_LT(poseError(out.T_target_source, axis.turn(theta)).translation_mm, 0.1);
+}
+
+TEST(PointToPlaneIcp, TheRobustCostIsLowestAtTheTruePose) {
+  const PointCloud target = boxSurface();
+  const IcpScale scale{0.004, 0.012, 30};
+  Eigen::Isometry3d off = Eigen::Isometry3d::Identity();
+  off.translation() = Eigen::Vector3d(0.001, -0.001, 0.001);
+  EXPECT_LT(pointToPlaneCost(target, target, Eigen::Isometry3d::Identity(), scale), 1e-6);
+  EXPECT_GT(pointToPlaneCost(target, target, off, scale), 0.01);
+  EXPECT_EQ(pointToPlaneCost(PointCloud{}, target, off, scale), 1.0);
 }
 
 TEST(VoxelHashMap, FindsTheNearestPointWithinTheRadiusOnly) {
