@@ -45,13 +45,11 @@ Neighbourhoods radiusNeighbours(const std::vector<Eigen::Vector3f>& pts, float r
   }
   cell_begin.push_back(uint32_t(keyed.size()));
 
-  // The walk over cells and their points is fixed, so is each list's order (and every sum).
-  std::vector<std::vector<std::pair<uint32_t, float>>> lists(pts.size());
-#pragma omp parallel for schedule(dynamic, 256)
-  for (long i = 0; i < long(pts.size()); ++i) {
-    const Eigen::Vector3f& p = pts[size_t(i)];
+  // Two passes over the same fixed walk of cells and points: count, then fill in place. The
+  // order of each list (and so every sum over it) does not depend on the threads.
+  auto walk = [&](size_t i, auto&& visit) {
+    const Eigen::Vector3f& p = pts[i];
     const Eigen::Vector3i c = cellOf(p);
-    auto& list = lists[size_t(i)];
     for (int dx = -1; dx <= 1; ++dx)
       for (int dy = -1; dy <= 1; ++dy)
         for (int dz = -1; dz <= 1; ++dz) {
@@ -60,16 +58,25 @@ Neighbourhoods radiusNeighbours(const std::vector<Eigen::Vector3f>& pts, float r
           for (uint32_t k = cell_begin[cell]; k < cell_begin[cell + 1]; ++k) {
             const uint32_t j = keyed[k].second;
             const float d2 = (pts[j] - p).squaredNorm();
-            if (j != uint32_t(i) && d2 <= r2) list.emplace_back(j, d2);
+            if (j != uint32_t(i) && d2 <= r2) visit(j, d2);
           }
         }
-  }
+  };
   Neighbourhoods n;
-  n.begin.reserve(pts.size() + 1);
-  n.begin.push_back(0);
-  for (const auto& l : lists) {
-    for (const auto& [j, d2] : l) n.index.push_back(j), n.d2.push_back(d2);
-    n.begin.push_back(uint32_t(n.index.size()));
+  n.begin.assign(pts.size() + 1, 0);
+#pragma omp parallel for schedule(dynamic, 256)
+  for (long i = 0; i < long(pts.size()); ++i) {
+    uint32_t count = 0;
+    walk(size_t(i), [&](uint32_t, float) { ++count; });
+    n.begin[size_t(i) + 1] = count;
+  }
+  for (size_t i = 0; i < pts.size(); ++i) n.begin[i + 1] += n.begin[i];
+  n.index.resize(n.begin.back());
+  n.d2.resize(n.begin.back());
+#pragma omp parallel for schedule(dynamic, 256)
+  for (long i = 0; i < long(pts.size()); ++i) {
+    uint32_t at = n.begin[size_t(i)];
+    walk(size_t(i), [&](uint32_t j, float d2) { n.index[at] = j, n.d2[at] = d2, ++at; });
   }
   return n;
 }
@@ -91,8 +98,11 @@ bool pairFeatures(const Eigen::Vector3f& p1, const Eigen::Vector3f& n1, const Ei
   Eigen::Vector3f u = n1, nt = n2;
   phi = a1;
   // As PCL: compared through acos, which rounds nearly equal angles (both normals across the
-  // line, on a flat patch) to a tie, and a tie keeps the order.
-  if (std::acos(std::min(1.f, std::abs(a1))) > std::acos(std::min(1.f, std::abs(a2)))) u = n2, nt = n1, d = -d, phi = -a2;
+  // line, on a flat patch) to a tie, and a tie keeps the order. Cosines further apart than
+  // 1e-3 give angles at least that far apart (|acos'| ≥ 1): the order of the cosines decides.
+  const float c1 = std::min(1.f, std::abs(a1)), c2 = std::min(1.f, std::abs(a2));
+  const bool swap = std::abs(c1 - c2) > 1e-3f ? c1 < c2 : std::acos(c1) > std::acos(c2);
+  if (swap) u = n2, nt = n1, d = -d, phi = -a2;
   Eigen::Vector3f v = d.cross(u);
   const float vn = v.norm();
   if (vn == 0) return false;
