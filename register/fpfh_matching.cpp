@@ -18,9 +18,10 @@ pcl::PointCloud<pcl::FPFHSignature33>::Ptr toPcl(const std::vector<Fpfh>& f) {
   return c;
 }
 
-// Nearest (and second nearest) target feature of each source feature: exact kd-tree search.
+// Nearest (and second nearest) target feature of each source feature (of those `wanted`, when
+// given): exact kd-tree search.
 void nearestFeatures(const std::vector<Fpfh>& from, const std::vector<Fpfh>& to, std::vector<int>& nn,
-                     std::vector<float>& ratio) {
+                     std::vector<float>& ratio, const std::vector<bool>* wanted = nullptr) {
   nn.assign(from.size(), -1);
   ratio.assign(from.size(), 1.f);
   if (to.empty()) return;
@@ -30,6 +31,7 @@ void nearestFeatures(const std::vector<Fpfh>& from, const std::vector<Fpfh>& to,
   const int k = to.size() > 1 ? 2 : 1;
 #pragma omp parallel for schedule(static)
   for (long i = 0; i < long(from.size()); ++i) {
+    if (wanted && !(*wanted)[size_t(i)]) continue;
     pcl::Indices idx(static_cast<size_t>(k));
     std::vector<float> d2(static_cast<size_t>(k));
     if (tree.nearestKSearch(query->points[size_t(i)], k, idx, d2) < 1) continue;
@@ -64,7 +66,13 @@ std::vector<std::pair<int, int>> matchFeatures(const std::vector<Fpfh>& source, 
   std::vector<int> s2t, t2s;
   std::vector<float> ratio, unused;
   nearestFeatures(source, target, s2t, ratio);
-  if (mutual) nearestFeatures(target, source, t2s, unused);
+  if (mutual) {
+    // Only targets that are some source's nearest can make a mutual pair: only they are asked.
+    std::vector<bool> hit(target.size(), false);
+    for (int j : s2t)
+      if (j >= 0) hit[size_t(j)] = true;
+    nearestFeatures(target, source, t2s, unused, &hit);
+  }
   std::vector<std::pair<int, int>> pairs;
   for (size_t i = 0; i < source.size(); ++i) {
     const int j = s2t[i];
