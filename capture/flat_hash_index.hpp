@@ -10,6 +10,12 @@
 
 namespace plantrec {
 
+// Integer voxel coordinates packed into a key: 21 bits each, two's complement wrapped, unique
+// within a million voxels per axis (never the table's empty marker).
+inline uint64_t packVoxelKey(int x, int y, int z) {
+  return (uint64_t(uint32_t(x) & 0x1fffff) << 42) | (uint64_t(uint32_t(y) & 0x1fffff) << 21) | uint64_t(uint32_t(z) & 0x1fffff);
+}
+
 class FlatHashIndex {
  public:
   static constexpr uint32_t kNone = UINT32_MAX;

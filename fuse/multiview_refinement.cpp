@@ -9,11 +9,6 @@
 namespace plantrec {
 namespace {
 
-double opticalAxisAngleDeg(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
-  const double c = std::clamp(a.rotation().col(2).dot(b.rotation().col(2)), -1.0, 1.0);
-  return std::acos(c) * 180 / M_PI;
-}
-
 // The views overlapping view i, in view i's camera frame (q' = T_i⁻¹ T_j q, normals rotated).
 PointCloud modelAround(size_t i, const std::vector<PointCloud>& grids, const std::vector<Eigen::Isometry3d>& T,
                        const std::vector<bool>& registered, double max_angle_deg) {
@@ -31,6 +26,11 @@ PointCloud modelAround(size_t i, const std::vector<PointCloud>& grids, const std
 }
 
 }  // namespace
+
+double opticalAxisAngleDeg(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
+  const double c = std::clamp(a.rotation().col(2).dot(b.rotation().col(2)), -1.0, 1.0);
+  return std::acos(c) * 180 / M_PI;
+}
 
 MultiviewRefinementResult refineViewsAgainstModel(const std::vector<const PointCloud*>& clouds,
                                                   const std::vector<Eigen::Isometry3d>& T_world_cam,

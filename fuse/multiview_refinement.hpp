@@ -11,6 +11,10 @@
 
 namespace plantrec {
 
+// The angle between two cameras' optical axes (their z columns), degrees: views closer than a
+// few tens of degrees overlap (loop-closure candidates, the refinement's model).
+double opticalAxisAngleDeg(const Eigen::Isometry3d& T_world_a, const Eigen::Isometry3d& T_world_b);
+
 struct MultiviewRefinementOptions {
   int rounds = 1;                   // 0: no refinement
   int max_iterations = 10;          // ICP per view and round

@@ -8,17 +8,9 @@
 #include "register/stage_clock.hpp"
 
 namespace plantrec {
-namespace {
 
 using detail::PreparedScan;
 using detail::PreparedView;
-
-double axisAngleDeg(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
-  const double c = std::clamp(a.rotation().col(2).dot(b.rotation().col(2)), -1.0, 1.0);
-  return std::acos(c) * 180 / M_PI;
-}
-
-}  // namespace
 
 Reconstruction reconstructScan(const Scan& scan, const ReconstructionOptions& o, const std::vector<PoseGraphEdge>& extra) {
   const size_t n = scan.frames.size();
@@ -82,7 +74,7 @@ Reconstruction reconstructScan(const Scan& scan, const ReconstructionOptions& o,
   for (size_t i = 0; i < n; ++i) {
     std::vector<std::pair<double, size_t>> near;
     for (size_t j = 0; j + 1 < i; ++j) {
-      const double a = axisAngleDeg(T[i], T[j]);
+      const double a = opticalAxisAngleDeg(T[i], T[j]);
       if (a < o.loop_closure_max_angle_deg) near.emplace_back(a, j);
     }
     std::sort(near.begin(), near.end());

@@ -59,10 +59,8 @@ class BlockPool {
   size_t size_ = 0;
 };
 
-uint64_t blockKey(int x, int y, int z) {
-  return (uint64_t(uint32_t(x) & 0x1fffff) << 42) | (uint64_t(uint32_t(y) & 0x1fffff) << 21) | uint64_t(uint32_t(z) & 0x1fffff);
-}
-Eigen::Vector3i blockCoords(uint64_t key) {  // inverse of blockKey: 21-bit two's complement
+uint64_t blockKey(int x, int y, int z) { return packVoxelKey(x, y, z); }
+Eigen::Vector3i blockCoords(uint64_t key) {  // inverse of packVoxelKey: 21-bit two's complement
   auto field = [&](int shift) {
     const int v = int((key >> shift) & 0x1fffff);
     return v >= (1 << 20) ? v - (1 << 21) : v;

@@ -18,10 +18,6 @@ struct Neighbourhoods {
   std::vector<float> d2;
 };
 
-uint64_t cellKey(int x, int y, int z) {
-  return (uint64_t(uint32_t(x) & 0x1fffff) << 42) | (uint64_t(uint32_t(y) & 0x1fffff) << 21) | uint64_t(uint32_t(z) & 0x1fffff);
-}
-
 Neighbourhoods radiusNeighbours(const std::vector<Eigen::Vector3f>& pts, float radius) {
   // Cells of the radius: the neighbours of a point lie in the 27 cells about its own.
   const float inv = 1.f / radius, r2 = radius * radius;
@@ -31,7 +27,7 @@ Neighbourhoods radiusNeighbours(const std::vector<Eigen::Vector3f>& pts, float r
   };
   for (size_t i = 0; i < pts.size(); ++i) {
     const Eigen::Vector3i c = cellOf(pts[i]);
-    keyed[i] = {cellKey(c.x(), c.y(), c.z()), uint32_t(i)};
+    keyed[i] = {packVoxelKey(c.x(), c.y(), c.z()), uint32_t(i)};
   }
   std::sort(keyed.begin(), keyed.end());
   FlatHashIndex cells;
@@ -53,7 +49,7 @@ Neighbourhoods radiusNeighbours(const std::vector<Eigen::Vector3f>& pts, float r
     for (int dx = -1; dx <= 1; ++dx)
       for (int dy = -1; dy <= 1; ++dy)
         for (int dz = -1; dz <= 1; ++dz) {
-          const uint32_t cell = cells.find(cellKey(c.x() + dx, c.y() + dy, c.z() + dz));
+          const uint32_t cell = cells.find(packVoxelKey(c.x() + dx, c.y() + dy, c.z() + dz));
           if (cell == FlatHashIndex::kNone) continue;
           for (uint32_t k = cell_begin[cell]; k < cell_begin[cell + 1]; ++k) {
             const uint32_t j = keyed[k].second;

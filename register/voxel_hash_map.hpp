@@ -23,10 +23,7 @@ class VoxelHashMap {
   double maxDistance() const { return max_distance_; }
 
  private:
-  static uint64_t key(int x, int y, int z) {
-    // Packed 21-bit wrapped voxel coordinates: unique within a million voxels per axis.
-    return (uint64_t(uint32_t(x) & 0x1fffff) << 42) | (uint64_t(uint32_t(y) & 0x1fffff) << 21) | uint64_t(uint32_t(z) & 0x1fffff);
-  }
+  static uint64_t key(int x, int y, int z) { return packVoxelKey(x, y, z); }
   double max_distance_;
   float inv_;
   // Voxel -> cell c, whose points are sorted_[begin_[c], begin_[c + 1]), with their indices in

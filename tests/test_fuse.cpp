@@ -61,19 +61,7 @@ struct BoxViews {
   }
 };
 BoxViews boxViews(int views) {
-  PointCloud world;
-  const Eigen::Vector3f half(0.15f, 0.10f, 0.05f);
-  for (int axis = 0; axis < 3; ++axis)
-    for (float side : {-1.f, 1.f}) {
-      const int a = (axis + 1) % 3, b = (axis + 2) % 3;
-      for (float s = -half[a]; s <= half[a]; s += 0.003f)
-        for (float t = -half[b]; t <= half[b]; t += 0.003f) {
-          Eigen::Vector3f p, n = Eigen::Vector3f::Zero();
-          p[axis] = side * half[axis], p[a] = s, p[b] = t, n[axis] = side;
-          world.points.push_back(p);
-          world.normals.push_back(n);
-        }
-    }
+  const PointCloud world = test::boxSurface({0.15f, 0.10f, 0.05f}, 0.003f);
   BoxViews out;
   for (int k = 0; k < views; ++k) {
     const double phi = k * M_PI / 6;

@@ -279,23 +279,8 @@ TEST(RobustPose, GncTlsAndGravityAlignedRansacSurviveHeavyOutliers) {
   EXPECT_LT(poseError(hyps.front(), T).translation_mm, 1.0);
 }
 
-// The faces of a 30 x 20 x 10 cm box on a 4 mm grid, with normals.
-PointCloud boxSurface() {
-  PointCloud c;
-  const Eigen::Vector3f half(0.15f, 0.10f, 0.05f);
-  for (int axis = 0; axis < 3; ++axis)
-    for (float side : {-1.f, 1.f}) {
-      const int a = (axis + 1) % 3, b = (axis + 2) % 3;
-      for (float s = -half[a]; s <= half[a]; s += 0.004f)
-        for (float t = -half[b]; t <= half[b]; t += 0.004f) {
-          Eigen::Vector3f p, n = Eigen::Vector3f::Zero();
-          p[axis] = side * half[axis], p[a] = s, p[b] = t, n[axis] = side;
-          c.points.push_back(p + Eigen::Vector3f(0.3f, 0.1f, 1.2f));  // in front of a camera
-          c.normals.push_back(n);
-        }
-    }
-  return c;
-}
+// The faces of a 30 x 20 x 10 cm box on a 4 mm grid, with normals, in front of a camera.
+PointCloud boxSurface() { return test::boxSurface({0.15f, 0.10f, 0.05f}, 0.004f, {0.3f, 0.1f, 1.2f}); }
 
 TEST(PointToPlaneIcp, ATurnAboutAKnownAxisIsRecoveredFromTwoDegreesOff) {
   TurntableAxis axis;

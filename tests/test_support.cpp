@@ -81,4 +81,20 @@ double medianNearestDistance(const PointCloud& a, const PointCloud& b) {
   return d[d.size() / 2];
 }
 
+PointCloud boxSurface(const Eigen::Vector3f& half, float spacing, const Eigen::Vector3f& centre) {
+  PointCloud c;
+  for (int axis = 0; axis < 3; ++axis)
+    for (float side : {-1.f, 1.f}) {
+      const int a = (axis + 1) % 3, b = (axis + 2) % 3;
+      for (float s = -half[a]; s <= half[a]; s += spacing)
+        for (float t = -half[b]; t <= half[b]; t += spacing) {
+          Eigen::Vector3f p, n = Eigen::Vector3f::Zero();
+          p[axis] = side * half[axis], p[a] = s, p[b] = t, n[axis] = side;
+          c.points.push_back(p + centre);
+          c.normals.push_back(n);
+        }
+    }
+  return c;
+}
+
 }  // namespace plantrec::test

@@ -39,6 +39,10 @@ struct CommandResult {
 // Runs the plantrec binary with the given arguments (a shell-quoted string).
 CommandResult runPlantrec(const std::string& args);
 
+// The six faces of an axis-aligned box of half-sizes `half` about `centre`, sampled on a grid
+// of `spacing`, with their outward normals: a surface that fixes all six degrees of freedom.
+PointCloud boxSurface(const Eigen::Vector3f& half, float spacing, const Eigen::Vector3f& centre = Eigen::Vector3f::Zero());
+
 // Median distance from each point of `a` to its nearest neighbour in `b` (PCL k-d tree).
 double medianNearestDistance(const PointCloud& a, const PointCloud& b);
 
