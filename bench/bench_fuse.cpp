@@ -84,48 +84,68 @@ void benchFusion(const BenchOptions& opt) {
   std::printf("targets: 24 views in under 10 s; every view within 0.5 deg and 3 mm; F@5mm >= 0.98 of the ceiling\n");
 }
 
-// TSDF integration of one 512x424 frame into a fresh volume: the raw frame (room, floor and
-// all) and the frame as the pipeline fuses it (the pixels on the plant and its pot).
+// TSDF integration of 512x424 frames: one raw frame (room, floor and all) and one frame as the
+// pipeline fuses it (the pixels on the plant and its pot), each into a fresh volume and into a
+// volume that already holds its blocks; and a whole ring of 12 plant frames into one volume,
+// the pipeline's case, per frame.
 void benchTsdf(const BenchOptions& opt) {
   const GeneratedPlant plant = generatePlant(plantSpecies("sugarcane"), opt.seed + 30);
   ScanSimulationOptions so;
   so.surroundings = Surroundings::Room;
   so.seed = opt.seed;
   OrbitPlan p;
-  p.views_per_ring = 1;
+  p.views_per_ring = 12;
   p.ring_heights = {0.8};
   so.orbit = p;
   const std::filesystem::path dir = std::filesystem::temp_directory_path() / "plantrec-bench-tsdf";
   std::filesystem::remove_all(dir);
   const Scan scan = simulateScan(plant.model, &plant.traits, so, dir);
-  const Frame f0 = loadFrame(scan, 0);
-  const Eigen::Isometry3d T = *scan.frames[0].T_world_cam_truth;
   const Eigen::AlignedBox3f box = plant.model.mesh.bounds();
-  cv::Mat plant_depth = cv::Mat::zeros(f0.depth.size(), CV_16UC1);
   const auto rays = pixelRays(scan.depth_intrinsics);
-  for (int v = 0; v < f0.depth.rows; ++v)
-    for (int u = 0; u < f0.depth.cols; ++u) {
-      const uint16_t d = f0.depth.at<uint16_t>(v, u);
-      const Eigen::Vector3f q = T.cast<float>() * (rays[size_t(v) * f0.depth.cols + u] * float(d / scan.depth_scale));
-      if (d && box.exteriorDistance(q) < 0.01f) plant_depth.at<uint16_t>(v, u) = d;
-    }
-  std::printf("\n## TSDF integration of one 512x424 frame (%d threads; 3 mm voxels, 12 mm truncation; target < 10 ms)\n\n",
+  std::vector<cv::Mat> raw, masked;  // depth frames as recorded and cut to the plant's box
+  std::vector<Eigen::Isometry3d> poses;
+  for (size_t i = 0; i < scan.frames.size(); ++i) {
+    const Frame f = loadFrame(scan, i);
+    const Eigen::Isometry3d T = *scan.frames[i].T_world_cam_truth;
+    cv::Mat plant_depth = cv::Mat::zeros(f.depth.size(), CV_16UC1);
+    for (int v = 0; v < f.depth.rows; ++v)
+      for (int u = 0; u < f.depth.cols; ++u) {
+        const uint16_t d = f.depth.at<uint16_t>(v, u);
+        const Eigen::Vector3f q = T.cast<float>() * (rays[size_t(v) * f.depth.cols + u] * float(d / scan.depth_scale));
+        if (d && box.exteriorDistance(q) < 0.01f) plant_depth.at<uint16_t>(v, u) = d;
+      }
+    raw.push_back(f.depth), masked.push_back(plant_depth), poses.push_back(T);
+  }
+  std::printf("\n## TSDF integration of 512x424 frames (%d threads; 3 mm voxels, 12 mm truncation; target < 10 ms)\n\n",
               threads());
-  std::printf("| frame | valid pixels | blocks | into a fresh volume | into a volume holding the blocks |\n|---|---|---|---|---|\n");
+  std::printf("| frames | valid pixels | blocks | into a fresh volume | into a volume holding the blocks |\n|---|---|---|---|---|\n");
   const ReconstructionOptions o;
   for (int which = 0; which < 2; ++which) {
-    const cv::Mat& depth = which == 0 ? f0.depth : plant_depth;
+    const cv::Mat& depth = which == 0 ? raw[0] : masked[0];
     size_t blocks = 0;
     const Timing t = timeRepeated(opt.seconds, [&] {
       TsdfVolume volume(o.tsdf);
-      volume.integrate(depth, scan.depth_scale, scan.depth_intrinsics, T);
+      volume.integrate(depth, scan.depth_scale, scan.depth_intrinsics, poses[0]);
       blocks = volume.blockCount();
     });
     TsdfVolume warm(o.tsdf);
-    const Timing t_warm = timeRepeated(opt.seconds, [&] { warm.integrate(depth, scan.depth_scale, scan.depth_intrinsics, T); });
-    std::printf("| %s | %d | %zu | %.1f ms | %.1f ms |\n", which == 0 ? "raw (room, floor, plant)" : "plant and pot (as fused)",
+    const Timing t_warm =
+        timeRepeated(opt.seconds, [&] { warm.integrate(depth, scan.depth_scale, scan.depth_intrinsics, poses[0]); });
+    std::printf("| one, %s | %d | %zu | %.1f ms | %.1f ms |\n", which == 0 ? "raw (room, floor, plant)" : "plant and pot (as fused)",
                 cv::countNonZero(depth), blocks, 1e3 * t.median, 1e3 * t_warm.median);
   }
+  size_t blocks = 0;
+  int pixels = 0;
+  for (const cv::Mat& m : masked) pixels += cv::countNonZero(m);
+  const cv::Mat green(masked[0].size(), CV_8UC3, cv::Scalar(40, 140, 60));  // colour costs the same whatever it is
+  const Timing t_scan = timeRepeated(opt.seconds, [&] {
+    TsdfVolume volume(o.tsdf);
+    for (size_t i = 0; i < masked.size(); ++i)
+      volume.integrate(masked[i], scan.depth_scale, scan.depth_intrinsics, poses[i], green);
+    blocks = volume.blockCount();
+  });
+  std::printf("| %zu plant frames of a ring, with colour, into one volume (the pipeline's case), per frame | %d | %zu | %.1f ms | |\n", masked.size(),
+              pixels / int(masked.size()), blocks, 1e3 * t_scan.median / double(masked.size()));
   std::filesystem::remove_all(dir);
 }
 

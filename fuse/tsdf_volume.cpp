@@ -10,13 +10,16 @@
 #include <unordered_map>
 #include <vector>
 
+#include <sys/mman.h>
+
 #include "capture/pixel_rays.hpp"
 #include "capture/flat_hash_index.hpp"
 
 namespace plantrec {
 namespace {
 
-constexpr int kB = 4;  // voxels per block side
+constexpr int kB = 4;
+  // voxels per block side
 
 // All bytes zero = never seen (a TSDF value without weight is never read): blocks are zeroed
 // memory, allocated in chunks, instead of being constructed one by one.
@@ -33,39 +36,45 @@ struct Block {
 };
 static_assert(std::is_trivial_v<Block>, "blocks are allocated as zeroed memory");
 
-// Blocks in chunks that never move, zeroed when allocated: by calloc, which takes a chunk of
-// this size as fresh zero pages from the system (no memset; the pages fault in where the
-// integration's threads first write them). Bench tsdf, fresh volume: 11.4 -> see the note.
+// Blocks in 2 MB chunks that never move, mapped from the system as zero pages and advised as
+// transparent huge pages: a chunk faults in once, not 512 times. Page faults taken by the
+// integration's threads at once are what cost here (bench tsdf, 12 plant frames into one volume:
+// calloc'd 512 KB chunks 33 ms per frame, 4 KB-page mappings 44 ms, huge pages 12 ms).
 class BlockPool {
  public:
   size_t size() const { return size_; }
   Block& operator[](size_t i) { return chunks_[i / kChunk].get()[i % kChunk]; }
   const Block& operator[](size_t i) const { return chunks_[i / kChunk].get()[i % kChunk]; }
   void add() {
-    if (size_ % kChunk == 0) {
-      Block* chunk = static_cast<Block*>(std::calloc(kChunk, sizeof(Block)));
-      if (!chunk) throw std::bad_alloc();
-      chunks_.emplace_back(chunk);
-    }
+    if (size_ % kChunk == 0) chunks_.emplace_back(mapChunk());
     ++size_;
   }
 
  private:
-  struct Free {
-    void operator()(Block* b) const { std::free(b); }
+  static constexpr size_t kBytes = size_t(2) << 20;
+  static constexpr size_t kChunk = kBytes / sizeof(Block);
+  struct Unmap {
+    void operator()(Block* b) const { munmap(b, kBytes); }
   };
-  static constexpr size_t kChunk = 256;  // 512 KB
-  std::vector<std::unique_ptr<Block, Free>> chunks_;
+  // kBytes aligned to kBytes (a huge page needs it): map twice that, give back the ends.
+  static Block* mapChunk() {
+    void* m = mmap(nullptr, 2 * kBytes, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+    if (m == MAP_FAILED) throw std::bad_alloc();
+    const uintptr_t start = reinterpret_cast<uintptr_t>(m), aligned = (start + kBytes - 1) & ~(kBytes - 1);
+    if (aligned > start) munmap(m, aligned - start);
+    munmap(reinterpret_cast<void*>(aligned + kBytes), start + kBytes - aligned);
+    madvise(reinterpret_cast<void*>(aligned), kBytes, MADV_HUGEPAGE);  // a hint: 4 KB pages without THP
+    return reinterpret_cast<Block*>(aligned);
+  }
+  std::vector<std::unique_ptr<Block, Unmap>> chunks_;
   size_t size_ = 0;
 };
 
 uint64_t blockKey(int x, int y, int z) { return packVoxelKey(x, y, z); }
-Eigen::Vector3i blockCoords(uint64_t key) {  // inverse of packVoxelKey: 21-bit two's complement
-  auto field = [&](int shift) {
-    const int v = int((key >> shift) & 0x1fffff);
-    return v >= (1 << 20) ? v - (1 << 21) : v;
-  };
-  return {field(42), field(21), field(0)};
+// floor() without a libm call (baseline x86-64 has no roundss).
+int floorToInt(float x) {
+  const int i = int(x);
+  return i - (float(i) > x);
 }
 int floorDiv(int a, int b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
 
@@ -95,6 +104,38 @@ struct VoxelProjector {
     u = int(uf), v = int(vf);
     return true;
   }
+  // The projection with the distortion linearised about a block's centre c (normalised image
+  // coordinates x0, y0): (u, v) = (u0, v0) + F·J_D·(x − x0, y − y0), J_D the Jacobian of the
+  // Brown–Conrady map. A block spans δ < 0.02 in x, y at 0.6 m; the second-order rest,
+  // ~|D''| δ²/2 < 1e-4, is < 0.05 px: it changes a pixel only within that of a rounding edge.
+  // The perspective division stays exact.
+  struct Linearised {
+    bool valid = false;
+    float x0, y0, u0, v0, ux, uy, vx, vy;
+  };
+  Linearised linearise(const Eigen::Vector3f& c) const {
+    Linearised L;
+    if (!(c.z() > 0.05f)) return L;
+    const float x = c.x() / c.z(), y = c.y() / c.z(), r2 = x * x + y * y;
+    if (r2 > 0.8f * max_r2) return L;  // near the field's edge: the exact projection per voxel
+    const float radial = 1 + r2 * (k1 + r2 * (k2 + r2 * k3)), dradial = k1 + r2 * (2 * k2 + 3 * k3 * r2);  // dR/d(r²)
+    const float xd = x * radial + 2 * p1 * x * y + p2 * (r2 + 2 * x * x);
+    const float yd = y * radial + p1 * (r2 + 2 * y * y) + 2 * p2 * x * y;
+    const float dxx = radial + 2 * x * x * dradial + 2 * p1 * y + 6 * p2 * x;
+    const float dxy = 2 * x * y * dradial + 2 * p1 * x + 2 * p2 * y;  // = dyd/dx
+    const float dyy = radial + 2 * y * y * dradial + 6 * p1 * y + 2 * p2 * x;
+    L = {true, x, y, fx * xd + cx + 0.5f, fy * yd + cy + 0.5f, fx * dxx, fx * dxy, fy * dxy, fy * dyy};
+    return L;
+  }
+  bool operator()(const Linearised& L, const Eigen::Vector3f& p, int& u, int& v) const {
+    if (!L.valid) return (*this)(p, u, v);
+    if (!(p.z() > 0)) return false;
+    const float iz = 1.f / p.z(), dx = p.x() * iz - L.x0, dy = p.y() * iz - L.y0;
+    const float uf = L.u0 + L.ux * dx + L.uy * dy, vf = L.v0 + L.vx * dx + L.vy * dy;
+    if (!(uf >= 0 && vf >= 0 && uf < float(width) && vf < float(height))) return false;
+    u = int(uf), v = int(vf);
+    return true;
+  }
 };
 
 }  // namespace
@@ -104,12 +145,9 @@ struct TsdfVolume::Impl {
   FlatHashIndex index;            // block key -> position in storage
   BlockPool storage;           // blocks in allocation order
   std::vector<Eigen::Vector3i> order;  // block coordinates in allocation order (deterministic iteration)
+  std::vector<uint32_t> stamp;         // per block: the last frame that touched it
+  uint32_t frames = 0;
 
-  Block* block(const Eigen::Vector3i& b) {  // found or created
-    const uint32_t i = index.insert(blockKey(b.x(), b.y(), b.z()), uint32_t(storage.size()));
-    if (i == storage.size()) storage.add(), order.push_back(b);
-    return &storage[i];
-  }
   const Voxel* voxel(const Eigen::Vector3i& g) const {
     const Eigen::Vector3i b(floorDiv(g.x(), kB), floorDiv(g.y(), kB), floorDiv(g.z(), kB));
     const uint32_t i = index.find(blockKey(b.x(), b.y(), b.z()));
@@ -133,75 +171,89 @@ void TsdfVolume::integrate(const cv::Mat& depth, double depth_scale, const Camer
   const VoxelProjector project(K, rays);
   const Eigen::Isometry3f T = T_world_cam.cast<float>(), T_inv = T_world_cam.inverse().cast<float>();
   const Eigen::Vector3f cam = T.translation();
-  // Depth in metres, 0 where invalid or beyond max_depth.
-  std::vector<float> z_m(size_t(K.width) * K.height, 0.f);
+  // Per pixel the depth in metres and its weight 1/d², together (the voxel loop reads both
+  // from one random pixel); 0, 0 where invalid or beyond max_depth.
+  struct DepthPixel {
+    float depth, weight;
+  };
+  const int width = K.width;
+  std::vector<DepthPixel> px(size_t(width) * K.height, DepthPixel{0.f, 0.f});
+  const float to_m = float(1.0 / depth_scale), max_depth = float(s.o.max_depth);
   for (int v = 0; v < K.height; ++v) {
     const uint16_t* row = depth.ptr<uint16_t>(v);
-    for (int u = 0; u < K.width; ++u) {
-      const float z = float(row[u] / depth_scale);
-      if (z > 0 && z <= float(s.o.max_depth)) z_m[size_t(v) * K.width + u] = z;
+    for (int u = 0; u < width; ++u) {
+      const float z = float(row[u]) * to_m;
+      if (z > 0 && z <= max_depth) px[size_t(v) * width + u] = {z, 1.f / (z * z)};
     }
   }
-  // 1. The blocks that the truncation band around each measurement touches (every second
-  //    pixel: 2 px are < 6 mm at 1 m, a block 12 mm; five samples across the band), in key
-  //    order, allocated once.
-  std::vector<uint64_t> keys;
+  const uint32_t frame = ++s.frames;
+  const float inv_block = 1.f / block_size;
+  std::vector<uint32_t> touched;
+  // Neighbouring samples mostly fall in blocks already listed: a small direct-mapped table of
+  // this frame's keys (L1-resident) answers those before the volume's hash table, whose
+  // random probes were a third of the integration (perf, bench tsdf).
+  constexpr size_t kRecent = 1024;
+  std::array<uint64_t, kRecent> recent;
+  recent.fill(UINT64_MAX);
   for (int v = 0; v < K.height; v += 2)
     for (int u = 0; u < K.width; u += 2) {
-      const float z = z_m[size_t(v) * K.width + u];
+      const float z = px[size_t(v) * width + u].depth;
       if (z == 0) continue;
       for (float dz : {-trunc, -0.5f * trunc, 0.f, 0.5f * trunc, trunc}) {
-        const Eigen::Vector3f p = T * (rays[size_t(v) * K.width + u] * (z + dz));
-        const Eigen::Vector3i b = (p / block_size).array().floor().cast<int>();
-        keys.push_back(blockKey(b.x(), b.y(), b.z()));
+        const Eigen::Vector3f p = T * (rays[size_t(v) * width + u] * (z + dz)) * inv_block;
+        const Eigen::Vector3i b(floorToInt(p.x()), floorToInt(p.y()), floorToInt(p.z()));
+        const uint64_t key = blockKey(b.x(), b.y(), b.z());
+        uint64_t& seen = recent[size_t((key * 0x9E3779B97F4A7C15ull) >> 54)];
+        if (seen == key) continue;
+        seen = key;
+        const uint32_t i = s.index.insert(key, uint32_t(s.storage.size()));
+        if (i == s.storage.size()) s.storage.add(), s.order.push_back(b), s.stamp.push_back(0);
+        if (s.stamp[i] != frame) s.stamp[i] = frame, touched.push_back(i);
       }
     }
-  std::sort(keys.begin(), keys.end());
-  keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
-  s.index.reserve(s.storage.size() + keys.size());  // one rehash at most, not one per doubling
-  std::vector<Block*> ptr(keys.size());
-  std::vector<Eigen::Vector3i> coords(keys.size());
-  for (size_t k = 0; k < keys.size(); ++k) ptr[k] = s.block(coords[k] = blockCoords(keys[k]));
   // 2. Every voxel of those blocks from the pixel it projects to (projective distance
   //    sdf = d(u,v) - z_cam, truncated to [-trunc, trunc], weight 1/d²). The camera-frame
-  //    position steps by the columns of R_cam_world · voxel along the block's axes.
+  //    position steps by the columns of R_cam_world · voxel along the block's axes. What the
+  //    loop reads per pixel sits together (depth, weight, colour) and every option is a local:
+  //    writes to voxels would otherwise make the compiler reload them per voxel.
+  const bool with_color = !color.empty(), two_sided = s.o.two_sided;
   const Eigen::Matrix3f step = T_inv.linear() * vox;
-  const bool with_color = !color.empty();
   const float inv_trunc = 1.f / trunc;
-  std::vector<float> inv_d2(z_m.size(), 0.f);  // the weight 1/d² per pixel
-  for (size_t k = 0; k < z_m.size(); ++k)
-    if (z_m[k] > 0) inv_d2[k] = 1.f / (z_m[k] * z_m[k]);
 #pragma omp parallel for schedule(dynamic, 8)
-  for (long bi = 0; bi < long(keys.size()); ++bi) {
-    Block& blk = *ptr[size_t(bi)];
-    const Eigen::Vector3f origin = (coords[size_t(bi)] * kB).cast<float>() * vox + Eigen::Vector3f::Constant(0.5f * vox);
+  for (long bi = 0; bi < long(touched.size()); ++bi) {
+    Block& blk = s.storage[touched[size_t(bi)]];
+    const Eigen::Vector3f origin = (s.order[touched[size_t(bi)]] * kB).cast<float>() * vox + Eigen::Vector3f::Constant(0.5f * vox);
     // Side test per block (its centre's view direction): a block spans < 2° at 1 m.
     const Eigen::Vector3f view = (cam - (origin + Eigen::Vector3f::Constant(0.5f * (kB - 1) * vox))).normalized();
+    int8_t view_q[3];
+    for (int k = 0; k < 3; ++k) view_q[k] = int8_t(view[k] * 127.f + (view[k] < 0 ? -0.5f : 0.5f));
     const Eigen::Vector3f pc0 = T_inv * origin;
+    const VoxelProjector::Linearised lin = project.linearise(pc0 + step * Eigen::Vector3f::Constant(0.5f * (kB - 1)));
     int i = 0;
     for (int zi = 0; zi < kB; ++zi)
       for (int yi = 0; yi < kB; ++yi) {
         Eigen::Vector3f pc = pc0 + step.col(2) * float(zi) + step.col(1) * float(yi);
         for (int xi = 0; xi < kB; ++xi, ++i, pc += step.col(0)) {
           int u, v;
-          if (!project(pc, u, v)) continue;
-          const float d = z_m[size_t(v) * K.width + u];
-          if (d == 0) continue;
-          const float sdf = d - pc.z();
+          if (!project(lin, pc, u, v)) continue;
+          const DepthPixel& p = px[size_t(v) * width + u];
+          if (p.depth == 0) continue;
+          const float sdf = p.depth - pc.z();
           if (sdf < -trunc) continue;  // well behind the surface: unknown
-          const float t = std::min(1.f, sdf * inv_trunc), w = inv_d2[size_t(v) * K.width + u];
+          const float t = std::min(1.f, sdf * inv_trunc), w = p.weight;
           Voxel& x = blk.v[size_t(i)];
           if (x.reference[0] == 0 && x.reference[1] == 0 && x.reference[2] == 0)
-            for (int k = 0; k < 3; ++k) x.reference[k] = int8_t(view[k] * 127.f + (view[k] < 0 ? -0.5f : 0.5f));
+            for (int k = 0; k < 3; ++k) x.reference[k] = view_q[k];
           const int side =
-              s.o.two_sided && view.x() * x.reference[0] + view.y() * x.reference[1] + view.z() * x.reference[2] < 0 ? 1 : 0;
+              two_sided && view.x() * x.reference[0] + view.y() * x.reference[1] + view.z() * x.reference[2] < 0 ? 1 : 0;
           x.tsdf[side] = (x.tsdf[side] * x.weight[side] + t * w) / (x.weight[side] + w);
           x.weight[side] = std::min(x.weight[side] + w, 1e4f);
           if (sdf < trunc && x.views[side] < 255) ++x.views[side];
           if (with_color && std::abs(sdf) < trunc) {
             const cv::Vec3b c = color.at<cv::Vec3b>(v, u);
+            const float inv = 1.f / (x.color_weight + w);
             for (int k = 0; k < 3; ++k)
-              x.rgb[k] = uint16_t((x.rgb[k] * x.color_weight + 256.f * float(c[2 - k]) * w) / (x.color_weight + w) + 0.5f);
+              x.rgb[k] = uint16_t((float(x.rgb[k]) * x.color_weight + 256.f * float(c[2 - k]) * w) * inv + 0.5f);
             x.color_weight += w;
           }
         }
