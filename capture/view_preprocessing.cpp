@@ -25,6 +25,7 @@ PointCloud preprocessView(const Frame& frame, const Scan& scan, const ViewPrepro
       // The camera (the origin) is above the floor: orient the normal so that n·0 + d > 0.
       const Eigen::Vector4f pl = (*plane.plane)[3] < 0 ? Eigen::Vector4f(-*plane.plane) : *plane.plane;
       report->up = pl.head<3>().normalized();
+      report->floor = pl / pl.head<3>().norm();
     }
   }
   if (o.keep_central_cluster) cloud = keepCentralCluster(cloud, o.cluster_tolerance), note("central cluster", cloud);

@@ -38,6 +38,7 @@ struct StageCount {
 struct ViewPreprocessingReport {
   std::vector<StageCount> stages;          // the point count after each stage
   std::optional<Eigen::Vector3f> up;       // the removed plane's normal, facing the camera
+  std::optional<Eigen::Vector4f> floor;    // the removed plane, n·x + d = 0 with n = up (d > 0)
 };
 
 // Runs the stages in this order: flying pixels (on the depth image), depth -> cloud with the

@@ -24,7 +24,7 @@ struct ReconstructArgs {
          truncation = 0.012, max_depth = 2.5;
   uint64_t seed = 1;
   int mesh_min_views = ReconstructionOptions{}.mesh_min_views;
-  bool no_ceiling = false, static_background = false, keep_plane = false, no_axis_restore = false;
+  bool no_ceiling = false, static_background = false, keep_plane = false, no_axis_restore = false, no_floor = false;
 };
 
 void printModel(const char* name, const ModelError& m) {
@@ -62,6 +62,7 @@ void runReconstruct(const ReconstructArgs& a) {
   if (a.keep_plane) o.preprocessing.remove_plane = false;
   o.mesh_min_views = a.mesh_min_views;
   o.restore_axis = !a.no_axis_restore;
+  o.floor_constraints = !a.no_floor;
   std::string last;
   const bool terminal = isatty(fileno(stderr));
   o.progress = [&](const std::string& stage, int done, int total) {
@@ -107,6 +108,8 @@ void runReconstruct(const ReconstructArgs& a) {
   std::printf("  edges          %zu (%d loop closures): %d kept, %d rejected by the pose graph\n", rec.edges.size(), loops, kept, rejected);
   for (const auto& e : rec.edges)
     if (!e.kept) std::printf("    rejected     %d -> %d%s\n", e.edge.source, e.edge.target, e.injected ? " (injected)" : "");
+  std::printf("  floor          %s\n", rec.floor_views > 0 ? ("one plane for " + std::to_string(rec.floor_views) + " views in the pose graph").c_str()
+                                                            : "not used (turntable, no floor seen, or --no-floor)");
   std::printf("  time           %.2f s:", reconstruction_s);
   for (const auto& t : rec.times) std::printf(" %s %.2f;", t.stage.c_str(), t.seconds);
   std::printf(" then %s%.2f s", ev ? (a.no_ceiling ? "evaluation + writing " : "evaluation, ceiling + writing ") : "writing ",
@@ -166,6 +169,8 @@ void addReconstructCommand(CLI::App& app) {
       ->check(CLI::Range(1, 255));
   cmd->add_flag("--no-axis-restore", a.no_axis_restore,
                 "turntable: do not bring back the static pixels about the turntable axis (pot, stalk base) for fusion");
+  cmd->add_flag("--no-floor", a.no_floor,
+                "do not hold the cameras to one common floor plane in the pose graph (the floor is not flat, or moves)");
   cmd->add_flag("--no-ceiling", a.no_ceiling, "skip the fusion on the true poses (the ceiling) when evaluating");
   cmd->callback([] { runReconstruct(a); });
 

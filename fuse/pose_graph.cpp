@@ -4,6 +4,8 @@
 #include <ceres/rotation.h>
 
 #include <Eigen/Cholesky>
+#include <algorithm>
+#include <cmath>
 #include <numeric>
 
 namespace plantrec {
@@ -53,6 +55,25 @@ struct PriorCost {
   double w;
 };
 
+// A view's floor plane against the world's: with T = (R, t) the view's pose and the world plane
+// n_w·X + d_w = 0, the plane in the camera frame is (Rᵀ n_w, n_w·t + d_w);
+// r = [(Rᵀ n_w − n_meas) / σ_n; (n_w·t + d_w − d_meas) / σ_d].
+struct FloorPlaneCost {
+  FloorPlaneCost(const Eigen::Vector4d& plane, double sigma_n, double sigma_d)
+      : n(plane.head<3>()), d(plane[3]), wn(1 / sigma_n), wd(1 / sigma_d) {}
+  template <typename T>
+  bool operator()(const T* q_, const T* t_, const T* nw_, const T* dw_, T* res) const {
+    const Eigen::Map<const Eigen::Quaternion<T>> q(q_);
+    const Eigen::Map<const Eigen::Matrix<T, 3, 1>> t(t_), nw(nw_);
+    const Eigen::Matrix<T, 3, 1> nc = q.conjugate() * nw;
+    for (int k = 0; k < 3; ++k) res[k] = T(wn) * (nc[k] - T(n[k]));
+    res[3] = T(wd) * (nw.dot(t) + dw_[0] - T(d));
+    return true;
+  }
+  Eigen::Vector3d n;
+  double d, wn, wd;
+};
+
 int find(std::vector<int>& parent, int x) {
   while (parent[size_t(x)] != x) x = parent[size_t(x)] = parent[size_t(parent[size_t(x)])];
   return x;
@@ -71,7 +92,35 @@ PoseGraphResult optimizePoseGraph(const std::vector<Eigen::Isometry3d>& initial,
   if (n == 0) return out;
   bool has_priors = false;
   for (const auto& p : o.priors) has_priors = has_priors || p.has_value();
-
+  // The floor: the world plane that most views' planes agree with under the initial poses
+  // (within 5° and 5 cm: a wall or table some views took for the floor does not start it).
+  out.floor_kept.assign(n, false);
+  Eigen::Vector3d floor_n = Eigen::Vector3d::UnitZ();
+  double floor_d = 0;
+  {
+    std::vector<Eigen::Vector4d> world(n, Eigen::Vector4d::Zero());  // each view's plane in the world
+    std::vector<bool> seen(n, false);
+    for (size_t i = 0; i < n && i < o.floor_planes.size(); ++i)
+      if (o.floor_planes[i] && o.floor_planes[i]->allFinite()) {
+        const Eigen::Vector3d nw = initial[i].linear() * o.floor_planes[i]->head<3>();
+        world[i] << nw, (*o.floor_planes[i])[3] - nw.dot(initial[i].translation());
+        seen[i] = true;
+      }
+    auto agree = [&](size_t a, size_t b) {
+      return world[a].head<3>().dot(world[b].head<3>()) > std::cos(5 * M_PI / 180) && std::abs(world[a][3] - world[b][3]) < 0.05;
+    };
+    size_t best = n, best_count = 0;
+    for (size_t a = 0; a < n; ++a) {
+      if (!seen[a]) continue;
+      size_t count = 0;
+      for (size_t b = 0; b < n; ++b) count += seen[b] && agree(a, b);
+      if (count > best_count) best = a, best_count = count;
+    }
+    if (best_count >= 3) {
+      floor_n = world[best].head<3>(), floor_d = world[best][3];
+      for (size_t b = 0; b < n; ++b) out.floor_kept[b] = seen[b] && agree(best, b);
+    }
+  }
   for (int pass = 0; pass <= o.prune_passes; ++pass) {
     std::vector<Eigen::Quaterniond> q(n);
     std::vector<Eigen::Vector3d> t(n);
@@ -89,6 +138,22 @@ PoseGraphResult optimizePoseGraph(const std::vector<Eigen::Isometry3d>& initial,
       auto* cost = new ceres::AutoDiffCostFunction<RelativePoseCost, 6, 4, 3, 4, 3>(new RelativePoseCost(E.T_target_source, L));
       problem.AddResidualBlock(cost, new ceres::CauchyLoss(o.cauchy_scale), q[size_t(E.source)].coeffs().data(),
                                t[size_t(E.source)].data(), q[size_t(E.target)].coeffs().data(), t[size_t(E.target)].data());
+    }
+    std::vector<bool> linked(n, false);  // a view without kept edges is not placed by the floor alone
+    for (size_t e = 0; e < edges.size(); ++e)
+      if (out.edge_kept[e]) linked[size_t(edges[e].source)] = linked[size_t(edges[e].target)] = true;
+    bool with_floor = false;
+    for (size_t i = 0; i < n; ++i) {
+      if (!out.floor_kept[i] || !linked[i]) continue;
+      if (!with_floor) {
+        problem.AddParameterBlock(floor_n.data(), 3, new ceres::SphereManifold<3>);
+        problem.AddParameterBlock(&floor_d, 1);
+        with_floor = true;
+      }
+      auto* cost = new ceres::AutoDiffCostFunction<FloorPlaneCost, 4, 4, 3, 3, 1>(
+          new FloorPlaneCost(*o.floor_planes[i], o.floor_sigma_deg * M_PI / 180, o.floor_sigma_m));
+      problem.AddResidualBlock(cost, new ceres::CauchyLoss(o.cauchy_scale), q[i].coeffs().data(), t[i].data(), floor_n.data(),
+                               &floor_d);
     }
     if (has_priors) {
       for (size_t i = 0; i < n && i < o.priors.size(); ++i)
@@ -126,8 +191,19 @@ PoseGraphResult optimizePoseGraph(const std::vector<Eigen::Isometry3d>& initial,
         pruned = true;
       }
     }
+    // ... and so are views whose plane is not the floor the others agree on (a wall, a table).
+    for (size_t i = 0; i < n; ++i) {
+      if (!out.floor_kept[i] || pass >= o.prune_passes) continue;
+      const Eigen::Vector4d& m = *o.floor_planes[i];
+      const Eigen::Vector3d nc = out.T_world_cam[i].linear().transpose() * floor_n;
+      const double angle = std::acos(std::clamp(nc.dot(m.head<3>()), -1.0, 1.0)) * 180 / M_PI;
+      const double dd = std::abs(floor_n.dot(out.T_world_cam[i].translation()) + floor_d - m[3]);
+      if (angle > o.floor_prune_deg || dd > o.floor_prune_m) out.floor_kept[i] = false, pruned = true;
+    }
     if (!pruned) break;
   }
+  if (std::count(out.floor_kept.begin(), out.floor_kept.end(), true) >= 3)
+    out.floor_world = Eigen::Vector4d(floor_n.x(), floor_n.y(), floor_n.z(), floor_d);
 
   // Connected components over the kept edges.
   std::vector<int> parent(n);

@@ -1,7 +1,8 @@
 // A pose graph over the views of a scan, solved with Ceres: SE(3) nodes (unit quaternion on
 // its manifold + translation), relative-pose edges weighted by their information matrices
-// under a Cauchy loss, the first view (or the known poses) fixing the gauge, and a pruning
-// pass that switches off edges the solution disagrees with and solves again.
+// under a Cauchy loss, the first view (or the known poses) fixing the gauge, the floor the
+// views saw as one plane in the world (a unit normal on its sphere + offset), and a pruning
+// pass that switches off edges and floor planes the solution disagrees with and solves again.
 #pragma once
 
 #include <Eigen/Geometry>
@@ -26,6 +27,14 @@ struct PoseGraphOptions {
   int prune_passes = 3;
   std::vector<std::optional<Eigen::Isometry3d>> priors;  // known T_world_cam per view (poses.txt)
   double prior_weight = 1e4;
+  // The floor each view saw (n·x + d = 0 in its camera frame, unit n): one plane in the world
+  // for all of them. Relative poses leave a mode almost free, every camera turned alike about
+  // the plant (a ring's edges barely see it); the floor pins each camera's tilt and height.
+  std::vector<std::optional<Eigen::Vector4d>> floor_planes;
+  double floor_sigma_deg = 0.1;
+  double floor_sigma_m = 0.002;
+  double floor_prune_deg = 2.0;    // a view's plane this far off the solution is not the floor
+  double floor_prune_m = 0.02;
 };
 
 struct PoseGraphResult {
@@ -33,6 +42,8 @@ struct PoseGraphResult {
   std::vector<bool> edge_kept;
   std::vector<double> edge_rotation_error_deg, edge_translation_error_m;  // measured vs solution
   std::vector<std::vector<int>> components;   // views connected by kept edges; [0] holds view 0
+  std::vector<bool> floor_kept;               // per view: its floor plane took part (to the end; 3 views at least)
+  std::optional<Eigen::Vector4d> floor_world; // the common floor plane, when views saw one
   int iterations = 0;
   std::string solver_report;
 };

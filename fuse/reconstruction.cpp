@@ -98,6 +98,8 @@ Reconstruction reconstructScan(const Scan& scan, const ReconstructionOptions& o,
   std::vector<PoseGraphEdge> edges;
   for (const auto& e : rec.edges) edges.push_back(e.edge);
   PoseGraphOptions go;
+  if (o.floor_constraints)
+    for (const auto& v : views) go.floor_planes.push_back(v.floor);
   if (scan.hasKnownPoses()) {
     for (const auto& f : scan.frames) go.priors.push_back(f.T_world_cam_known);
     for (size_t i = 0; i < n; ++i) T[i] = *scan.frames[i].T_world_cam_known;
@@ -108,6 +110,7 @@ Reconstruction reconstructScan(const Scan& scan, const ReconstructionOptions& o,
   rec.registered.assign(n, false);
   for (int v : g.components[0]) rec.registered[size_t(v)] = true;
   for (size_t e = 0; e < rec.edges.size(); ++e) rec.edges[e].kept = g.edge_kept[e];
+  for (size_t i = 0; i < n; ++i) rec.floor_views += g.floor_kept[i] && rec.registered[i];
   clock.lap("pose graph");
 
   // 5. Each view once more onto the overlapping others, placed with the graph's poses.

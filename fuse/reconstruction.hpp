@@ -40,6 +40,11 @@ struct ReconstructionOptions {
   double cloud_voxel = 0.002;              // fused cloud grid, m
   double loop_closure_max_angle_deg = 50;  // between the optical axes
   int loop_closures_per_view = 3;
+  // The floor (the plane preprocessing removes) as one plane for all views in the pose graph:
+  // it holds the cameras' tilt, which a ring's relative poses barely see (pose_graph.hpp).
+  // Bench fuse, 2x noise: F@5mm 0.922 -> 0.941 (ceiling 0.947). Orbit scans; a turntable's
+  // camera does not move against its floor.
+  bool floor_constraints = true;
   // After the pose graph, each view onto the overlapping others (multiview_refinement.hpp).
   MultiviewRefinementOptions refinement;
   // A fixed camera before a turntable (scan.json "rig": "turntable", or set here): what stays
@@ -64,6 +69,7 @@ struct Reconstruction {
   std::vector<bool> registered;                // in view 0's component of the pose graph
   std::vector<ReconstructionEdge> edges;
   std::vector<std::vector<int>> components;
+  int floor_views = 0;                         // registered views whose floor plane the pose graph used
   bool turntable = false;
   PointCloud cloud;
   TriangleMesh mesh;

@@ -15,6 +15,7 @@ nlohmann::json reconstructionReport(const Reconstruction& rec, const Scan& scan)
   j["layout"] = layoutName(scan.layout);
   j["views"] = scan.frames.size();
   j["turntable_detected"] = rec.turntable;
+  j["floor_views"] = rec.floor_views;
   std::vector<int> unregistered;
   for (size_t i = 0; i < rec.registered.size(); ++i)
     if (!rec.registered[i]) unregistered.push_back(int(i));

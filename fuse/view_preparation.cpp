@@ -50,6 +50,7 @@ PreparedScan prepareViews(const Scan& scan, const ReconstructionOptions& o, Reco
       Frame& f = views[i].frame;
       views[i].cloud = cv::countNonZero(f.depth) ? preprocessView(f, scan, p, &report) : PointCloud{};
       if (report.up) views[i].up = report.up->cast<double>();
+      if (report.floor) views[i].floor = report.floor->cast<double>();
       f.depth = keptDepth(f, views[i].cloud, scan.depth_intrinsics);
       progress("preprocess", int(i) + 1, int(n));
     }

@@ -161,6 +161,88 @@ TEST(PoseGraph, ViewsWithoutEdgesAreReportedAsTheirOwnComponent) {
   EXPECT_EQ(r.components[1], (std::vector<int>{2}));
 }
 
+// A ring of cameras at `height` above the floor z = 0, looking at the plant axis (x right,
+// y down, z forward), and the floor each of them sees (n·x + d = 0 in its frame, d > 0).
+std::vector<Eigen::Isometry3d> ringCameras(int n, double radius, double height, double look_at) {
+  std::vector<Eigen::Isometry3d> T(size_t(n), Eigen::Isometry3d::Identity());
+  for (int i = 0; i < n; ++i) {
+    const double a = 2 * M_PI * i / n;
+    const Eigen::Vector3d c(radius * std::cos(a), radius * std::sin(a), height);
+    const Eigen::Vector3d z = (Eigen::Vector3d(0, 0, look_at) - c).normalized();
+    const Eigen::Vector3d x = z.cross(Eigen::Vector3d::UnitZ()).normalized();
+    T[size_t(i)].linear() << x, z.cross(x), z;
+    T[size_t(i)].translation() = c;
+  }
+  return T;
+}
+Eigen::Vector4d planeSeenBy(const Eigen::Isometry3d& T_world_cam, const Eigen::Vector4d& world_plane) {
+  const Eigen::Vector3d n = T_world_cam.linear().transpose() * world_plane.head<3>();
+  return Eigen::Vector4d(n.x(), n.y(), n.z(), world_plane.head<3>().dot(T_world_cam.translation()) + world_plane[3]);
+}
+// Edges between neighbours and second neighbours of a ring, measured as if every camera were
+// tilted by `tilt_deg` about its own x axis: consistent with one another, so the edges alone
+// cannot tell (the bias the registrations of a noisy scan share).
+std::vector<PoseGraphEdge> tiltedRingEdges(const std::vector<Eigen::Isometry3d>& T, double tilt_deg) {
+  Eigen::Isometry3d tilt = Eigen::Isometry3d::Identity();
+  tilt.linear() = Eigen::AngleAxisd(tilt_deg * M_PI / 180, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  std::vector<PoseGraphEdge> edges;
+  const int n = int(T.size());
+  for (int i = 0; i < n; ++i)
+    for (int step : {1, 2}) {
+      PoseGraphEdge e;
+      e.source = (i + step) % n, e.target = i;
+      e.T_target_source = (T[size_t(i)] * tilt).inverse() * (T[size_t(e.source)] * tilt);
+      e.information *= 1e4;
+      edges.push_back(e);
+    }
+  return edges;
+}
+double maxRotationError(const std::vector<Eigen::Isometry3d>& est, const std::vector<Eigen::Isometry3d>& truth) {
+  double worst = 0;
+  for (size_t i = 0; i < est.size(); ++i) worst = std::max(worst, poseError(est[i], truth[i]).rotation_deg);
+  return worst;
+}
+
+TEST(PoseGraph, TheFloorEveryViewSawHoldsTheTiltThatRelativePosesShareUnseen) {
+  const auto truth = ringCameras(12, 1.4, 0.6, 0.45);
+  const auto edges = tiltedRingEdges(truth, 0.3);
+  PoseGraphOptions o;
+  const PoseGraphResult without = optimizePoseGraph(truth, edges, o);
+  for (const auto& T : truth) o.floor_planes.push_back(planeSeenBy(T, Eigen::Vector4d(0, 0, 1, 0)));
+  const PoseGraphResult with = optimizePoseGraph(truth, edges, o);
+  const double e_without = maxRotationError(without.T_world_cam, truth), e_with = maxRotationError(with.T_world_cam, truth);
+  EXPECT_GT(e_without, 0.3) << "the shared tilt goes through the edges into the poses";
+  EXPECT_LT(e_with, e_without / 3) << "the floor takes it out";
+  ASSERT_TRUE(with.floor_world);
+  EXPECT_GT(with.floor_world->head<3>().dot(Eigen::Vector3d::UnitZ()), std::cos(0.1 * M_PI / 180));
+  EXPECT_NEAR((*with.floor_world)[3], 0.0, 0.002);
+  for (bool k : with.floor_kept) EXPECT_TRUE(k);
+}
+
+TEST(PoseGraph, AViewThatTookAWallForTheFloorIsLeftOutOfIt) {
+  const auto truth = ringCameras(12, 1.4, 0.6, 0.45);
+  const auto edges = tiltedRingEdges(truth, 0.0);  // exact edges
+  PoseGraphOptions o;
+  for (const auto& T : truth) o.floor_planes.push_back(planeSeenBy(T, Eigen::Vector4d(0, 0, 1, 0)));
+  o.floor_planes[0] = planeSeenBy(truth[0], Eigen::Vector4d(-1, 0, 0, 2.0));  // view 0: the wall x = 2
+  o.floor_planes[5] = std::nullopt;                                            // view 5: no plane at all
+  const PoseGraphResult r = optimizePoseGraph(truth, edges, o);
+  EXPECT_FALSE(r.floor_kept[0]);
+  EXPECT_FALSE(r.floor_kept[5]);
+  for (size_t i : {1, 2, 3, 4, 6, 7, 8, 9, 10, 11}) EXPECT_TRUE(r.floor_kept[i]) << i;
+  EXPECT_LT(maxRotationError(r.T_world_cam, truth), 0.01);
+}
+
+TEST(PoseGraph, TwoViewsOfAFloorAreNotEnoughToUseIt) {
+  const auto truth = ringCameras(12, 1.4, 0.6, 0.45);
+  PoseGraphOptions o;
+  o.floor_planes.assign(12, std::nullopt);
+  for (size_t i : {3, 7}) o.floor_planes[i] = planeSeenBy(truth[i], Eigen::Vector4d(0, 0, 1, 0));
+  const PoseGraphResult r = optimizePoseGraph(truth, tiltedRingEdges(truth, 0.0), o);
+  for (bool k : r.floor_kept) EXPECT_FALSE(k);
+  EXPECT_FALSE(r.floor_world);
+}
+
 TEST(TsdfVolume, APlaneSeenByTheCameraIsMeshedWhereItIs) {
   CameraIntrinsics K;
   K.width = 160, K.height = 120, K.fx = K.fy = 150, K.cx = 79.5, K.cy = 59.5;
@@ -185,6 +267,7 @@ TEST(Reconstruction, ASimulatedOrbitScanComesOutWithEveryViewWithinHalfADegreeAn
                                          loadSurfaceModel(orbitScan() / "groundtruth/mesh.glb").mesh);
   EXPECT_LT(ev.trajectory.max_rotation_deg, 0.5);
   EXPECT_LT(ev.trajectory.max_translation_mm, 3.0);
+  EXPECT_EQ(rec.floor_views, 8) << "the simulated floor, seen by every view, holds them in the pose graph";
   ASSERT_TRUE(ev.cloud);
   EXPECT_GT(ev.cloud->scores[0].f, 0.85) << "F-score of the fused cloud at 5 mm";
   // And against the same fusion on the true poses, the ceiling.
