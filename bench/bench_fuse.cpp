@@ -138,14 +138,20 @@ void benchTsdf(const BenchOptions& opt) {
   int pixels = 0;
   for (const cv::Mat& m : masked) pixels += cv::countNonZero(m);
   const cv::Mat green(masked[0].size(), CV_8UC3, cv::Scalar(40, 140, 60));  // colour costs the same whatever it is
+  auto all_frames = [&](TsdfVolume& v) {
+    for (size_t i = 0; i < masked.size(); ++i) v.integrate(masked[i], scan.depth_scale, scan.depth_intrinsics, poses[i], green);
+  };
   const Timing t_scan = timeRepeated(opt.seconds, [&] {
     TsdfVolume volume(o.tsdf);
-    for (size_t i = 0; i < masked.size(); ++i)
-      volume.integrate(masked[i], scan.depth_scale, scan.depth_intrinsics, poses[i], green);
+    all_frames(volume);
     blocks = volume.blockCount();
   });
-  std::printf("| %zu plant frames of a ring, with colour, into one volume (the pipeline's case), per frame | %d | %zu | %.1f ms | |\n", masked.size(),
-              pixels / int(masked.size()), blocks, 1e3 * t_scan.median / double(masked.size()));
+  TsdfVolume warm(o.tsdf);
+  all_frames(warm);
+  const Timing t_scan_warm = timeRepeated(opt.seconds, [&] { all_frames(warm); });
+  std::printf("| %zu plant frames of a ring, with colour, into one volume (the pipeline's case), per frame | %d | %zu | %.1f ms | %.1f ms |\n",
+              masked.size(), pixels / int(masked.size()), blocks, 1e3 * t_scan.median / double(masked.size()),
+              1e3 * t_scan_warm.median / double(masked.size()));
   std::filesystem::remove_all(dir);
 }
 

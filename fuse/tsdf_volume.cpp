@@ -186,36 +186,57 @@ void TsdfVolume::integrate(const cv::Mat& depth, double depth_scale, const Camer
       if (z > 0 && z <= max_depth) px[size_t(v) * width + u] = {z, 1.f / (z * z)};
     }
   }
+  // 1. The blocks that the truncation band around each measurement touches (every second
+  //    pixel: 2 px are < 6 mm at 1 m, a block 12 mm; five samples across the band), created
+  //    where new, each listed once, in pixel order (deterministic). Bands of rows look their
+  //    blocks up side by side (the volume's hash table is only read); a small direct-mapped
+  //    table of a band's keys answers the repeats first (neighbouring samples mostly share a
+  //    block). Then, in band order, the new blocks are created and each block is listed once
+  //    by a per-frame stamp. (The random probes of the hash table were a third of the frame.)
   const uint32_t frame = ++s.frames;
   const float inv_block = 1.f / block_size;
-  std::vector<uint32_t> touched;
-  // Neighbouring samples mostly fall in blocks already listed: a small direct-mapped table of
-  // this frame's keys (L1-resident) answers those before the volume's hash table, whose
-  // random probes were a third of the integration (perf, bench tsdf).
-  constexpr size_t kRecent = 1024;
-  std::array<uint64_t, kRecent> recent;
-  recent.fill(UINT64_MAX);
-  for (int v = 0; v < K.height; v += 2)
-    for (int u = 0; u < K.width; u += 2) {
-      const float z = px[size_t(v) * width + u].depth;
-      if (z == 0) continue;
-      for (float dz : {-trunc, -0.5f * trunc, 0.f, 0.5f * trunc, trunc}) {
-        const Eigen::Vector3f p = T * (rays[size_t(v) * width + u] * (z + dz)) * inv_block;
-        const Eigen::Vector3i b(floorToInt(p.x()), floorToInt(p.y()), floorToInt(p.z()));
-        const uint64_t key = blockKey(b.x(), b.y(), b.z());
-        uint64_t& seen = recent[size_t((key * 0x9E3779B97F4A7C15ull) >> 54)];
-        if (seen == key) continue;
-        seen = key;
-        const uint32_t i = s.index.insert(key, uint32_t(s.storage.size()));
-        if (i == s.storage.size()) s.storage.add(), s.order.push_back(b), s.stamp.push_back(0);
-        if (s.stamp[i] != frame) s.stamp[i] = frame, touched.push_back(i);
+  struct Sample {
+    uint64_t key;
+    uint32_t block;  // FlatHashIndex::kNone: not in the volume yet
+    Eigen::Vector3i coords;
+  };
+  constexpr int kBands = 8;  // fixed: the same listing for any thread count
+  std::array<std::vector<Sample>, kBands> bands;
+#pragma omp parallel for schedule(dynamic, 1)
+  for (int band = 0; band < kBands; ++band) {
+    std::vector<uint64_t> recent(1024, UINT64_MAX);
+    std::vector<Sample>& out = bands[size_t(band)];
+    const int v0 = 2 * (band * ((K.height + 1) / 2) / kBands), v1 = 2 * ((band + 1) * ((K.height + 1) / 2) / kBands);
+    for (int v = v0; v < v1; v += 2)
+      for (int u = 0; u < width; u += 2) {
+        const float z = px[size_t(v) * width + u].depth;
+        if (z == 0) continue;
+        for (float dz : {-trunc, -0.5f * trunc, 0.f, 0.5f * trunc, trunc}) {
+          const Eigen::Vector3f p = T * (rays[size_t(v) * width + u] * (z + dz)) * inv_block;
+          const Eigen::Vector3i b(floorToInt(p.x()), floorToInt(p.y()), floorToInt(p.z()));
+          const uint64_t key = blockKey(b.x(), b.y(), b.z());
+          uint64_t& seen = recent[size_t((key * 0x9E3779B97F4A7C15ull) >> 54)];
+          if (seen == key) continue;
+          seen = key;
+          out.push_back({key, s.index.find(key), b});
+        }
       }
+  }
+  std::vector<uint32_t> touched;
+  for (const auto& band : bands)
+    for (const Sample& x : band) {
+      uint32_t i = x.block;
+      if (i == FlatHashIndex::kNone) {
+        i = s.index.insert(x.key, uint32_t(s.storage.size()));
+        if (i == s.storage.size()) s.storage.add(), s.order.push_back(x.coords), s.stamp.push_back(0);
+      }
+      if (s.stamp[i] != frame) s.stamp[i] = frame, touched.push_back(i);
     }
   // 2. Every voxel of those blocks from the pixel it projects to (projective distance
   //    sdf = d(u,v) - z_cam, truncated to [-trunc, trunc], weight 1/d²). The camera-frame
   //    position steps by the columns of R_cam_world · voxel along the block's axes. What the
-  //    loop reads per pixel sits together (depth, weight, colour) and every option is a local:
-  //    writes to voxels would otherwise make the compiler reload them per voxel.
+  //    loop reads per pixel sits together (depth, weight) and every option is a local: writes
+  //    to voxels would otherwise make the compiler reload them per voxel.
   const bool with_color = !color.empty(), two_sided = s.o.two_sided;
   const Eigen::Matrix3f step = T_inv.linear() * vox;
   const float inv_trunc = 1.f / trunc;
