@@ -7,6 +7,7 @@
 #include "bench/bench_util.hpp"
 #include "capture/pixel_rays.hpp"
 #include "capture/surface_model.hpp"
+#include "capture/view_preprocessing.hpp"
 #include "eval/reconstruction_evaluation.hpp"
 #include "fuse/reconstruction.hpp"
 #include "sim/plant_generator.hpp"
@@ -84,10 +85,10 @@ void benchFusion(const BenchOptions& opt) {
   std::printf("targets: 24 views in under 10 s; every view within 0.5 deg and 3 mm; F@5mm >= 0.98 of the ceiling\n");
 }
 
-// TSDF integration of 512x424 frames: one raw frame (room, floor and all) and one frame as the
-// pipeline fuses it (the pixels on the plant and its pot), each into a fresh volume and into a
-// volume that already holds its blocks; and a whole ring of 12 plant frames into one volume,
-// the pipeline's case, per frame.
+// TSDF integration of 512x424 frames: one frame raw (room, floor and all), cut to the plant's
+// box, and as the pipeline fuses it (the depth behind what preprocessing kept), each into a
+// fresh volume and into one that already holds its blocks; and a whole ring of 12 preprocessed
+// frames, with colour, into one volume, the pipeline's case, per frame.
 void benchTsdf(const BenchOptions& opt) {
   const GeneratedPlant plant = generatePlant(plantSpecies("sugarcane"), opt.seed + 30);
   ScanSimulationOptions so;
@@ -100,28 +101,35 @@ void benchTsdf(const BenchOptions& opt) {
   const std::filesystem::path dir = std::filesystem::temp_directory_path() / "plantrec-bench-tsdf";
   std::filesystem::remove_all(dir);
   const Scan scan = simulateScan(plant.model, &plant.traits, so, dir);
-  const Eigen::AlignedBox3f box = plant.model.mesh.bounds();
-  const auto rays = pixelRays(scan.depth_intrinsics);
-  std::vector<cv::Mat> raw, masked;  // depth frames as recorded and cut to the plant's box
+  const ReconstructionOptions o;
+  ViewPreprocessingOptions pre = o.preprocessing;
+  pre.max_depth = o.max_depth;
+  std::vector<cv::Mat> masked;  // depth frames as the pipeline fuses them
   std::vector<Eigen::Isometry3d> poses;
   for (size_t i = 0; i < scan.frames.size(); ++i) {
     const Frame f = loadFrame(scan, i);
-    const Eigen::Isometry3d T = *scan.frames[i].T_world_cam_truth;
-    cv::Mat plant_depth = cv::Mat::zeros(f.depth.size(), CV_16UC1);
-    for (int v = 0; v < f.depth.rows; ++v)
-      for (int u = 0; u < f.depth.cols; ++u) {
-        const uint16_t d = f.depth.at<uint16_t>(v, u);
-        const Eigen::Vector3f q = T.cast<float>() * (rays[size_t(v) * f.depth.cols + u] * float(d / scan.depth_scale));
-        if (d && box.exteriorDistance(q) < 0.01f) plant_depth.at<uint16_t>(v, u) = d;
-      }
-    raw.push_back(f.depth), masked.push_back(plant_depth), poses.push_back(T);
+    const PointCloud kept = preprocessView(f, scan, pre);  // floor, range, outliers gone
+    masked.push_back(keptDepth(f, kept, scan.depth_intrinsics));
+    poses.push_back(*scan.frames[i].T_world_cam_truth);
   }
+  // View 0 as recorded, and cut to the plant's bounding box (+1 cm): plant, pot and the floor
+  // beneath, a frame three times the pipeline's.
+  const cv::Mat raw = loadFrame(scan, 0).depth;
+  cv::Mat boxed = cv::Mat::zeros(raw.size(), CV_16UC1);
+  const Eigen::AlignedBox3f box = plant.model.mesh.bounds();
+  const auto rays = pixelRays(scan.depth_intrinsics);
+  for (int v = 0; v < raw.rows; ++v)
+    for (int u = 0; u < raw.cols; ++u) {
+      const uint16_t d = raw.at<uint16_t>(v, u);
+      const Eigen::Vector3f q = poses[0].cast<float>() * (rays[size_t(v) * raw.cols + u] * float(d / scan.depth_scale));
+      if (d && box.exteriorDistance(q) < 0.01f) boxed.at<uint16_t>(v, u) = d;
+    }
   std::printf("\n## TSDF integration of 512x424 frames (%d threads; 3 mm voxels, 12 mm truncation; target < 10 ms)\n\n",
               threads());
   std::printf("| frames | valid pixels | blocks | into a fresh volume | into a volume holding the blocks |\n|---|---|---|---|---|\n");
-  const ReconstructionOptions o;
-  for (int which = 0; which < 2; ++which) {
-    const cv::Mat& depth = which == 0 ? raw[0] : masked[0];
+  const char* names[3] = {"raw (room, floor, plant)", "plant's box (plant, pot, floor beneath)", "preprocessed (as fused)"};
+  for (int which = 0; which < 3; ++which) {
+    const cv::Mat& depth = which == 0 ? raw : which == 1 ? boxed : masked[0];
     size_t blocks = 0;
     const Timing t = timeRepeated(opt.seconds, [&] {
       TsdfVolume volume(o.tsdf);
@@ -131,7 +139,7 @@ void benchTsdf(const BenchOptions& opt) {
     TsdfVolume warm(o.tsdf);
     const Timing t_warm =
         timeRepeated(opt.seconds, [&] { warm.integrate(depth, scan.depth_scale, scan.depth_intrinsics, poses[0]); });
-    std::printf("| one, %s | %d | %zu | %.1f ms | %.1f ms |\n", which == 0 ? "raw (room, floor, plant)" : "plant and pot (as fused)",
+    std::printf("| one, %s | %d | %zu | %.1f ms | %.1f ms |\n", names[which],
                 cv::countNonZero(depth), blocks, 1e3 * t.median, 1e3 * t_warm.median);
   }
   size_t blocks = 0;
@@ -149,7 +157,7 @@ void benchTsdf(const BenchOptions& opt) {
   TsdfVolume warm(o.tsdf);
   all_frames(warm);
   const Timing t_scan_warm = timeRepeated(opt.seconds, [&] { all_frames(warm); });
-  std::printf("| %zu plant frames of a ring, with colour, into one volume (the pipeline's case), per frame | %d | %zu | %.1f ms | %.1f ms |\n",
+  std::printf("| %zu preprocessed frames of a ring, with colour, into one volume (the pipeline's case), per frame | %d | %zu | %.1f ms | %.1f ms |\n",
               masked.size(), pixels / int(masked.size()), blocks, 1e3 * t_scan.median / double(masked.size()),
               1e3 * t_scan_warm.median / double(masked.size()));
   std::filesystem::remove_all(dir);

@@ -19,6 +19,7 @@ namespace plantrec {
 namespace {
 
 constexpr int kB = 4;
+constexpr int kVoxels = kB * kB * kB;
   // voxels per block side
 
 // All bytes zero = never seen (a TSDF value without weight is never read): blocks are zeroed
@@ -239,7 +240,9 @@ void TsdfVolume::integrate(const cv::Mat& depth, double depth_scale, const Camer
   //    to voxels would otherwise make the compiler reload them per voxel.
   const bool with_color = !color.empty(), two_sided = s.o.two_sided;
   const Eigen::Matrix3f step = T_inv.linear() * vox;
-  const float inv_trunc = 1.f / trunc;
+  const float inv_trunc = 1.f / trunc, width_f = float(width), height_f = float(K.height);
+  const cv::Mat color_c = with_color && !color.isContinuous() ? color.clone() : color;
+  const cv::Vec3b* rgb = with_color ? color_c.ptr<cv::Vec3b>() : nullptr;  // BGR, by pixel index
 #pragma omp parallel for schedule(dynamic, 8)
   for (long bi = 0; bi < long(touched.size()); ++bi) {
     Block& blk = s.storage[touched[size_t(bi)]];
@@ -250,35 +253,54 @@ void TsdfVolume::integrate(const cv::Mat& depth, double depth_scale, const Camer
     for (int k = 0; k < 3; ++k) view_q[k] = int8_t(view[k] * 127.f + (view[k] < 0 ? -0.5f : 0.5f));
     const Eigen::Vector3f pc0 = T_inv * origin;
     const VoxelProjector::Linearised lin = project.linearise(pc0 + step * Eigen::Vector3f::Constant(0.5f * (kB - 1)));
-    int i = 0;
-    for (int zi = 0; zi < kB; ++zi)
-      for (int yi = 0; yi < kB; ++yi) {
-        Eigen::Vector3f pc = pc0 + step.col(2) * float(zi) + step.col(1) * float(yi);
-        for (int xi = 0; xi < kB; ++xi, ++i, pc += step.col(0)) {
-          int u, v;
-          if (!project(lin, pc, u, v)) continue;
-          const DepthPixel& p = px[size_t(v) * width + u];
-          if (p.depth == 0) continue;
-          const float sdf = p.depth - pc.z();
-          if (sdf < -trunc) continue;  // well behind the surface: unknown
-          const float t = std::min(1.f, sdf * inv_trunc), w = p.weight;
-          Voxel& x = blk.v[size_t(i)];
-          if (x.reference[0] == 0 && x.reference[1] == 0 && x.reference[2] == 0)
-            for (int k = 0; k < 3; ++k) x.reference[k] = view_q[k];
-          const int side =
-              two_sided && view.x() * x.reference[0] + view.y() * x.reference[1] + view.z() * x.reference[2] < 0 ? 1 : 0;
-          x.tsdf[side] = (x.tsdf[side] * x.weight[side] + t * w) / (x.weight[side] + w);
-          x.weight[side] = std::min(x.weight[side] + w, 1e4f);
-          if (sdf < trunc && x.views[side] < 255) ++x.views[side];
-          if (with_color && std::abs(sdf) < trunc) {
-            const cv::Vec3b c = color.at<cv::Vec3b>(v, u);
-            const float inv = 1.f / (x.color_weight + w);
-            for (int k = 0; k < 3; ++k)
-              x.rgb[k] = uint16_t((float(x.rgb[k]) * x.color_weight + 256.f * float(c[2 - k]) * w) * inv + 0.5f);
-            x.color_weight += w;
-          }
-        }
+    // a. Where each voxel projects (pixel index, -1: nowhere) and its camera depth: a loop the
+    //    compiler vectorises for the linearised projection.
+    alignas(16) int pixel[kVoxels];
+    alignas(16) float depth_cam[kVoxels];
+    if (lin.valid) {
+      for (int i = 0; i < kVoxels; ++i) {
+        const float a = float(i & (kB - 1)), b = float((i / kB) & (kB - 1)), c = float(i / (kB * kB));
+        const float X = pc0.x() + step(0, 0) * a + step(0, 1) * b + step(0, 2) * c;
+        const float Y = pc0.y() + step(1, 0) * a + step(1, 1) * b + step(1, 2) * c;
+        const float Z = pc0.z() + step(2, 0) * a + step(2, 1) * b + step(2, 2) * c;
+        const float iz = 1.f / Z, dx = X * iz - lin.x0, dy = Y * iz - lin.y0;
+        const float uf = lin.u0 + lin.ux * dx + lin.uy * dy, vf = lin.v0 + lin.vx * dx + lin.vy * dy;
+        const bool ok = (Z > 0.f) & (uf >= 0.f) & (vf >= 0.f) & (uf < width_f) & (vf < height_f);
+        pixel[i] = ok ? int(vf * float(ok)) * width + int(uf * float(ok)) : -1;
+        depth_cam[i] = Z;
       }
+    } else {
+      for (int i = 0; i < kVoxels; ++i) {
+        const Eigen::Vector3f pc = pc0 + step * Eigen::Vector3f(float(i & (kB - 1)), float((i / kB) & (kB - 1)), float(i / (kB * kB)));
+        int u, v;
+        pixel[i] = project(pc, u, v) ? v * width + u : -1;
+        depth_cam[i] = pc.z();
+      }
+    }
+    // b. The updates.
+    for (int i = 0; i < kVoxels; ++i) {
+      if (pixel[i] < 0) continue;
+      const DepthPixel& p = px[size_t(pixel[i])];
+      if (p.depth == 0) continue;
+      const float sdf = p.depth - depth_cam[i];
+      if (sdf < -trunc) continue;  // well behind the surface: unknown
+      const float t = std::min(1.f, sdf * inv_trunc), w = p.weight;
+      Voxel& x = blk.v[size_t(i)];
+      if (x.reference[0] == 0 && x.reference[1] == 0 && x.reference[2] == 0)
+        for (int k = 0; k < 3; ++k) x.reference[k] = view_q[k];
+      const int side =
+          two_sided && view.x() * x.reference[0] + view.y() * x.reference[1] + view.z() * x.reference[2] < 0 ? 1 : 0;
+      x.tsdf[side] = (x.tsdf[side] * x.weight[side] + t * w) / (x.weight[side] + w);
+      x.weight[side] = std::min(x.weight[side] + w, 1e4f);
+      if (sdf < trunc && x.views[side] < 255) ++x.views[side];
+      if (with_color && std::abs(sdf) < trunc) {
+        const cv::Vec3b c = rgb[pixel[i]];
+        const float inv = 1.f / (x.color_weight + w);
+        for (int k = 0; k < 3; ++k)
+          x.rgb[k] = uint16_t((float(x.rgb[k]) * x.color_weight + 256.f * float(c[2 - k]) * w) * inv + 0.5f);
+        x.color_weight += w;
+      }
+    }
   }
 }
 
