@@ -113,7 +113,7 @@ Reconstruction reconstructScan(const Scan& scan, const ReconstructionOptions& o,
   for (size_t i = 0; i < n; ++i) rec.floor_views += g.floor_kept[i] && rec.registered[i];
   clock.lap("pose graph");
 
-  // 5. Each view once more onto the overlapping others, placed with the graph's poses.
+  // 5. Each view again onto the overlapping others, placed with the graph's poses.
   if (o.refinement.rounds > 0) {
     MultiviewRefinementOptions mo = o.refinement;
     mo.fix_first = !scan.hasKnownPoses();

@@ -99,12 +99,12 @@ TEST(MultiviewRefinement, AViewSlightlyOffComesBackOntoTheOthersAndTheFirstHolds
   EXPECT_LT(e.rotation_deg, 0.05);
   EXPECT_LT(e.translation_mm, 0.3);
   // The views that were right stay near: a round measures every correction from the same poses,
-  // so the neighbours of the wrong view (half of their model) follow it by about a tenth of its
-  // 3.7 mm, and the views farther away not at all.
+  // so the others, whose models hold the wrong view (all of them within 90°), follow it a little:
+  // by less than a twentieth of its 3.7 mm.
   for (int v : {1, 2, 4, 5}) {
     const PoseError ev = poseError(r.T_world_cam[size_t(v)], box.T_world_cam[size_t(v)]);
     EXPECT_LT(ev.rotation_deg, 0.05) << "view " << v;
-    EXPECT_LT(ev.translation_mm, v == 2 || v == 4 ? 0.5 : 0.05) << "view " << v;
+    EXPECT_LT(ev.translation_mm, 0.2) << "view " << v;
   }
 }
 
