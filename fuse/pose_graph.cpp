@@ -74,6 +74,35 @@ struct FloorPlaneCost {
   double d, wn, wd;
 };
 
+// The world floor to start from: of the views' planes placed with the initial poses, the one
+// that most others agree with (within 5° and 5 cm: a wall or a table some views took for the
+// floor does not start it), if 3 views agree at least; `agreeing` marks them.
+std::optional<Eigen::Vector4d> floorStart(const std::vector<Eigen::Isometry3d>& initial,
+                                          const std::vector<std::optional<Eigen::Vector4d>>& planes, std::vector<bool>& agreeing) {
+  const size_t n = initial.size();
+  std::vector<Eigen::Vector4d> world(n, Eigen::Vector4d::Zero());
+  std::vector<bool> seen(n, false);
+  for (size_t i = 0; i < n && i < planes.size(); ++i)
+    if (planes[i] && planes[i]->allFinite()) {
+      const Eigen::Vector3d nw = initial[i].linear() * planes[i]->head<3>();
+      world[i] << nw, (*planes[i])[3] - nw.dot(initial[i].translation());
+      seen[i] = true;
+    }
+  auto agree = [&](size_t a, size_t b) {
+    return seen[a] && seen[b] && world[a].head<3>().dot(world[b].head<3>()) > std::cos(5 * M_PI / 180) &&
+           std::abs(world[a][3] - world[b][3]) < 0.05;
+  };
+  size_t best = n, best_count = 0;
+  for (size_t a = 0; a < n; ++a) {
+    size_t count = 0;
+    for (size_t b = 0; b < n; ++b) count += agree(a, b);
+    if (count > best_count) best = a, best_count = count;
+  }
+  if (best_count < 3) return std::nullopt;
+  for (size_t b = 0; b < n; ++b) agreeing[b] = agree(best, b);
+  return world[best];
+}
+
 int find(std::vector<int>& parent, int x) {
   while (parent[size_t(x)] != x) x = parent[size_t(x)] = parent[size_t(parent[size_t(x)])];
   return x;
@@ -92,35 +121,10 @@ PoseGraphResult optimizePoseGraph(const std::vector<Eigen::Isometry3d>& initial,
   if (n == 0) return out;
   bool has_priors = false;
   for (const auto& p : o.priors) has_priors = has_priors || p.has_value();
-  // The floor: the world plane that most views' planes agree with under the initial poses
-  // (within 5° and 5 cm: a wall or table some views took for the floor does not start it).
   out.floor_kept.assign(n, false);
   Eigen::Vector3d floor_n = Eigen::Vector3d::UnitZ();
   double floor_d = 0;
-  {
-    std::vector<Eigen::Vector4d> world(n, Eigen::Vector4d::Zero());  // each view's plane in the world
-    std::vector<bool> seen(n, false);
-    for (size_t i = 0; i < n && i < o.floor_planes.size(); ++i)
-      if (o.floor_planes[i] && o.floor_planes[i]->allFinite()) {
-        const Eigen::Vector3d nw = initial[i].linear() * o.floor_planes[i]->head<3>();
-        world[i] << nw, (*o.floor_planes[i])[3] - nw.dot(initial[i].translation());
-        seen[i] = true;
-      }
-    auto agree = [&](size_t a, size_t b) {
-      return world[a].head<3>().dot(world[b].head<3>()) > std::cos(5 * M_PI / 180) && std::abs(world[a][3] - world[b][3]) < 0.05;
-    };
-    size_t best = n, best_count = 0;
-    for (size_t a = 0; a < n; ++a) {
-      if (!seen[a]) continue;
-      size_t count = 0;
-      for (size_t b = 0; b < n; ++b) count += seen[b] && agree(a, b);
-      if (count > best_count) best = a, best_count = count;
-    }
-    if (best_count >= 3) {
-      floor_n = world[best].head<3>(), floor_d = world[best][3];
-      for (size_t b = 0; b < n; ++b) out.floor_kept[b] = seen[b] && agree(best, b);
-    }
-  }
+  if (const auto start = floorStart(initial, o.floor_planes, out.floor_kept)) floor_n = start->head<3>(), floor_d = (*start)[3];
   for (int pass = 0; pass <= o.prune_passes; ++pass) {
     std::vector<Eigen::Quaterniond> q(n);
     std::vector<Eigen::Vector3d> t(n);

@@ -128,16 +128,54 @@ struct VoxelProjector {
     L = {true, x, y, fx * xd + cx + 0.5f, fy * yd + cy + 0.5f, fx * dxx, fx * dxy, fy * dxy, fy * dyy};
     return L;
   }
-  bool operator()(const Linearised& L, const Eigen::Vector3f& p, int& u, int& v) const {
-    if (!L.valid) return (*this)(p, u, v);
-    if (!(p.z() > 0)) return false;
-    const float iz = 1.f / p.z(), dx = p.x() * iz - L.x0, dy = p.y() * iz - L.y0;
-    const float uf = L.u0 + L.ux * dx + L.uy * dy, vf = L.v0 + L.vx * dx + L.vy * dy;
-    if (!(uf >= 0 && vf >= 0 && uf < float(width) && vf < float(height))) return false;
-    u = int(uf), v = int(vf);
-    return true;
+  // Where each voxel of a block projects (pixel index v·width + u, or -1) and its camera depth;
+  // pc0 is voxel 0 in the camera frame, the columns of `step` the camera-frame steps along the
+  // block's axes. With the projection linearised, a loop the compiler vectorises.
+  void projectBlock(const Eigen::Vector3f& pc0, const Eigen::Matrix3f& step, int* pixel, float* depth_cam) const {
+    const Linearised L = linearise(pc0 + step * Eigen::Vector3f::Constant(0.5f * (kB - 1)));
+    if (!L.valid) {
+      for (int i = 0; i < kVoxels; ++i) {
+        const Eigen::Vector3f pc = pc0 + step * Eigen::Vector3f(float(i & (kB - 1)), float((i / kB) & (kB - 1)), float(i / (kB * kB)));
+        int u, v;
+        pixel[i] = (*this)(pc, u, v) ? v * width + u : -1;
+        depth_cam[i] = pc.z();
+      }
+      return;
+    }
+    const float w = float(width), h = float(height);
+    for (int i = 0; i < kVoxels; ++i) {
+      const float a = float(i & (kB - 1)), b = float((i / kB) & (kB - 1)), c = float(i / (kB * kB));
+      const float X = pc0.x() + step(0, 0) * a + step(0, 1) * b + step(0, 2) * c;
+      const float Y = pc0.y() + step(1, 0) * a + step(1, 1) * b + step(1, 2) * c;
+      const float Z = pc0.z() + step(2, 0) * a + step(2, 1) * b + step(2, 2) * c;
+      const float iz = 1.f / Z, dx = X * iz - L.x0, dy = Y * iz - L.y0;
+      const float uf = L.u0 + L.ux * dx + L.uy * dy, vf = L.v0 + L.vx * dx + L.vy * dy;
+      const bool ok = (Z > 0.f) & (uf >= 0.f) & (vf >= 0.f) & (uf < w) & (vf < h);
+      pixel[i] = ok ? int(vf * float(ok)) * width + int(uf * float(ok)) : -1;  // no conversion of a value out of range
+      depth_cam[i] = Z;
+    }
   }
 };
+
+// One measurement into a voxel: the running weighted means of t = min(1, sdf / trunc) (weights
+// w = 1/d²) and of the colour within the band, on the side its first view set: two-sided, a thin
+// leaf seen from the back does not cancel what its front left. `view`: voxel -> camera.
+void updateVoxel(Voxel& x, float sdf, float w, float trunc, const Eigen::Vector3f& view, const int8_t* view_q,
+                 bool two_sided, const cv::Vec3b* bgr) {
+  if (x.reference[0] == 0 && x.reference[1] == 0 && x.reference[2] == 0)
+    for (int k = 0; k < 3; ++k) x.reference[k] = view_q[k];
+  const int side = two_sided && view.x() * x.reference[0] + view.y() * x.reference[1] + view.z() * x.reference[2] < 0 ? 1 : 0;
+  const float t = std::min(1.f, sdf * (1.f / trunc));
+  x.tsdf[side] = (x.tsdf[side] * x.weight[side] + t * w) / (x.weight[side] + w);
+  x.weight[side] = std::min(x.weight[side] + w, 1e4f);
+  if (sdf < trunc && x.views[side] < 255) ++x.views[side];
+  if (bgr && std::abs(sdf) < trunc) {
+    const float inv = 1.f / (x.color_weight + w);
+    for (int k = 0; k < 3; ++k)
+      x.rgb[k] = uint16_t((float(x.rgb[k]) * x.color_weight + 256.f * float((*bgr)[2 - k]) * w) * inv + 0.5f);
+    x.color_weight += w;
+  }
+}
 
 }  // namespace
 
@@ -240,7 +278,6 @@ void TsdfVolume::integrate(const cv::Mat& depth, double depth_scale, const Camer
   //    to voxels would otherwise make the compiler reload them per voxel.
   const bool with_color = !color.empty(), two_sided = s.o.two_sided;
   const Eigen::Matrix3f step = T_inv.linear() * vox;
-  const float inv_trunc = 1.f / trunc, width_f = float(width), height_f = float(K.height);
   const cv::Mat color_c = with_color && !color.isContinuous() ? color.clone() : color;
   const cv::Vec3b* rgb = with_color ? color_c.ptr<cv::Vec3b>() : nullptr;  // BGR, by pixel index
 #pragma omp parallel for schedule(dynamic, 8)
@@ -251,55 +288,16 @@ void TsdfVolume::integrate(const cv::Mat& depth, double depth_scale, const Camer
     const Eigen::Vector3f view = (cam - (origin + Eigen::Vector3f::Constant(0.5f * (kB - 1) * vox))).normalized();
     int8_t view_q[3];
     for (int k = 0; k < 3; ++k) view_q[k] = int8_t(view[k] * 127.f + (view[k] < 0 ? -0.5f : 0.5f));
-    const Eigen::Vector3f pc0 = T_inv * origin;
-    const VoxelProjector::Linearised lin = project.linearise(pc0 + step * Eigen::Vector3f::Constant(0.5f * (kB - 1)));
-    // a. Where each voxel projects (pixel index, -1: nowhere) and its camera depth: a loop the
-    //    compiler vectorises for the linearised projection.
     alignas(16) int pixel[kVoxels];
     alignas(16) float depth_cam[kVoxels];
-    if (lin.valid) {
-      for (int i = 0; i < kVoxels; ++i) {
-        const float a = float(i & (kB - 1)), b = float((i / kB) & (kB - 1)), c = float(i / (kB * kB));
-        const float X = pc0.x() + step(0, 0) * a + step(0, 1) * b + step(0, 2) * c;
-        const float Y = pc0.y() + step(1, 0) * a + step(1, 1) * b + step(1, 2) * c;
-        const float Z = pc0.z() + step(2, 0) * a + step(2, 1) * b + step(2, 2) * c;
-        const float iz = 1.f / Z, dx = X * iz - lin.x0, dy = Y * iz - lin.y0;
-        const float uf = lin.u0 + lin.ux * dx + lin.uy * dy, vf = lin.v0 + lin.vx * dx + lin.vy * dy;
-        const bool ok = (Z > 0.f) & (uf >= 0.f) & (vf >= 0.f) & (uf < width_f) & (vf < height_f);
-        pixel[i] = ok ? int(vf * float(ok)) * width + int(uf * float(ok)) : -1;
-        depth_cam[i] = Z;
-      }
-    } else {
-      for (int i = 0; i < kVoxels; ++i) {
-        const Eigen::Vector3f pc = pc0 + step * Eigen::Vector3f(float(i & (kB - 1)), float((i / kB) & (kB - 1)), float(i / (kB * kB)));
-        int u, v;
-        pixel[i] = project(pc, u, v) ? v * width + u : -1;
-        depth_cam[i] = pc.z();
-      }
-    }
-    // b. The updates.
+    project.projectBlock(T_inv * origin, step, pixel, depth_cam);
     for (int i = 0; i < kVoxels; ++i) {
       if (pixel[i] < 0) continue;
       const DepthPixel& p = px[size_t(pixel[i])];
       if (p.depth == 0) continue;
       const float sdf = p.depth - depth_cam[i];
       if (sdf < -trunc) continue;  // well behind the surface: unknown
-      const float t = std::min(1.f, sdf * inv_trunc), w = p.weight;
-      Voxel& x = blk.v[size_t(i)];
-      if (x.reference[0] == 0 && x.reference[1] == 0 && x.reference[2] == 0)
-        for (int k = 0; k < 3; ++k) x.reference[k] = view_q[k];
-      const int side =
-          two_sided && view.x() * x.reference[0] + view.y() * x.reference[1] + view.z() * x.reference[2] < 0 ? 1 : 0;
-      x.tsdf[side] = (x.tsdf[side] * x.weight[side] + t * w) / (x.weight[side] + w);
-      x.weight[side] = std::min(x.weight[side] + w, 1e4f);
-      if (sdf < trunc && x.views[side] < 255) ++x.views[side];
-      if (with_color && std::abs(sdf) < trunc) {
-        const cv::Vec3b c = rgb[pixel[i]];
-        const float inv = 1.f / (x.color_weight + w);
-        for (int k = 0; k < 3; ++k)
-          x.rgb[k] = uint16_t((float(x.rgb[k]) * x.color_weight + 256.f * float(c[2 - k]) * w) * inv + 0.5f);
-        x.color_weight += w;
-      }
+      updateVoxel(blk.v[size_t(i)], sdf, p.weight, trunc, view, view_q, two_sided, rgb ? rgb + pixel[i] : nullptr);
     }
   }
 }
