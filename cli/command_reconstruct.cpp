@@ -1,4 +1,5 @@
 // plantrec reconstruct SCAN -o OUT, and plantrec evaluate OUT --truth SCAN/groundtruth.
+#include <optional>
 #include <unistd.h>
 
 #include <chrono>
@@ -36,15 +37,20 @@ void printModel(const char* name, const ModelError& m) {
 void printEvaluation(const ReconstructionEvaluation& e) {
   std::printf("ground truth\n  trajectory     ATE %.2f mm, worst view %.3f deg / %.2f mm\n", e.trajectory.ate_rmse_mm,
               e.trajectory.max_rotation_deg, e.trajectory.max_translation_mm);
+  if (!e.mesh && !e.cloud) std::printf("  model          no ground-truth surface (mesh.ply or mesh.glb): trajectory only\n");
   if (e.mesh) printModel("mesh", *e.mesh);
   if (e.cloud) printModel("cloud", *e.cloud);
   if (e.ceiling_mesh) printModel("mesh, true poses", *e.ceiling_mesh);
   if (e.ceiling_cloud) printModel("cloud, true poses", *e.ceiling_cloud);
 }
 
-TriangleMesh truthMesh(const std::filesystem::path& dir) {
+// The ground-truth surface in `dir`, if it has one: a trajectory alone (Redwood, TUM) is
+// ground truth for the poses only.
+std::optional<TriangleMesh> truthMesh(const std::filesystem::path& dir) {
+  if (dir.empty()) return std::nullopt;
   if (std::filesystem::exists(dir / "mesh.ply")) return readPlyMesh(dir / "mesh.ply");
-  return loadSurfaceModel(dir / "mesh.glb").mesh;
+  if (std::filesystem::exists(dir / "mesh.glb")) return loadSurfaceModel(dir / "mesh.glb").mesh;
+  return std::nullopt;
 }
 
 void runReconstruct(const ReconstructArgs& a) {
@@ -79,12 +85,14 @@ void runReconstruct(const ReconstructArgs& a) {
   const double reconstruction_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (terminal) std::fprintf(stderr, "\n");
   std::optional<ReconstructionEvaluation> ev;
-  if (scan.hasTruthPoses() && !scan.groundtruth_dir.empty()) {
+  if (scan.hasTruthPoses()) {
     std::vector<Eigen::Isometry3d> truth;
     for (const auto& f : scan.frames) truth.push_back(*f.T_world_cam_truth);
-    const TriangleMesh gt = truthMesh(scan.groundtruth_dir);
-    ev = evaluateReconstruction(rec.T_world_cam, truth, rec.registered, &rec.mesh, &rec.cloud, gt);
-    if (!a.no_ceiling) {
+    const std::optional<TriangleMesh> gt_mesh = truthMesh(scan.groundtruth_dir);
+    const TriangleMesh gt = gt_mesh.value_or(TriangleMesh{});
+    ev = evaluateReconstruction(rec.T_world_cam, truth, rec.registered, gt_mesh ? &rec.mesh : nullptr,
+                                gt_mesh ? &rec.cloud : nullptr, gt);
+    if (gt_mesh && !a.no_ceiling) {
       ReconstructionOptions quiet = o;
       quiet.progress = nullptr;
       const Reconstruction ceiling = fuseWithPoses(scan, truth, quiet);
@@ -112,7 +120,7 @@ void runReconstruct(const ReconstructArgs& a) {
                                                             : "not used (turntable, no floor seen, or --no-floor)");
   std::printf("  time           %.2f s:", reconstruction_s);
   for (const auto& t : rec.times) std::printf(" %s %.2f;", t.stage.c_str(), t.seconds);
-  std::printf(" then %s%.2f s", ev ? (a.no_ceiling ? "evaluation + writing " : "evaluation, ceiling + writing ") : "writing ",
+  std::printf(" then %s%.2f s", ev ? (ev->ceiling_cloud ? "evaluation, ceiling + writing " : "evaluation + writing ") : "writing ",
               total - reconstruction_s);
   std::printf("\n  model          %zu cloud points, %zu mesh triangles\n", rec.cloud.size(), rec.mesh.triangles.size());
   for (const auto& w : rec.warnings) std::printf("  warning        %s\n", w.c_str());
@@ -141,7 +149,10 @@ void runEvaluate(const EvaluateArgs& a) {
   std::optional<PointCloud> cloud;
   if (std::filesystem::exists(out / "mesh.ply")) mesh = readPlyMesh(out / "mesh.ply");
   if (std::filesystem::exists(out / "cloud.ply")) cloud = readPlyCloud(out / "cloud.ply");
-  const auto ev = evaluateReconstruction(est, truth, registered, mesh ? &*mesh : nullptr, cloud ? &*cloud : nullptr, truthMesh(gt));
+  const std::optional<TriangleMesh> gt_mesh = truthMesh(gt);
+  if (!gt_mesh) mesh.reset(), cloud.reset();
+  const auto ev = evaluateReconstruction(est, truth, registered, mesh ? &*mesh : nullptr, cloud ? &*cloud : nullptr,
+                                         gt_mesh.value_or(TriangleMesh{}));
   printEvaluation(ev);
   report["evaluation"] = evaluationJson(ev);
   writeFileAtomic(out / "report.json", report.dump(2) + "\n");
@@ -177,7 +188,8 @@ void addReconstructCommand(CLI::App& app) {
   auto* ev = app.add_subcommand("evaluate", "errors of a reconstruction against ground truth (also written to report.json)");
   static EvaluateArgs e;
   ev->add_option("OUT", e.output, "the output folder of plantrec reconstruct")->required();
-  ev->add_option("--truth", e.truth, "the scan's groundtruth/ folder (trajectory.log, mesh.ply or mesh.glb)")->required();
+  ev->add_option("--truth", e.truth, "the scan's groundtruth/ folder (trajectory.log; mesh.ply or mesh.glb for the model errors)")
+      ->required();
   ev->callback([] { runEvaluate(e); });
 }
 

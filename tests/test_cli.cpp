@@ -57,3 +57,16 @@ TEST(Cli, BadInputExitsNonZeroWithAMessageNamingTheProblem) {
   r = test::runPlantrec("frobnicate");
   EXPECT_NE(r.exit_code, 0);
 }
+
+TEST(Cli, EvaluateWithOnlyATrueTrajectoryReportsTheTrajectory) {
+  // Redwood's ground truth is a trajectory, no surface: the poses are still evaluated.
+  const fs::path data = test::sharedData() / "redwood-livingroom";
+  if (!fs::exists(data)) GTEST_SKIP() << "shared data absent";
+  test::TempDir out("cli-evaluate");
+  fs::copy_file(data / "trajectory.log", out / "trajectory.log");  // the truth itself as the estimate
+  const auto r = test::runPlantrec("evaluate '" + out.path().string() + "' --truth '" + data.string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("ATE 0.00 mm"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("trajectory only"), std::string::npos) << r.output;
+  EXPECT_TRUE(fs::exists(out / "report.json"));
+}
