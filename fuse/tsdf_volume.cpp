@@ -3,81 +3,16 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <cstdlib>
-#include <new>
 #include <memory>
-#include <type_traits>
-#include <unordered_map>
 #include <vector>
 
-#include <sys/mman.h>
-
 #include "capture/pixel_rays.hpp"
-#include "capture/flat_hash_index.hpp"
+#include "fuse/tsdf_blocks.hpp"
 
 namespace plantrec {
 namespace {
 
-constexpr int kB = 4;
-constexpr int kVoxels = kB * kB * kB;
-  // voxels per block side
-
-// All bytes zero = never seen (a TSDF value without weight is never read): blocks are zeroed
-// memory, allocated in chunks, instead of being constructed one by one.
-struct Voxel {
-  float tsdf[2];
-  float weight[2];
-  float color_weight;
-  uint16_t rgb[3];       // colour average, 8.8 fixed point
-  int8_t reference[3];   // first view direction (voxel -> camera), × 127; 0: not seen yet
-  uint8_t views[2];      // frames that saw the surface within the truncation, per side
-};
-struct Block {
-  Voxel v[kB * kB * kB];
-};
-static_assert(std::is_trivial_v<Block>, "blocks are allocated as zeroed memory");
-
-// Blocks in 2 MB chunks that never move, mapped from the system as zero pages and advised as
-// transparent huge pages: a chunk faults in once, not 512 times. Page faults taken by the
-// integration's threads at once are what cost here (bench tsdf, 12 plant frames into one volume:
-// calloc'd 512 KB chunks 33 ms per frame, 4 KB-page mappings 44 ms, huge pages 12 ms).
-class BlockPool {
- public:
-  size_t size() const { return size_; }
-  Block& operator[](size_t i) { return chunks_[i / kChunk].get()[i % kChunk]; }
-  const Block& operator[](size_t i) const { return chunks_[i / kChunk].get()[i % kChunk]; }
-  void add() {
-    if (size_ % kChunk == 0) chunks_.emplace_back(mapChunk());
-    ++size_;
-  }
-
- private:
-  static constexpr size_t kBytes = size_t(2) << 20;
-  static constexpr size_t kChunk = kBytes / sizeof(Block);
-  struct Unmap {
-    void operator()(Block* b) const { munmap(b, kBytes); }
-  };
-  // kBytes aligned to kBytes (a huge page needs it): map twice that, give back the ends.
-  static Block* mapChunk() {
-    void* m = mmap(nullptr, 2 * kBytes, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
-    if (m == MAP_FAILED) throw std::bad_alloc();
-    const uintptr_t start = reinterpret_cast<uintptr_t>(m), aligned = (start + kBytes - 1) & ~(kBytes - 1);
-    if (aligned > start) munmap(m, aligned - start);
-    munmap(reinterpret_cast<void*>(aligned + kBytes), start + kBytes - aligned);
-    madvise(reinterpret_cast<void*>(aligned), kBytes, MADV_HUGEPAGE);  // a hint: 4 KB pages without THP
-    return reinterpret_cast<Block*>(aligned);
-  }
-  std::vector<std::unique_ptr<Block, Unmap>> chunks_;
-  size_t size_ = 0;
-};
-
-uint64_t blockKey(int x, int y, int z) { return packVoxelKey(x, y, z); }
-// floor() without a libm call (baseline x86-64 has no roundss).
-int floorToInt(float x) {
-  const int i = int(x);
-  return i - (float(i) > x);
-}
-int floorDiv(int a, int b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
+using namespace detail;
 
 // Brown–Conrady projection (CameraIntrinsics::project) in float, for the voxel loop; pixels
 // by rounding. Points outside the lens' valid field (r² beyond the image corners') are
@@ -178,23 +113,6 @@ void updateVoxel(Voxel& x, float sdf, float w, float trunc, const Eigen::Vector3
 }
 
 }  // namespace
-
-struct TsdfVolume::Impl {
-  TsdfOptions o;
-  FlatHashIndex index;            // block key -> position in storage
-  BlockPool storage;           // blocks in allocation order
-  std::vector<Eigen::Vector3i> order;  // block coordinates in allocation order (deterministic iteration)
-  std::vector<uint32_t> stamp;         // per block: the last frame that touched it
-  uint32_t frames = 0;
-
-  const Voxel* voxel(const Eigen::Vector3i& g) const {
-    const Eigen::Vector3i b(floorDiv(g.x(), kB), floorDiv(g.y(), kB), floorDiv(g.z(), kB));
-    const uint32_t i = index.find(blockKey(b.x(), b.y(), b.z()));
-    if (i == FlatHashIndex::kNone) return nullptr;
-    const Eigen::Vector3i l = g - kB * b;
-    return &storage[i].v[size_t((l.z() * kB + l.y()) * kB + l.x())];
-  }
-};
 
 TsdfVolume::TsdfVolume(const TsdfOptions& options) : impl_(std::make_unique<Impl>()) { impl_->o = options; }
 TsdfVolume::~TsdfVolume() = default;
@@ -300,91 +218,6 @@ void TsdfVolume::integrate(const cv::Mat& depth, double depth_scale, const Camer
       updateVoxel(blk.v[size_t(i)], sdf, p.weight, trunc, view, view_q, two_sided, rgb ? rgb + pixel[i] : nullptr);
     }
   }
-}
-
-TriangleMesh TsdfVolume::extractMesh(int min_views) const {
-  const Impl& s = *impl_;
-  TriangleMesh mesh;
-  const float vox = float(s.o.voxel);
-  // Marching tetrahedra: each cube cut into 6 tetrahedra around its 0-6 diagonal.
-  static const int corner[8][3] = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}};
-  static const int tets[6][4] = {{0, 5, 1, 6}, {0, 1, 2, 6}, {0, 2, 3, 6}, {0, 3, 7, 6}, {0, 7, 4, 6}, {0, 4, 5, 6}};
-  for (int side = 0; side < (s.o.two_sided ? 2 : 1); ++side) {
-    for (const Eigen::Vector3i& b : s.order) {
-      for (int i = 0; i < kB * kB * kB; ++i) {
-        const Eigen::Vector3i g = b * kB + Eigen::Vector3i(i % kB, (i / kB) % kB, i / (kB * kB));
-        float sd[8];
-        Eigen::Vector3f pos[8], col[8];
-        bool ok = true;
-        for (int c = 0; c < 8 && ok; ++c) {
-          const Voxel* x = s.voxel(g + Eigen::Vector3i(corner[c][0], corner[c][1], corner[c][2]));
-          if (!x || x->weight[side] == 0.f || x->views[side] < min_views) ok = false;
-          else {
-            sd[c] = x->tsdf[side];
-            pos[c] = ((g + Eigen::Vector3i(corner[c][0], corner[c][1], corner[c][2])).cast<float>() + Eigen::Vector3f::Constant(0.5f)) * vox;
-            col[c] = Eigen::Vector3f(x->rgb[0], x->rgb[1], x->rgb[2]) / 256.f;
-          }
-        }
-        if (!ok) continue;
-        bool pos_any = false, neg_any = false;
-        for (float v : sd) pos_any |= v >= 0, neg_any |= v < 0;
-        if (!pos_any || !neg_any) continue;
-        for (const auto& tet : tets) {
-          std::vector<Eigen::Vector3f> pts, cols;
-          const int* t = tet;
-          for (int a = 0; a < 4; ++a)
-            for (int bb = a + 1; bb < 4; ++bb) {
-              const float sa = sd[t[a]], sb = sd[t[bb]];
-              if ((sa < 0) == (sb < 0)) continue;
-              const float f = sa / (sa - sb);
-              pts.push_back(pos[t[a]] + f * (pos[t[bb]] - pos[t[a]]));
-              cols.push_back(col[t[a]] + f * (col[t[bb]] - col[t[a]]));
-            }
-          if (pts.size() < 3) continue;
-          // Outward (towards free space): along the tetrahedron's sdf gradient.
-          Eigen::Vector3f grad = Eigen::Vector3f::Zero(), centre = Eigen::Vector3f::Zero();
-          for (int a = 0; a < 4; ++a) centre += pos[t[a]] / 4;
-          for (int a = 0; a < 4; ++a) grad += sd[t[a]] * (pos[t[a]] - centre);
-          auto emit = [&](int a, int c, int d) {
-            Eigen::Vector3f n = (pts[size_t(c)] - pts[size_t(a)]).cross(pts[size_t(d)] - pts[size_t(a)]);
-            if (n.dot(grad) < 0) std::swap(c, d);
-            const int base = int(mesh.vertices.size());
-            for (int k : {a, c, d}) {
-              mesh.vertices.push_back(pts[size_t(k)]);
-              const Eigen::Vector3f cc = cols[size_t(k)];
-              mesh.colors.push_back({uint8_t(std::clamp(cc.x(), 0.f, 255.f)), uint8_t(std::clamp(cc.y(), 0.f, 255.f)),
-                                     uint8_t(std::clamp(cc.z(), 0.f, 255.f))});
-            }
-            mesh.triangles.emplace_back(base, base + 1, base + 2);
-          };
-          emit(0, 1, 2);
-          if (pts.size() == 4) emit(1, 3, 2);  // the quad of a 2-2 split: edges (01,02,03,12,13,23) order
-        }
-      }
-    }
-  }
-  // Welding: the tetrahedra emit each crossing once per triangle; merge equal vertices
-  // (quantised to a micrometre) so the mesh is connected and a third of the size.
-  struct QuantisedHash {
-    size_t operator()(const Eigen::Vector3i& q) const {
-      return size_t(uint32_t(q.x())) * 73856093u ^ size_t(uint32_t(q.y())) * 19349663u ^ size_t(uint32_t(q.z())) * 83492791u;
-    }
-  };
-  std::unordered_map<Eigen::Vector3i, int, QuantisedHash> index;  // exact quantised position -> welded vertex
-  TriangleMesh welded;
-  std::vector<int> remap(mesh.vertices.size());
-  for (size_t i = 0; i < mesh.vertices.size(); ++i) {
-    const Eigen::Vector3i q = (mesh.vertices[i] * 1e6f).array().round().cast<int>();
-    auto [it, fresh] = index.emplace(q, int(welded.vertices.size()));
-    if (fresh) welded.vertices.push_back(mesh.vertices[i]), welded.colors.push_back(mesh.colors[i]);
-    remap[i] = it->second;
-  }
-  for (const auto& t : mesh.triangles) {
-    const Eigen::Vector3i w(remap[size_t(t[0])], remap[size_t(t[1])], remap[size_t(t[2])]);
-    if (w[0] != w[1] && w[1] != w[2] && w[0] != w[2]) welded.triangles.push_back(w);
-  }
-  welded.computeVertexNormals();
-  return welded;
 }
 
 }  // namespace plantrec
