@@ -89,7 +89,8 @@ void runReconstruct(const ReconstructArgs& a) {
     std::vector<Eigen::Isometry3d> truth;
     for (const auto& f : scan.frames) truth.push_back(*f.T_world_cam_truth);
     const std::optional<TriangleMesh> gt_mesh = truthMesh(scan.groundtruth_dir);
-    const TriangleMesh gt = gt_mesh.value_or(TriangleMesh{});
+    const TriangleMesh none;
+    const TriangleMesh& gt = gt_mesh ? *gt_mesh : none;  // not read without a surface
     ev = evaluateReconstruction(rec.T_world_cam, truth, rec.registered, gt_mesh ? &rec.mesh : nullptr,
                                 gt_mesh ? &rec.cloud : nullptr, gt);
     if (gt_mesh && !a.no_ceiling) {
@@ -151,8 +152,9 @@ void runEvaluate(const EvaluateArgs& a) {
   if (std::filesystem::exists(out / "cloud.ply")) cloud = readPlyCloud(out / "cloud.ply");
   const std::optional<TriangleMesh> gt_mesh = truthMesh(gt);
   if (!gt_mesh) mesh.reset(), cloud.reset();
+  const TriangleMesh none;
   const auto ev = evaluateReconstruction(est, truth, registered, mesh ? &*mesh : nullptr, cloud ? &*cloud : nullptr,
-                                         gt_mesh.value_or(TriangleMesh{}));
+                                         gt_mesh ? *gt_mesh : none);
   printEvaluation(ev);
   report["evaluation"] = evaluationJson(ev);
   writeFileAtomic(out / "report.json", report.dump(2) + "\n");

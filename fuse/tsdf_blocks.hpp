@@ -19,6 +19,8 @@ namespace plantrec::detail {
 
 constexpr int kB = 4;  // voxels per block side
 constexpr int kVoxels = kB * kB * kB;
+// Voxel i of a block (x fastest) as its offset in the block.
+inline Eigen::Vector3i voxelInBlock(int i) { return {i % kB, (i / kB) % kB, i / (kB * kB)}; }
 
 // All bytes zero = never seen (a TSDF value without weight is never read): blocks are zeroed
 // memory, allocated in chunks, instead of being constructed one by one.
@@ -37,7 +39,7 @@ static_assert(std::is_trivial_v<Block>, "blocks are allocated as zeroed memory")
 
 // Blocks in 2 MB chunks that never move, mapped from the system as zero pages and advised as
 // transparent huge pages: a chunk faults in once, not 512 times. Page faults taken by the
-// integration's threads at once are what cost here (bench tsdf, 12 plant frames into one volume:
+// integration's threads at once are what cost here (bench tsdf, 12 box-cut frames into one volume:
 // calloc'd 512 KB chunks 33 ms per frame, 4 KB-page mappings 44 ms, huge pages 12 ms).
 class BlockPool {
  public:

@@ -19,7 +19,7 @@ TriangleMesh TsdfVolume::extractMesh(int min_views) const {
   for (int side = 0; side < (s.o.two_sided ? 2 : 1); ++side) {
     for (const Eigen::Vector3i& b : s.order) {
       for (int i = 0; i < kVoxels; ++i) {
-        const Eigen::Vector3i g = b * kB + Eigen::Vector3i(i % kB, (i / kB) % kB, i / (kB * kB));
+        const Eigen::Vector3i g = b * kB + voxelInBlock(i);
         float sd[8];
         Eigen::Vector3f pos[8], col[8];
         bool ok = true;

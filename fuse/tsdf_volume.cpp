@@ -32,13 +32,18 @@ struct VoxelProjector {
     const float iz = 1.f / p.z(), x = p.x() * iz, y = p.y() * iz;
     const float r2 = x * x + y * y;
     if (r2 > max_r2) return false;
-    const float radial = 1 + r2 * (k1 + r2 * (k2 + r2 * k3));
-    const float xd = x * radial + 2 * p1 * x * y + p2 * (r2 + 2 * x * x);
-    const float yd = y * radial + p1 * (r2 + 2 * y * y) + 2 * p2 * x * y;
+    float radial, xd, yd;
+    distort(x, y, r2, radial, xd, yd);
     const float uf = fx * xd + cx + 0.5f, vf = fy * yd + cy + 0.5f;
     if (!(uf >= 0 && vf >= 0 && uf < float(width) && vf < float(height))) return false;
     u = int(uf), v = int(vf);
     return true;
+  }
+  // Normalised undistorted (x, y), r² = x² + y² -> distorted (xd, yd); radial = R(r²).
+  void distort(float x, float y, float r2, float& radial, float& xd, float& yd) const {
+    radial = 1 + r2 * (k1 + r2 * (k2 + r2 * k3));
+    xd = x * radial + 2 * p1 * x * y + p2 * (r2 + 2 * x * x);
+    yd = y * radial + p1 * (r2 + 2 * y * y) + 2 * p2 * x * y;
   }
   // The projection with the distortion linearised about a block's centre c (normalised image
   // coordinates x0, y0): (u, v) = (u0, v0) + F·J_D·(x − x0, y − y0), J_D the Jacobian of the
@@ -54,9 +59,9 @@ struct VoxelProjector {
     if (!(c.z() > 0.05f)) return L;
     const float x = c.x() / c.z(), y = c.y() / c.z(), r2 = x * x + y * y;
     if (r2 > 0.8f * max_r2) return L;  // near the field's edge: the exact projection per voxel
-    const float radial = 1 + r2 * (k1 + r2 * (k2 + r2 * k3)), dradial = k1 + r2 * (2 * k2 + 3 * k3 * r2);  // dR/d(r²)
-    const float xd = x * radial + 2 * p1 * x * y + p2 * (r2 + 2 * x * x);
-    const float yd = y * radial + p1 * (r2 + 2 * y * y) + 2 * p2 * x * y;
+    float radial, xd, yd;
+    distort(x, y, r2, radial, xd, yd);
+    const float dradial = k1 + r2 * (2 * k2 + 3 * k3 * r2);  // dR/d(r²)
     const float dxx = radial + 2 * x * x * dradial + 2 * p1 * y + 6 * p2 * x;
     const float dxy = 2 * x * y * dradial + 2 * p1 * x + 2 * p2 * y;  // = dyd/dx
     const float dyy = radial + 2 * y * y * dradial + 6 * p1 * y + 2 * p2 * x;
@@ -70,7 +75,7 @@ struct VoxelProjector {
     const Linearised L = linearise(pc0 + step * Eigen::Vector3f::Constant(0.5f * (kB - 1)));
     if (!L.valid) {
       for (int i = 0; i < kVoxels; ++i) {
-        const Eigen::Vector3f pc = pc0 + step * Eigen::Vector3f(float(i & (kB - 1)), float((i / kB) & (kB - 1)), float(i / (kB * kB)));
+        const Eigen::Vector3f pc = pc0 + step * voxelInBlock(i).cast<float>();
         int u, v;
         pixel[i] = (*this)(pc, u, v) ? v * width + u : -1;
         depth_cam[i] = pc.z();
@@ -79,7 +84,7 @@ struct VoxelProjector {
     }
     const float w = float(width), h = float(height);
     for (int i = 0; i < kVoxels; ++i) {
-      const float a = float(i & (kB - 1)), b = float((i / kB) & (kB - 1)), c = float(i / (kB * kB));
+      const float a = float(i % kB), b = float((i / kB) % kB), c = float(i / (kB * kB));  // voxelInBlock(i), as scalars
       const float X = pc0.x() + step(0, 0) * a + step(0, 1) * b + step(0, 2) * c;
       const float Y = pc0.y() + step(1, 0) * a + step(1, 1) * b + step(1, 2) * c;
       const float Z = pc0.z() + step(2, 0) * a + step(2, 1) * b + step(2, 2) * c;
