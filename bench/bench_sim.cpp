@@ -38,6 +38,10 @@ void benchSimulator(const BenchOptions& opt) {
   const uint64_t rays_before = scene.raysCast();
   const Timing depth = timeRepeated(opt.seconds, [&] { sensor.render(scene, T, 1, frame++); });
   const double rays_per_frame = double(scene.raysCast() - rays_before) / double(frame);
+  TofSensorModel daylight_model;
+  daylight_model.setAmbientPreset("daylight");
+  const TofSensor daylight{daylight_model};
+  const Timing day = timeRepeated(opt.seconds, [&] { daylight.render(scene, T, 1, frame++); });
   const CameraIntrinsics C = sensor.model().color;
   const Timing color = timeRepeated(opt.seconds, [&] { renderColor(scene, C, T); });
 
@@ -49,11 +53,14 @@ void benchSimulator(const BenchOptions& opt) {
   std::printf("| raw Embree, 1 ray/pixel, 512x424 | %.2f ms | %.1f | %.1f |\n", 1e3 * raw.median, 1 / raw.median, raw_rays / 1e6);
   std::printf("| depth, full ToF model (%.2f rays/pixel: centres, corners at edges, lateral re-samples) | %.2f ms | %.1f | %.1f |\n",
               rays_per_frame / px, 1e3 * depth.median, 1 / depth.median, model_rays / 1e6);
+  std::printf("| depth, full ToF model, daylight preset (ambient shot noise, speckle) | %.2f ms | %.1f | |\n",
+              1e3 * day.median, 1 / day.median);
   std::printf("| colour 1920x1080, 1 ray/pixel + shading | %.2f ms | %.1f | %.1f |\n", 1e3 * color.median,
               1 / color.median, double(C.width) * C.height / color.median / 1e6);
   std::printf("\nray-cast rate while simulating / raw rate: %.2f (target >= 0.5)\n", model_rays / raw_rays);
   std::printf("full-model frame rate / raw 1-ray-per-pixel frame rate: %.2f\n", raw.median / depth.median);
-  std::printf("depth frames/s: %.1f (target >= 60 on 2 cores)\n", 1 / depth.median);
+  std::printf("depth frames/s: %.1f indoor, %.1f daylight (target >= 60 on 2 cores)\n", 1 / depth.median, 1 / day.median);
+  benchSimulatorRealism(opt);
 }
 
 }  // namespace plantrec::bench

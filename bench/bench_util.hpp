@@ -50,6 +50,7 @@ inline double timeOnce(const std::function<void()>& f) {
 inline int threads() { return omp_get_max_threads(); }
 
 void benchSimulator(const BenchOptions& opt);
+void benchSimulatorRealism(const BenchOptions& opt);
 void benchRegistration(const BenchOptions& opt);
 void benchFusion(const BenchOptions& opt);
 void benchTsdf(const BenchOptions& opt);

@@ -18,6 +18,7 @@ struct SimulateArgs {
   int views = 12, turntable = 0;
   double radius = 1.4, look_at = 0.45, camera_height = 0.8, jitter_position = 0, jitter_aim = 0;
   double noise_scale = -1, multipath = -1;
+  std::string ambient;
   bool registered = false, known_poses = false, no_mixed = false;
 };
 
@@ -33,6 +34,7 @@ void runSimulate(const SimulateArgs& a) {
   }
   ScanSimulationOptions o;
   if (!a.sensor.empty()) o.sensor = readSensorPreset(a.sensor);
+  if (!a.ambient.empty()) o.sensor.setAmbientPreset(a.ambient);
   if (a.noise_scale >= 0) o.sensor.noise_scale = a.noise_scale;
   if (a.multipath >= 0) o.sensor.multipath_bias = a.multipath;
   if (a.no_mixed) o.sensor.mixed_pixels = false;
@@ -87,7 +89,9 @@ void addSimulateCommand(CLI::App& app) {
   cmd->add_option("--camera-height", a.camera_height, "turntable: camera height, m")->capture_default_str();
   cmd->add_option("--jitter-position", a.jitter_position, "hand-held: sigma of the camera position, m");
   cmd->add_option("--jitter-aim", a.jitter_aim, "hand-held: sigma of the aim, degrees");
-  cmd->add_option("--scene", a.scene, "surroundings: none, floor, room, clutter")->capture_default_str();
+  cmd->add_option("--scene", a.scene, "surroundings: none, floor, room, clutter, greenhouse")->capture_default_str();
+  cmd->add_option("--ambient", a.ambient, "ambient light: indoor (the default) or daylight (greenhouse; overrides the preset's)")
+      ->check(CLI::IsMember({"indoor", "daylight"}));
   cmd->add_option("--noise-scale", a.noise_scale, "multiply the axial noise (1 = Kinect v2)");
   cmd->add_option("--multipath", a.multipath, "multipath bias at full exposure, m (0 = off)");
   cmd->add_flag("--no-flying-pixels", a.no_mixed, "one ray per pixel: no mixed pixels at edges");

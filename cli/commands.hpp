@@ -15,6 +15,11 @@ void addPlantCommand(CLI::App& app);
 void addSimulateCommand(CLI::App& app);
 void addRegisterCommand(CLI::App& app);
 void addReconstructCommand(CLI::App& app);
+void addStatsCommand(CLI::App& app);
+
+// Throws std::runtime_error naming both when `output` is `input`, lies inside it, or contains
+// it: no run writes over what it reads.
+void refuseOutputOverInput(const std::string& output, const std::string& input);
 
 // Parses "a,b,c" into exactly n numbers; throws CLI::ValidationError naming the flag.
 std::vector<double> parseNumberList(const std::string& text, size_t n, const std::string& flag);

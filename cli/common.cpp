@@ -1,4 +1,6 @@
+#include <filesystem>
 #include <sstream>
+#include <stdexcept>
 
 #include "cli/commands.hpp"
 
@@ -26,6 +28,26 @@ std::vector<double> parseNumberList(const std::string& text, size_t n, const std
 void ScanArgument::addTo(CLI::App* cmd) {
   cmd->add_option("SCAN", folder, "scan folder (native, Open3D/Redwood or TUM layout)")->required();
   cmd->add_option("--intrinsics", intrinsics, "fx,fy,cx,cy,width,height for TUM folders without camera_intrinsic.json");
+}
+
+namespace {
+// Whether `inner` is `outer` or below it (paths made absolute and normal first).
+bool within(const std::filesystem::path& inner, const std::filesystem::path& outer) {
+  const auto a = std::filesystem::weakly_canonical(std::filesystem::absolute(inner));
+  const auto b = std::filesystem::weakly_canonical(std::filesystem::absolute(outer));
+  auto i = a.begin();
+  for (auto j = b.begin(); j != b.end(); ++j, ++i) {
+    if (j->empty()) continue;  // a trailing separator
+    if (i == a.end() || *i != *j) return false;
+  }
+  return true;
+}
+}  // namespace
+
+void refuseOutputOverInput(const std::string& output, const std::string& input) {
+  if (within(output, input) || within(input, output))
+    throw std::runtime_error("output " + output + " would overwrite or lie inside the input " + input +
+                             ": choose an output outside it");
 }
 
 Scan ScanArgument::open() const {

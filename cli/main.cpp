@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   plantrec::cli::addSimulateCommand(app);
   plantrec::cli::addRegisterCommand(app);
   plantrec::cli::addReconstructCommand(app);
+  plantrec::cli::addStatsCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

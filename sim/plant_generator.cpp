@@ -41,46 +41,9 @@ StalkAxis makeAxis(double length, double lean, double lean_azimuth, double curva
 
 // Blade width along the length, as a fraction of the widest: 0.55 at the base, 1 at
 // `widest`, falling to a point at the tip.
-double widthShape(double x, double widest) {
+double grassBladeWidth(double x, double widest) {
   if (x < widest) return 0.55 + 0.45 * std::sin(0.5 * M_PI * x / widest);
   return std::pow(std::max(0.0, (1.0 - x) / (1.0 - widest)), 0.7);
-}
-
-struct LeafShape {
-  Eigen::Vector3d base;
-  double azimuth, elevation0, droop, drift, twist, length, width, widest, fold;
-};
-
-Eigen::Vector3d leafDirection(const LeafShape& L, double x) {
-  const double e = L.elevation0 - (L.elevation0 + L.droop) * x * x;
-  const double az = L.azimuth + L.drift * x;
-  return {std::cos(e) * std::cos(az), std::cos(e) * std::sin(az), std::sin(e)};
-}
-
-TriangleMesh makeBlade(const LeafShape& L, int sections, int across) {
-  std::vector<BladeSection> secs;
-  Eigen::Vector3d c = L.base;
-  for (int i = 0; i <= sections; ++i) {
-    const double x = double(i) / sections;
-    if (i > 0) c += (L.length / sections) * leafDirection(L, (i - 0.5) / sections);
-    const Eigen::Vector3d T = leafDirection(L, x);
-    const double az = L.azimuth + L.drift * x;
-    Eigen::Vector3d b(-std::sin(az), std::cos(az), 0);
-    Eigen::Vector3d n = T.cross(b).normalized();
-    b = n.cross(T).normalized();
-    const Eigen::AngleAxisd twist(L.twist * x, T);
-    secs.push_back({c, twist * b, twist * n, L.width * widthShape(x, L.widest)});
-  }
-  return foldedBlade(secs, across, L.fold);
-}
-
-double bladeArea(const LeafShape& L) {
-  std::vector<double> s, w;
-  for (int i = 0; i <= 4000; ++i) {
-    s.push_back(L.length * i / 4000.0);
-    w.push_back(L.width * widthShape(i / 4000.0, L.widest));
-  }
-  return ribbonArea(s, w);
 }
 
 TriangleMesh disc(double z, double radius, int sides) {
@@ -97,8 +60,17 @@ TriangleMesh disc(double z, double radius, int sides) {
 
 }  // namespace
 
+void addPot(const PlantSpecies& sp, double detail, SurfaceModel& model) {
+  if (!sp.pot) return;
+  const int pot_sides = std::max(24, int(48 * std::sqrt(detail)));
+  model.addPart("pot", tubeAlong({{0, 0, -sp.pot_height}, {0, 0, 0.015}}, {sp.pot_radius_bottom, sp.pot_radius_top}, pot_sides),
+                {sp.pot_color, sp.pot_ir});
+  model.addPart("soil", disc(0.0, sp.pot_radius_top * 0.995, pot_sides), {{0.06f, 0.04f, 0.025f}, 0.2f});
+}
+
 GeneratedPlant generatePlant(const PlantSpecies& sp, uint64_t seed, double detail) {
   if (!(detail > 0) || detail > 50) throw std::invalid_argument("generatePlant: detail must be in (0, 50]");
+  if (sp.form == PlantForm::Broadleaf) return generateBroadleafPlant(sp, seed, detail);
   if (sp.internodes_min < 2 || sp.internodes_max < sp.internodes_min || !(sp.internode_length > 0) ||
       !(sp.leaf_length_min > 0) || sp.leaf_length_max < sp.leaf_length_min || !(sp.leaf_width_min > 0))
     throw std::invalid_argument("generatePlant: species '" + sp.name + "' has impossible parameters");
@@ -156,6 +128,7 @@ GeneratedPlant generatePlant(const PlantSpecies& sp, uint64_t seed, double detai
     const double above = node < n ? tr.internode_length[size_t(node)] : 0.05;
     const double sheath_len = sp.sheath_fraction * above;
     LeafShape L;
+    L.width_profile = grassBladeWidth;
     L.azimuth = azimuth0 + i * sp.phyllotaxy_deg * kDeg + rng.uniform(-1, 1) * sp.phyllotaxy_jitter_deg * kDeg;
     L.length = (sp.leaf_length_min + (sp.leaf_length_max - sp.leaf_length_min) * std::sin(M_PI * (i + 1.0) / (leaves + 1.0))) *
                rng.uniform(0.92, 1.08);
@@ -188,12 +161,7 @@ GeneratedPlant generatePlant(const PlantSpecies& sp, uint64_t seed, double detai
     tr.leaves.push_back({L.length, L.width, bladeArea(L), L.base.z()});
   }
 
-  if (sp.pot) {
-    const int pot_sides = std::max(24, int(48 * std::sqrt(detail)));
-    out.model.addPart("pot", tubeAlong({{0, 0, -sp.pot_height}, {0, 0, 0.015}}, {sp.pot_radius_bottom, sp.pot_radius_top}, pot_sides),
-                      {{0.45f, 0.18f, 0.08f}, 0.5f});
-    out.model.addPart("soil", disc(0.0, sp.pot_radius_top * 0.995, pot_sides), {{0.06f, 0.04f, 0.025f}, 0.2f});
-  }
+  addPot(sp, detail, out.model);
   for (const auto& v : out.model.mesh.vertices) tr.height = std::max(tr.height, double(v.z()));
   return out;
 }

@@ -1,5 +1,6 @@
 #include "sim/plant_geometry.hpp"
 
+#include <Eigen/Geometry>
 #include <cmath>
 #include <stdexcept>
 
@@ -75,6 +76,40 @@ double ribbonArea(const std::vector<double>& s, const std::vector<double>& width
   double a = 0;
   for (size_t i = 0; i + 1 < s.size(); ++i) a += 0.5 * (width[i] + width[i + 1]) * (s[i + 1] - s[i]);
   return a;
+}
+
+Eigen::Vector3d leafDirection(const LeafShape& L, double x) {
+  const double e = L.elevation0 - (L.elevation0 + L.droop) * x * x;
+  const double az = L.azimuth + L.drift * x;
+  return {std::cos(e) * std::cos(az), std::cos(e) * std::sin(az), std::sin(e)};
+}
+
+TriangleMesh makeBlade(const LeafShape& L, int sections, int across) {
+  if (!L.width_profile) throw std::invalid_argument("makeBlade: the leaf has no width profile");
+  std::vector<BladeSection> secs;
+  Eigen::Vector3d c = L.base;
+  for (int i = 0; i <= sections; ++i) {
+    const double x = double(i) / sections;
+    if (i > 0) c += (L.length / sections) * leafDirection(L, (i - 0.5) / sections);
+    const Eigen::Vector3d T = leafDirection(L, x);
+    const double az = L.azimuth + L.drift * x;
+    Eigen::Vector3d b(-std::sin(az), std::cos(az), 0);
+    const Eigen::Vector3d n = T.cross(b).normalized();
+    b = n.cross(T).normalized();
+    const Eigen::AngleAxisd twist(L.twist * x, T);
+    secs.push_back({c, twist * b, twist * n, L.width * L.width_profile(x, L.widest)});
+  }
+  return foldedBlade(secs, across, L.fold);
+}
+
+double bladeArea(const LeafShape& L) {
+  constexpr int kSamples = 4000;
+  std::vector<double> s, w;
+  for (int i = 0; i <= kSamples; ++i) {
+    s.push_back(L.length * i / kSamples);
+    w.push_back(L.width * L.width_profile(double(i) / kSamples, L.widest));
+  }
+  return ribbonArea(s, w);
 }
 
 }  // namespace plantrec

@@ -24,6 +24,20 @@ struct BladeSection {
 // along the midrib that keeps the surface width (so the area stays ∫ width ds).
 TriangleMesh foldedBlade(const std::vector<BladeSection>& sections, int across_segments, double fold);
 
+// A leaf blade: the midrib leaves `base` towards `azimuth` at elevation `elevation0` and bends
+// down to elevation0 − (elevation0 + droop)·x² at fraction x of its length, drifting in
+// azimuth by drift·x and twisting by twist·x; its width is width · width_profile(x, widest).
+struct LeafShape {
+  Eigen::Vector3d base = Eigen::Vector3d::Zero();
+  double azimuth = 0, elevation0 = 0, droop = 0, drift = 0, twist = 0;
+  double length = 0, width = 0, widest = 0.5, fold = 0;
+  double (*width_profile)(double x, double widest) = nullptr;
+};
+Eigen::Vector3d leafDirection(const LeafShape& leaf, double x);
+TriangleMesh makeBlade(const LeafShape& leaf, int sections, int across_segments);
+// One side's area, ∫ width ds along the midrib.
+double bladeArea(const LeafShape& leaf);
+
 // Integrated area of a width profile sampled at arc lengths s (trapezoid rule).
 double ribbonArea(const std::vector<double>& s, const std::vector<double>& width);
 

@@ -18,10 +18,7 @@ namespace {
 // A view in which less than this share of the pixels measure the plant is refused.
 constexpr double kMinPlantShare = 0.002;
 
-struct PlannedView {
-  Eigen::Isometry3d T_world_cam, T_plant_cam;
-  double turntable_angle = 0;
-};
+}  // namespace
 
 std::vector<PlannedView> planViews(const ScanSimulationOptions& o) {
   if (o.orbit.has_value() == o.turntable.has_value())
@@ -35,7 +32,36 @@ std::vector<PlannedView> planViews(const ScanSimulationOptions& o) {
   return views;
 }
 
-}  // namespace
+SimulationScene buildSimulationScene(const SurfaceModel& plant, const ScanSimulationOptions& o) {
+  SimulationScene s;
+  s.scene = std::make_unique<RayScene>();
+  const bool turntable = o.turntable.has_value();
+  const Eigen::AlignedBox3f bounds = plant.mesh.bounds();
+  const double floor_z = bounds.min().z() - (turntable ? 0.03 : 0.0);
+  s.plant_first = s.scene->add(plant, turntable);
+  s.plant_end = s.plant_first + int(std::max<size_t>(1, plant.part_names.size()));
+  if (turntable) {
+    SurfaceModel disc;
+    disc.addPart("turntable", makeTurntableDisc(0.2, bounds.min().z(), 0.03), {{0.1f, 0.1f, 0.1f}, 0.4f});
+    s.scene->add(disc, true);
+  }
+  const SurfaceModel room = makeSurroundings(o.surroundings, floor_z, o.seed);
+  if (!room.mesh.triangles.empty()) s.scene->add(room, false);
+  s.scene->commit();
+  return s;
+}
+
+std::vector<cv::Mat> simulateDepthFrames(const SurfaceModel& plant, const ScanSimulationOptions& o) {
+  const std::vector<PlannedView> views = planViews(o);
+  const TofSensor sensor(o.sensor);
+  SimulationScene s = buildSimulationScene(plant, o);
+  std::vector<cv::Mat> frames;
+  for (size_t i = 0; i < views.size(); ++i) {
+    s.scene->setTurntableAngle(views[i].turntable_angle);
+    frames.push_back(sensor.render(*s.scene, views[i].T_world_cam, o.seed, i).depth);
+  }
+  return frames;
+}
 
 Scan simulatedScanMetadata(const TofSensorModel& m, bool registered_color) {
   Scan meta;
@@ -56,20 +82,10 @@ Scan simulateScan(const SurfaceModel& plant, const PlantTraits* traits, const Sc
   const TofSensor sensor(o.sensor);
   const TofSensorModel& m = sensor.model();
 
-  RayScene scene;
   const bool turntable = o.turntable.has_value();
-  const Eigen::AlignedBox3f bounds = plant.mesh.bounds();
-  const double floor_z = bounds.min().z() - (turntable ? 0.03 : 0.0);
-  const int plant_first = scene.add(plant, turntable);
-  const int plant_end = plant_first + int(std::max<size_t>(1, plant.part_names.size()));
-  if (turntable) {
-    SurfaceModel disc;
-    disc.addPart("turntable", makeTurntableDisc(0.2, bounds.min().z(), 0.03), {{0.1f, 0.1f, 0.1f}, 0.4f});
-    scene.add(disc, true);
-  }
-  const SurfaceModel room = makeSurroundings(o.surroundings, floor_z, o.seed);
-  if (!room.mesh.triangles.empty()) scene.add(room, false);
-  scene.commit();
+  SimulationScene sim_scene = buildSimulationScene(plant, o);
+  RayScene& scene = *sim_scene.scene;
+  const int plant_first = sim_scene.plant_first, plant_end = sim_scene.plant_end;
 
   Scan meta = simulatedScanMetadata(m, o.registered_color);
   meta.rig = turntable ? "turntable" : (o.orbit->jitter_position > 0 || o.orbit->jitter_aim_deg > 0 ? "handheld" : "orbit");

@@ -4,10 +4,12 @@
 
 #include <filesystem>
 #include <functional>
+#include <memory>
 #include <optional>
 
 #include "capture/scan.hpp"
 #include "sim/plant_traits.hpp"
+#include "sim/ray_scene.hpp"
 #include "sim/surroundings.hpp"
 #include "sim/tof_sensor_model.hpp"
 #include "sim/view_planner.hpp"
@@ -25,6 +27,27 @@ struct ScanSimulationOptions {
   uint64_t seed = 1;
   std::function<void(int done, int total)> progress;
 };
+
+// The scene a simulation renders: the plant (object ids [plant_first, plant_end)), on a
+// turntable disc for turntable plans, in its surroundings (floor at the plant's lowest point).
+struct SimulationScene {
+  std::unique_ptr<RayScene> scene;
+  int plant_first = 0, plant_end = 0;
+};
+SimulationScene buildSimulationScene(const SurfaceModel& plant, const ScanSimulationOptions& options);
+
+// A planned view: T_world_cam in the room, T_plant_cam in the plant's frame (the ground truth;
+// the same for orbits), and the turntable's angle.
+struct PlannedView {
+  Eigen::Isometry3d T_world_cam, T_plant_cam;
+  double turntable_angle = 0;
+};
+// Throws std::invalid_argument unless exactly one of orbit and turntable is set.
+std::vector<PlannedView> planViews(const ScanSimulationOptions& options);
+
+// The depth frames of every planned view (no colour, nothing written): what the sensor fit and
+// the benchmark compare with a recording.
+std::vector<cv::Mat> simulateDepthFrames(const SurfaceModel& plant, const ScanSimulationOptions& options);
 
 // The scan metadata (intrinsics, extrinsic, range) of a recording by this sensor.
 Scan simulatedScanMetadata(const TofSensorModel& sensor, bool registered_color);

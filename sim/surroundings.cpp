@@ -13,7 +13,8 @@ Surroundings surroundingsFromName(const std::string& n) {
   if (n == "floor") return Surroundings::Floor;
   if (n == "room") return Surroundings::Room;
   if (n == "clutter") return Surroundings::Clutter;
-  throw std::invalid_argument("unknown scene '" + n + "' (known: none, floor, room, clutter)");
+  if (n == "greenhouse") return Surroundings::Greenhouse;
+  throw std::invalid_argument("unknown scene '" + n + "' (known: none, floor, room, clutter, greenhouse)");
 }
 
 TriangleMesh makeBox(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
@@ -49,11 +50,68 @@ TriangleMesh quad(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eige
   return m;
 }
 
+// 850 nm reflectivities of greenhouse materials (diffuse, approximate): weathered concrete
+// 0.3–0.4 (ASTER/ECOSTRESS spectral library, concrete), galvanised steel 0.5, dark clothing
+// 0.3–0.5, wood/aluminium benches 0.4–0.6. Glass above the knee walls transmits the Kinect's
+// infrared: rays go out of range, as real greenhouse frames show (a quarter of pixels valid).
+constexpr float kConcreteIr = 0.25f, kSteelIr = 0.5f, kClothIr = 0.4f, kBenchIr = 0.45f;
+
+// A vertical box of footprint `size` centred at (x, y), from z0 to z1.
+TriangleMesh column(double x, double y, double size, double z0, double z1) {
+  return makeBox({x - size / 2, y - size / 2, z0}, {x + size / 2, y + size / 2, z1});
+}
+
+// A person-sized obstacle standing at (x, y), facing the origin: legs, torso, arms, head.
+TriangleMesh person(double x, double y, double fz) {
+  const Eigen::Vector2d to_plant = -Eigen::Vector2d(x, y).normalized(), side(-to_plant.y(), to_plant.x());
+  TriangleMesh m;
+  auto part = [&](double offset, double w, double z0, double z1) {
+    const Eigen::Vector2d c = Eigen::Vector2d(x, y) + offset * side;
+    m.append(column(c.x(), c.y(), w, fz + z0, fz + z1));
+  };
+  part(-0.1, 0.16, 0.0, 0.85), part(0.1, 0.16, 0.0, 0.85);   // legs
+  part(0.0, 0.36, 0.85, 1.48);                               // torso
+  part(-0.25, 0.1, 0.8, 1.45), part(0.25, 0.1, 0.8, 1.45);   // arms
+  part(0.0, 0.2, 1.52, 1.75);                                // head
+  return m;
+}
+
+// A greenhouse hall around the plant: its walls 2.4–4 m from the plant, so that views from
+// 1.1 m see them at 3–5 m, partly beyond the Kinect's 4.5 m; concrete knee walls under glass,
+// steel poles, a bench and a person 2 m from the plant.
+void addGreenhouse(SurfaceModel& s, double fz) {
+  const double xw0 = -4.0, xw1 = 2.4, yw0 = -2.0, yw1 = 3.0, knee = 0.6;
+  TriangleMesh walls = makeBox({xw0 - 0.2, yw1, fz}, {xw1 + 0.2, yw1 + 0.2, fz + knee});
+  walls.append(makeBox({xw0 - 0.2, yw0 - 0.2, fz}, {xw1 + 0.2, yw0, fz + knee}));
+  walls.append(makeBox({xw0 - 0.2, yw0, fz}, {xw0, yw1, fz + knee}));
+  walls.append(makeBox({xw1, yw0, fz}, {xw1 + 0.2, yw1, fz + knee}));
+  s.addPart("knee_walls", walls, {{0.6f, 0.6f, 0.58f}, kConcreteIr});
+  TriangleMesh poles;
+  for (int i = 0; i <= 3; ++i) {
+    const double x = xw0 + (xw1 - xw0) * i / 3;
+    poles.append(column(x, yw0 + 0.1, 0.08, fz, fz + 3.0));
+    poles.append(column(x, yw1 - 0.1, 0.08, fz, fz + 3.0));
+  }
+  poles.append(column(1.5, -1.3, 0.1, fz, fz + 3.0));
+  poles.append(column(-1.7, 1.4, 0.1, fz, fz + 3.0));
+  s.addPart("poles", poles, {{0.7f, 0.72f, 0.74f}, kSteelIr});
+  TriangleMesh bench = makeBox({-1.2, 1.9, fz + 0.76}, {0.8, 2.7, fz + 0.8});
+  for (double x : {-1.15, 0.75})
+    for (double y : {1.95, 2.65}) bench.append(column(x, y, 0.05, fz, fz + 0.76));
+  s.addPart("bench", bench, {{0.5f, 0.45f, 0.4f}, kBenchIr});
+  s.addPart("person", person(1.45, 1.4, fz), {{0.2f, 0.25f, 0.4f}, kClothIr});
+}
+
 }  // namespace
 
 SurfaceModel makeSurroundings(Surroundings kind, double fz, uint64_t seed) {
   SurfaceModel s;
   if (kind == Surroundings::None) return s;
+  if (kind == Surroundings::Greenhouse) {
+    s.addPart("floor", quad({-6, -6, fz}, {6, -6, fz}, {6, 6, fz}, {-6, 6, fz}), {{0.5f, 0.5f, 0.48f}, kConcreteIr});
+    addGreenhouse(s, fz);
+    return s;
+  }
   s.addPart("floor", quad({-6, -6, fz}, {6, -6, fz}, {6, 6, fz}, {-6, 6, fz}), {{0.35f, 0.33f, 0.30f}, 0.5f});
   if (kind == Surroundings::Floor) return s;
   const double wall = 3.0, top = fz + 2.8;

@@ -1,5 +1,6 @@
-// What stands around the plant in a simulated room: floor, walls, a table, clutter boxes,
-// and the turntable disc.
+// What stands around the plant in a simulated room: floor, walls, a table, clutter boxes, a
+// greenhouse (concrete floor, knee walls under glass, poles, a bench, a person), and the
+// turntable disc.
 #pragma once
 
 #include <cstdint>
@@ -9,8 +10,8 @@
 
 namespace plantrec {
 
-enum class Surroundings { None, Floor, Room, Clutter };
-// "none", "floor", "room", "clutter"; throws std::invalid_argument for anything else.
+enum class Surroundings { None, Floor, Room, Clutter, Greenhouse };
+// "none", "floor", "room", "clutter", "greenhouse"; throws std::invalid_argument for anything else.
 Surroundings surroundingsFromName(const std::string& name);
 
 // Static geometry in the world frame, the floor at z = floor_z. Clutter is seeded.

@@ -14,6 +14,8 @@ struct Sample {
   float z = 0;          // depth along the optical axis, 0 = miss
   float cos_theta = 0;  // incidence
   float amplitude = 0;  // IR amplitude of this ray's return
+  float reflectivity = 0;  // of the surface hit, at 850 nm
+  float sky_view = 0;      // (1 + n_z)/2: the share of the sky the surface sees (isotropic sky)
   int object = -1;
 };
 
@@ -25,7 +27,10 @@ Sample toSample(const SurfaceHit& h, const Eigen::Vector3f& dir, float len, cons
   const float range = h.t * len;
   s.z = h.t;
   s.cos_theta = std::abs(h.normal.dot(dir)) / len;
-  s.amplitude = float(gain * scene.material(h.object).ir_reflectivity * s.cos_theta / (double(range) * range));
+  s.reflectivity = scene.material(h.object).ir_reflectivity;
+  const float nz = h.normal.dot(dir) > 0 ? -h.normal.z() : h.normal.z();  // the side facing the camera
+  s.sky_view = 0.5f * (1.0f + nz);
+  s.amplitude = float(gain * s.reflectivity * s.cos_theta / (double(range) * range));
   s.object = h.object;
   return s;
 }
@@ -47,7 +52,75 @@ bool isEdge(const PixelRays& p, double tol) {
 }
 
 // Counter streams of the per-pixel noise.
-enum Stream : uint64_t { kLateralU = 0, kLateralV = 1, kAxial = 2, kDropout = 100, kMultipath = 101 };
+enum Stream : uint64_t { kLateralU = 0, kLateralV = 1, kAxial = 2, kConfidence = 3, kDropout = 100, kMultipath = 101 };
+
+// The amplitude-weighted mixture of a pixel's rays: a flying pixel where their depths differ.
+struct Mixture {
+  double amplitude = 0, depth = 0;
+  double cos_theta = 1, reflectivity = 0, sky_view = 0;  // of the ray that contributes most
+};
+
+Mixture mixRays(const PixelRays& p) {
+  Mixture m;
+  double zsum = 0, best = -1;
+  for (int k = 0; k < p.n; ++k) {
+    const double w = (p.n == 1 ? 1.0f : kWeight[k]) * p.s[k].amplitude;
+    m.amplitude += w;
+    zsum += w * p.s[k].z;
+    if (w > best) best = w, m.cos_theta = p.s[k].cos_theta, m.reflectivity = p.s[k].reflectivity, m.sky_view = p.s[k].sky_view;
+  }
+  if (m.amplitude > 0) m.depth = zsum / m.amplitude;
+  return m;
+}
+
+// Background (ambient) amplitude the pixel integrates besides its signal: daylight from above
+// falls on a surface in proportion to the sky it sees, (1 + n_z)/2 for an isotropic sky (the
+// view factor of a tilted surface, Liu & Jordan 1963): the floor gets all, a wall half.
+double ambientAmplitude(const Mixture& mix, const TofSensorModel& m) {
+  return m.ambient * mix.reflectivity * mix.sky_view;
+}
+
+// libfreenect2's validity tests: too weak (hard limit, then a rising chance below the soft
+// one), too low a signal-to-noise ratio under ambient light (speckle), grazing incidence.
+bool keepPixel(const Mixture& mix, const TofSensorModel& m, const CounterRng& rng, double cos_grazing) {
+  const double A = mix.amplitude;
+  if (A <= 0 || A < m.min_amplitude) return false;
+  if (A < m.soft_amplitude && rng.uniform(kDropout) < (m.soft_amplitude - A) / (m.soft_amplitude - m.min_amplitude))
+    return false;
+  if (m.min_snr > 0 && A / std::sqrt(A + ambientAmplitude(mix, m)) + m.snr_spread * rng.normal(kConfidence) < m.min_snr) return false;
+  return mix.cos_theta >= cos_grazing;
+}
+
+// Multipath: light bounced off nearby surfaces arrives late. Two cosine-distributed probe rays
+// from the hit; the nearer and brighter what they find, the larger the exposure (0..1).
+double multipathExposure(const RayScene& scene, const Eigen::Vector3f& at, const Eigen::Vector3f& normal,
+                         const CounterRng& rng, double range) {
+  const Eigen::Vector3f o = at + 1e-3f * normal;
+  const Eigen::Vector3f t1 = normal.unitOrthogonal(), t2 = normal.cross(t1);
+  double exposure = 0;
+  for (uint64_t k = 0; k < 2; ++k) {
+    const double phi = 2 * M_PI * rng.uniform(kMultipath + 2 * k), ct = std::sqrt(rng.uniform(kMultipath + 2 * k + 1));
+    const float st = float(std::sqrt(1 - ct * ct));
+    const Eigen::Vector3f d = float(ct) * normal + st * (float(std::cos(phi)) * t1 + float(std::sin(phi)) * t2);
+    SurfaceHit hit;
+    scene.intersect(&o, &d, 1, 0.f, float(range), &hit);
+    if (hit.hit()) exposure += 0.5 * scene.material(hit.object).ir_reflectivity * (1.0 - hit.t / range);
+  }
+  return exposure;
+}
+
+// The measured depth: intensity-related bias, then axial noise (Fankhauser, plus the shot
+// noise of the ambient light in quadrature; TofSensorModel documents both).
+double noisyDepth(double z, const Mixture& mix, const TofSensorModel& m, const CounterRng& rng) {
+  const double A = mix.amplitude;
+  if (m.intensity_bias != 0) z += m.intensity_bias * std::max(0.0, 1.0 - A / m.amplitude_gain);
+  double sigma = m.axialSigmaFromCos(z, mix.cos_theta);
+  if (m.ambient > 0 && m.ambient_noise > 0) {
+    const double shot = m.ambient_noise * std::sqrt(ambientAmplitude(mix, m)) / A;
+    sigma = std::sqrt(sigma * sigma + shot * shot);
+  }
+  return z + sigma * rng.normal(kAxial);
+}
 
 template <typename T>
 T* scratch(std::vector<T>& buffer, size_t n) {
@@ -199,38 +272,15 @@ DepthRender TofSensor::render(const RayScene& scene, const Eigen::Isometry3d& T_
         scene.intersect(origin, dirs, 5, tnear, tfar, hits);
         for (int k = 0; k < 5; ++k) p.s[k] = toSample(hits[k], dirs[k], cam[k].norm(), scene, gain);
       }
-      // The amplitude-weighted mixture of the rays' depths: a flying pixel where they differ.
-      double A = 0, zsum = 0, best = -1, cos_dom = 1;
-      for (int k = 0; k < p.n; ++k) {
-        const double w = (p.n == 1 ? 1.0f : kWeight[k]) * p.s[k].amplitude;
-        A += w;
-        zsum += w * p.s[k].z;
-        if (w > best) best = w, cos_dom = p.s[k].cos_theta;
-      }
-      if (with_truth) out.amplitude.at<float>(v, u) = float(A);
-      if (A <= 0 || A < m.min_amplitude) continue;  // too weak: libfreenect2 drops it
-      if (A < m.soft_amplitude && rng.uniform(kDropout) < (m.soft_amplitude - A) / (m.soft_amplitude - m.min_amplitude))
-        continue;
-      if (cos_dom < cos_grazing) continue;  // grazing incidence
-      double z = zsum / A;
+      const Mixture mix = mixRays(p);
+      if (with_truth) out.amplitude.at<float>(v, u) = float(mix.amplitude);
+      if (!keepPixel(mix, m, rng, cos_grazing)) continue;
+      double z = mix.depth;
       if (multipath && centre[pix].z > 0) {
-        // Multipath: light bounced off nearby surfaces arrives late. Two cosine-distributed probe
-        // rays from the hit; the nearer and brighter what they find, the larger the bias.
-        const Eigen::Vector3f nrm = centre_normal[pix];
-        const Eigen::Vector3f o = origin + R * centre_rays_[pix] * centre[pix].z + 1e-3f * nrm;
-        const Eigen::Vector3f t1 = nrm.unitOrthogonal(), t2 = nrm.cross(t1);
-        double exposure = 0;
-        for (uint64_t k = 0; k < 2; ++k) {
-          const double phi = 2 * M_PI * rng.uniform(kMultipath + 2 * k), ct = std::sqrt(rng.uniform(kMultipath + 2 * k + 1));
-          const float st = float(std::sqrt(1 - ct * ct));
-          const Eigen::Vector3f d = float(ct) * nrm + st * (float(std::cos(phi)) * t1 + float(std::sin(phi)) * t2);
-          SurfaceHit hit;
-          scene.intersect(&o, &d, 1, 0.f, float(m.multipath_range), &hit);
-          if (hit.hit()) exposure += 0.5 * scene.material(hit.object).ir_reflectivity * (1.0 - hit.t / m.multipath_range);
-        }
-        z += m.multipath_bias * exposure;
+        const Eigen::Vector3f at = origin + R * centre_rays_[pix] * centre[pix].z;
+        z += m.multipath_bias * multipathExposure(scene, at, centre_normal[pix], rng, m.multipath_range);
       }
-      z += m.axialSigmaFromCos(z, cos_dom) * rng.normal(kAxial);
+      z = noisyDepth(z, mix, m, rng);
       if (z < m.min_depth || z > m.max_depth) continue;
       if (m.quantisation > 0) z = std::floor(z / m.quantisation + 0.5) * m.quantisation;
       depth_row[u] = uint16_t(std::min(65535.0, std::floor(z * 1000.0 + 0.5)));  // z > 0: floor(x+.5) rounds

@@ -14,6 +14,12 @@ namespace plantrec {
 
 using nlohmann::json;
 
+namespace {
+// The daylight preset (see setAmbientPreset).
+constexpr double kDaylightAmbient = 1000, kDaylightAmbientNoise = 0.05, kDaylightMinSnr = 1.25;
+constexpr double kDaylightSnrSpread = 1.19, kDaylightIntensityBias = 0.003;
+}  // namespace
+
 double TofSensorModel::axialSigma(double z, double theta) const {
   const auto& a = axial_noise;
   const double t = std::min(theta, M_PI / 2 - 1e-3);
@@ -56,6 +62,27 @@ void TofSensorModel::validate(const std::string& what) const {
   if (!(max_incidence_deg > 0) || max_incidence_deg > 90) fail("max_incidence_deg must be in (0, 90]");
   if (!(edge_depth_spread > 0)) fail("edge_depth_spread must be positive");
   if (!(multipath_bias >= 0) || !(multipath_range > 0)) fail("multipath_bias >= 0 and multipath_range > 0");
+  if (!(ambient >= 0) || ambient > 1e7) fail("ambient must be in [0, 1e7]");
+  if (!(ambient_noise >= 0) || ambient_noise > 10) fail("ambient_noise must be in [0, 10]");
+  if (!(min_snr >= 0) || min_snr > 100) fail("min_snr must be in [0, 100]");
+  if (!(snr_spread > 0) || snr_spread > 100) fail("snr_spread must be in (0, 100]");
+  if (!(std::abs(intensity_bias) <= 0.1)) fail("intensity_bias must be within +-0.1 m");
+}
+
+void TofSensorModel::setAmbientPreset(const std::string& preset) {
+  if (preset == "indoor") {
+    ambient = 0, ambient_noise = 0, min_snr = 0, snr_spread = 1, intensity_bias = 0;
+    return;
+  }
+  if (preset == "daylight") {
+    // Fitted with `plantrec stats --fit-sensor` to the real greenhouse recording's statistics
+    // (../shared/data/kinect-v2-greenhouse/stats.json; bench `sim` shows the fit).
+    ambient = kDaylightAmbient, ambient_noise = kDaylightAmbientNoise, min_snr = kDaylightMinSnr;
+    snr_spread = kDaylightSnrSpread;
+    intensity_bias = kDaylightIntensityBias;
+    return;
+  }
+  throw std::invalid_argument("unknown ambient light '" + preset + "' (known: indoor, daylight)");
 }
 
 
@@ -91,6 +118,12 @@ TofSensorModel readSensorPreset(const std::filesystem::path& path) {
     m.edge_depth_spread = j.value("edge_depth_spread", m.edge_depth_spread);
     m.multipath_bias = j.value("multipath_bias", m.multipath_bias);
     m.multipath_range = j.value("multipath_range", m.multipath_range);
+    if (j.contains("ambient_preset")) m.setAmbientPreset(j.at("ambient_preset").get<std::string>());
+    m.ambient = j.value("ambient", m.ambient);
+    m.ambient_noise = j.value("ambient_noise", m.ambient_noise);
+    m.min_snr = j.value("min_snr", m.min_snr);
+    m.snr_spread = j.value("snr_spread", m.snr_spread);
+    m.intensity_bias = j.value("intensity_bias", m.intensity_bias);
     m.validate("sensor preset");
   } catch (const json::exception& e) {
     throw std::runtime_error(path.string() + ": " + e.what());
@@ -123,6 +156,11 @@ void writeSensorPreset(const std::filesystem::path& path, const TofSensorModel& 
   j["edge_depth_spread"] = m.edge_depth_spread;
   j["multipath_bias"] = m.multipath_bias;
   j["multipath_range"] = m.multipath_range;
+  j["ambient"] = m.ambient;
+  j["ambient_noise"] = m.ambient_noise;
+  j["min_snr"] = m.min_snr;
+  j["snr_spread"] = m.snr_spread;
+  j["intensity_bias"] = m.intensity_bias;
   writeFileAtomic(path, j.dump(2) + "\n");
 }
 

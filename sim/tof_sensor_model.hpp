@@ -37,6 +37,29 @@ struct TofSensorModel {
   double multipath_bias = 0.0;        // m at full exposure; 0 = off
   double multipath_range = 0.25;      // m
 
+  // Ambient light (docs/sensor-model.md). A ToF pixel integrates the ambient infrared of the
+  // surface it sees with its own signal; the phase (depth) and amplitude estimates carry the
+  // shot noise of both (Lange & Seitz 2001, IEEE JQE 37(3): σ_range ∝ √B / A when the
+  // background B dominates). Indoors B ≈ 0 and the Fankhauser model holds alone; in daylight:
+  //  - B = ambient · reflectivity · (1 + n_z)/2: diffuse daylight from above, falling on a
+  //    surface as the share of the sky it sees (floor 1, walls ½, undersides 0);
+  //  - σ² = σ_Fankhauser² + (ambient_noise · √B / A)²;
+  //  - the pixel is dropped when its measured signal-to-noise ratio A/√(A + B) + snr_spread·N(0, 1)
+  //    is below min_snr: libfreenect2's amplitude and phase-confidence tests drop weak pixels at
+  //    random, the speckle of real daylight frames;
+  //  - dark returns read farther: + intensity_bias · (1 − A / amplitude_gain) for A below the
+  //    amplitude of a white wall at 1 m (intensity-related distance error, Lachat et al. 2015,
+  //    Sarbolandi et al. 2015).
+  double ambient = 0;                 // amplitude units per unit reflectivity; 0 = indoor (off)
+  double ambient_noise = 0;           // m · √(amplitude units)
+  double min_snr = 0;                 // 0 = no confidence dropout
+  double snr_spread = 1;              // σ of the confidence estimate (SNR units)
+  double intensity_bias = 0;          // m at zero amplitude
+
+  // The ambient block of a named preset: "indoor" (all off, the model as above) or "daylight"
+  // (fitted to a real greenhouse recording, docs/sensor-model.md). Throws std::invalid_argument.
+  void setAmbientPreset(const std::string& name);
+
   // σ_z in metres at depth z (m) and incidence θ (rad), noise_scale applied.
   double axialSigma(double z, double theta) const;
   // The same from cos θ, with the angle term θ²/(π/2 − θ)² from a table (the hot path).

@@ -22,7 +22,7 @@ endfunction()
 
 plantrec_add_test(test_capture SOURCES test_capture_camera.cpp test_capture_scan.cpp
                   test_capture_preprocess.cpp test_capture_ply.cpp DEPS plantrec_capture)
-plantrec_add_test(test_sim SOURCES test_sim_sensor.cpp test_sim_plants.cpp test_sim_scan.cpp
+plantrec_add_test(test_sim SOURCES test_sim_sensor.cpp test_sim_daylight.cpp test_sim_plants.cpp test_sim_scan.cpp
                   DEPS plantrec_sim OpenMP::OpenMP_CXX)
 plantrec_add_test(test_register SOURCES test_register.cpp
                   DEPS plantrec_register plantrec_sim plantrec_eval OpenMP::OpenMP_CXX)

@@ -70,3 +70,29 @@ TEST(Cli, EvaluateWithOnlyATrueTrajectoryReportsTheTrajectory) {
   EXPECT_NE(r.output.find("trajectory only"), std::string::npos) << r.output;
   EXPECT_TRUE(fs::exists(out / "report.json"));
 }
+
+TEST(Cli, StatsOfTheRedwoodFolderAndAGreenhouseScanAsJson) {
+  const fs::path data = test::sharedData() / "redwood-livingroom";
+  if (!fs::exists(data)) GTEST_SKIP() << "shared data absent";
+  auto r = test::runPlantrec("stats '" + data.string() + "' --json");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  for (const char* key : {"\"valid_share\"", "\"local_noise_mm\"", "\"0.8-1.5\"", "\"2.5-3.5\"", "\"discontinuity_share\"",
+                          "\"flying_share\"", "\"isolated_share\""})
+    EXPECT_NE(r.output.find(key), std::string::npos) << key << "\n" << r.output;
+  // A simulated daylight greenhouse speckles: isolated pixels well over the indoor scan's.
+  test::TempDir dir("cli-stats");
+  const std::string sim = "simulate --species pepper --scene greenhouse --views 2 --rings 0.61 --radius 1.1 --look-at 0.3 -o ";
+  ASSERT_EQ(test::runPlantrec(sim + "'" + (dir / "day").string() + "' --ambient daylight").exit_code, 0);
+  r = test::runPlantrec("stats '" + (dir / "day").string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("isolated valid pixels"), std::string::npos) << r.output;
+  // The fit writes a preset that simulate takes; the output may not be inside the scan.
+  r = test::runPlantrec("stats '" + (dir / "day").string() + "' --fit-sensor '" + (dir / "day" / "p.json").string() + "'");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find("inside the input"), std::string::npos) << r.output;
+  r = test::runPlantrec("stats '" + (dir / "day").string() + "' --fit-sensor '" + (dir / "fit.json").string() +
+                        "' --fit-evaluations 6 --fit-views 2");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("fitted simulation"), std::string::npos) << r.output;
+  ASSERT_EQ(test::runPlantrec(sim + "'" + (dir / "fitted").string() + "' --sensor '" + (dir / "fit.json").string() + "'").exit_code, 0);
+}

@@ -130,3 +130,32 @@ TEST(MeshLoading, MissingCorruptAndEmptyMeshesAreRefusedWithTheirName) {
   test::writeBytes(dir / "x.stl", "solid");
   EXPECT_NE(errorOf(dir / "x.stl").find("unsupported"), std::string::npos);
 }
+
+TEST(PlantGenerator, PepperIsABranchingBroadleafInABlackPot) {
+  const auto p = generatePlant(plantSpecies("pepper"), 2);
+  EXPECT_EQ(p.traits.species, "pepper");
+  EXPECT_GT(p.traits.height, 0.2);
+  EXPECT_LT(p.traits.height, 0.5);
+  EXPECT_GE(p.traits.leaves.size(), 8u);
+  int branches = 0, petioles = 0;
+  for (size_t i = 0; i < p.model.part_names.size(); ++i) {
+    const std::string& n = p.model.part_names[i];
+    branches += n.rfind("branch_", 0) == 0;
+    petioles += n.rfind("petiole_", 0) == 0;
+    if (n == "pot") {
+      EXPECT_LT(p.model.materials[i].ir_reflectivity, 0.1f) << "black plastic";
+    }
+  }
+  EXPECT_GE(branches, 2);
+  EXPECT_EQ(size_t(petioles), p.traits.leaves.size());
+  for (const auto& l : p.traits.leaves) {
+    // Ovate blades: broad (length / width 1.5–3), area about 0.6–0.7 of length x width.
+    EXPECT_GT(l.length / l.width, 1.2);
+    EXPECT_LT(l.length / l.width, 3.5);
+    EXPECT_NEAR(l.area / (l.length * l.width), 0.65, 0.12);
+  }
+  EXPECT_NEAR(p.traits.totalLeafArea(), p.model.partArea("leaf_"), 0.03 * p.traits.totalLeafArea());
+  const auto again = generatePlant(plantSpecies("pepper"), 2);
+  EXPECT_EQ(again.model.mesh.vertices.size(), p.model.mesh.vertices.size());
+  EXPECT_EQ(again.traits.height, p.traits.height);
+}
