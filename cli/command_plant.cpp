@@ -35,7 +35,7 @@ void runPlant(const PlantArgs& a) {
 void addPlantCommand(CLI::App& app) {
   auto* cmd = app.add_subcommand("plant", "generate a procedural plant mesh (.glb) and its true traits");
   static PlantArgs a;
-  cmd->add_option("--species", a.species, "sugarcane, maize or sorghum")->capture_default_str();
+  cmd->add_option("--species", a.species, "sugarcane, maize, sorghum or pepper")->capture_default_str();
   cmd->add_option("--seed", a.seed, "random seed")->capture_default_str();
   cmd->add_option("--detail", a.detail, "mesh resolution (1: ~20k triangles, 5: >200k)")
       ->capture_default_str()->check(CLI::Range(0.1, 50.0));

@@ -164,3 +164,15 @@ TEST(DepthStatistics, TheDaylightGreenhouseIsFarWorseThanIndoorsAndNearTheRealRe
   real.local_noise_mm = {6.29, 10.44, 10.34, 9.90};
   EXPECT_LT(worstRelativeError(day, real), 0.35);
 }
+
+TEST(DaylightSensor, ThePresetFileHoldsTheBuiltInDaylightValues) {
+  const TofSensorModel file = readSensorPreset(std::string(PLANTREC_SOURCE_DIR) + "/assets/sensors/kinect_v2_daylight.json");
+  const TofSensorModel built_in = daylightSensor();
+  EXPECT_DOUBLE_EQ(file.ambient, built_in.ambient);
+  EXPECT_DOUBLE_EQ(file.ambient_noise, built_in.ambient_noise);
+  EXPECT_DOUBLE_EQ(file.min_snr, built_in.min_snr);
+  EXPECT_DOUBLE_EQ(file.snr_spread, built_in.snr_spread);
+  EXPECT_DOUBLE_EQ(file.intensity_bias, built_in.intensity_bias);
+  TofSensorModel m;
+  EXPECT_THROW(m.setAmbientPreset("moonlight"), std::invalid_argument);
+}
