@@ -13,6 +13,9 @@ namespace {
 
 constexpr double kShareFloor = 1e-4;      // shares below this count as this (log of 0)
 constexpr double kMissingBandPenalty = 1; // log-ratio of a band that only one side has
+// The mismatch is the worst squared log-ratio plus this share of their sum: the benchmark's
+// criterion is the worst statistic, the sum breaks ties and keeps the rest close.
+constexpr double kSumWeight = 0.2;
 
 // Log-ratios of every compared statistic.
 std::vector<double> logRatios(const DepthStatistics& s, const DepthStatistics& t) {
@@ -48,9 +51,9 @@ TofSensorModel fromPoint(TofSensorModel m, const Point& p) {
 }  // namespace
 
 double statisticsMismatch(const DepthStatistics& s, const DepthStatistics& t) {
-  double sum = 0;
-  for (double r : logRatios(s, t)) sum += r * r;
-  return sum;
+  double sum = 0, worst = 0;
+  for (double r : logRatios(s, t)) sum += r * r, worst = std::max(worst, r * r);
+  return worst + kSumWeight * sum;
 }
 
 double worstRelativeError(const DepthStatistics& s, const DepthStatistics& t) {

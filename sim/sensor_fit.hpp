@@ -11,9 +11,10 @@
 
 namespace plantrec {
 
-// How far simulated statistics are from a target: the sum of squared log-ratios of the valid,
+// How far simulated statistics are from a target, over the log-ratios of the valid,
 // discontinuity, flying and isolated shares and of the local noise in every band both have
-// (a band only one of them has counts as a log-ratio of 1). 0 = identical.
+// (a band only one of them has counts as a log-ratio of 1): the worst squared log-ratio plus
+// a fifth of their sum. 0 = identical.
 double statisticsMismatch(const DepthStatistics& simulated, const DepthStatistics& target);
 
 // The largest |relative error| over the same statistics (the benchmark's "within 25 %").

@@ -14,8 +14,7 @@ struct Sample {
   float z = 0;          // depth along the optical axis, 0 = miss
   float cos_theta = 0;  // incidence
   float amplitude = 0;  // IR amplitude of this ray's return
-  float reflectivity = 0;  // of the surface hit, at 850 nm
-  float sky_view = 0;      // (1 + n_z)/2: the share of the sky the surface sees (isotropic sky)
+  float ambient_weight = 0;  // reflectivity · (1 + n_z)/2: the daylight it returns (ambientAmplitude)
   int object = -1;
 };
 
@@ -27,10 +26,10 @@ Sample toSample(const SurfaceHit& h, const Eigen::Vector3f& dir, float len, cons
   const float range = h.t * len;
   s.z = h.t;
   s.cos_theta = std::abs(h.normal.dot(dir)) / len;
-  s.reflectivity = scene.material(h.object).ir_reflectivity;
+  const float reflectivity = scene.material(h.object).ir_reflectivity;
   const float nz = h.normal.dot(dir) > 0 ? -h.normal.z() : h.normal.z();  // the side facing the camera
-  s.sky_view = 0.5f * (1.0f + nz);
-  s.amplitude = float(gain * s.reflectivity * s.cos_theta / (double(range) * range));
+  s.ambient_weight = reflectivity * 0.5f * (1.0f + nz);
+  s.amplitude = float(gain * reflectivity * s.cos_theta / (double(range) * range));
   s.object = h.object;
   return s;
 }
@@ -57,7 +56,7 @@ enum Stream : uint64_t { kLateralU = 0, kLateralV = 1, kAxial = 2, kConfidence =
 // The amplitude-weighted mixture of a pixel's rays: a flying pixel where their depths differ.
 struct Mixture {
   double amplitude = 0, depth = 0;
-  double cos_theta = 1, reflectivity = 0, sky_view = 0;  // of the ray that contributes most
+  double cos_theta = 1, ambient_weight = 0;  // of the ray that contributes most
 };
 
 Mixture mixRays(const PixelRays& p) {
@@ -67,7 +66,7 @@ Mixture mixRays(const PixelRays& p) {
     const double w = (p.n == 1 ? 1.0f : kWeight[k]) * p.s[k].amplitude;
     m.amplitude += w;
     zsum += w * p.s[k].z;
-    if (w > best) best = w, m.cos_theta = p.s[k].cos_theta, m.reflectivity = p.s[k].reflectivity, m.sky_view = p.s[k].sky_view;
+    if (w > best) best = w, m.cos_theta = p.s[k].cos_theta, m.ambient_weight = p.s[k].ambient_weight;
   }
   if (m.amplitude > 0) m.depth = zsum / m.amplitude;
   return m;
@@ -77,7 +76,7 @@ Mixture mixRays(const PixelRays& p) {
 // falls on a surface in proportion to the sky it sees, (1 + n_z)/2 for an isotropic sky (the
 // view factor of a tilted surface, Liu & Jordan 1963): the floor gets all, a wall half.
 double ambientAmplitude(const Mixture& mix, const TofSensorModel& m) {
-  return m.ambient * mix.reflectivity * mix.sky_view;
+  return m.ambient * mix.ambient_weight;
 }
 
 // libfreenect2's validity tests: too weak (hard limit, then a rising chance below the soft
