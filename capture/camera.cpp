@@ -1,5 +1,6 @@
 #include "capture/camera.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -16,6 +17,13 @@ void CameraIntrinsics::validate(const std::string& what) const {
                                ", fy=" + std::to_string(fy) + ")");
   if (cx < -width || cx > 2.0 * width || cy < -height || cy > 2.0 * height)
     fail("principal point lies far outside the image");
+  // A focal length of 100 image widths is a field of view of 0.6°: no depth camera; distortion
+  // coefficients of real lenses are of order 1.
+  if (fx > 100.0 * std::max(width, height) || fy > 100.0 * std::max(width, height))
+    fail("focal length " + std::to_string(std::max(fx, fy)) + " px is impossible for a " + std::to_string(width) + "x" +
+         std::to_string(height) + " image");
+  for (double k : {distortion.k1, distortion.k2, distortion.p1, distortion.p2, distortion.k3})
+    if (std::abs(k) > 100) fail("a distortion coefficient beyond +-100 is impossible");
 }
 
 // Brown–Conrady: x_d = x (1 + k1 r² + k2 r⁴ + k3 r⁶) + 2 p1 x y + p2 (r² + 2 x²), y likewise.

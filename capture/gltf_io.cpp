@@ -33,15 +33,23 @@ class AccessorView {
     if (acc_->bufferView < 0 || size_t(acc_->bufferView) >= m.bufferViews.size())
       fail(file, "accessor without a buffer view (sparse accessors are not supported)");
     const auto& view = m.bufferViews[size_t(acc_->bufferView)];
+    if (view.buffer < 0 || size_t(view.buffer) >= m.buffers.size()) fail(file, "buffer view refers to a missing buffer");
     const auto& buf = m.buffers[size_t(view.buffer)];
     comps_ = tinygltf::GetNumComponentsInType(uint32_t(acc_->type));
     csize_ = tinygltf::GetComponentSizeInBytes(uint32_t(acc_->componentType));
     if (comps_ <= 0 || csize_ <= 0) fail(file, "accessor of unknown type");
-    stride_ = size_t(acc_->ByteStride(view));
+    const int stride = acc_->ByteStride(view);
+    if (stride <= 0) fail(file, "accessor with an invalid byte stride");
+    stride_ = size_t(stride);
+    // Every offset and count checked by subtraction and division, never by a sum that can wrap.
+    const size_t size = buf.data.size(), elem = size_t(comps_) * size_t(csize_);
+    if (view.byteOffset > size || view.byteLength > size - view.byteOffset)
+      fail(file, "buffer view reaches past the end of its buffer (truncated?)");
+    if (acc_->byteOffset > view.byteLength || elem > view.byteLength - acc_->byteOffset)
+      fail(file, "accessor starts past the end of its buffer view");
+    if (acc_->count > 0 && acc_->count - 1 > (view.byteLength - acc_->byteOffset - elem) / stride_)
+      fail(file, "accessor reaches past the end of its buffer view (truncated?)");
     data_ = buf.data.data() + view.byteOffset + acc_->byteOffset;
-    const size_t need = view.byteOffset + acc_->byteOffset + (acc_->count ? (acc_->count - 1) * stride_ : 0) +
-                        size_t(comps_ * csize_);
-    if (acc_->count && need > buf.data.size()) fail(file, "accessor reaches past the end of its buffer (truncated?)");
   }
   size_t count() const { return acc_->count; }
   int components() const { return comps_; }
@@ -156,9 +164,13 @@ void addPrimitive(const tinygltf::Model& m, const tinygltf::Primitive& prim, con
   out.addPart(name, std::move(part), mat);
 }
 
+// glTF nodes form trees (glTF 2.0 §3.5.3: a node has at most one parent): a node reached twice
+// is refused, which also bounds the walk by the node count (a DAG would be walked exponentially).
 void addNode(const tinygltf::Model& m, int index, const Eigen::Matrix4d& parent, SurfaceModel& out,
-             const fs::path& file, int depth) {
+             const fs::path& file, int depth, std::vector<char>& visited) {
   if (index < 0 || size_t(index) >= m.nodes.size() || depth > 64) fail(file, "node hierarchy is broken");
+  if (visited[size_t(index)]) fail(file, "node " + std::to_string(index) + " has more than one parent (glTF nodes form trees)");
+  visited[size_t(index)] = 1;
   const auto& node = m.nodes[size_t(index)];
   const Eigen::Matrix4d M = parent * nodeMatrix(node);
   if (node.mesh >= 0 && size_t(node.mesh) < m.meshes.size()) {
@@ -169,7 +181,7 @@ void addNode(const tinygltf::Model& m, int index, const Eigen::Matrix4d& parent,
       addPrimitive(m, mesh.primitives[p], M, name, out, file);
     }
   }
-  for (int c : node.children) addNode(m, c, M, out, file, depth + 1);
+  for (int c : node.children) addNode(m, c, M, out, file, depth + 1, visited);
 }
 
 SurfaceModel loadGltf(const fs::path& file) {
@@ -183,10 +195,16 @@ SurfaceModel loadGltf(const fs::path& file) {
   if (!ok) fail(file, "cannot read glTF: " + (err.empty() ? std::string("unknown error") : err));
   SurfaceModel out;
   const int scene = m.defaultScene >= 0 ? m.defaultScene : 0;
+  std::vector<char> visited(m.nodes.size(), 0);
   if (!m.scenes.empty() && size_t(scene) < m.scenes.size()) {
-    for (int n : m.scenes[size_t(scene)].nodes) addNode(m, n, Eigen::Matrix4d::Identity(), out, file, 0);
-  } else {
-    for (size_t n = 0; n < m.nodes.size(); ++n) addNode(m, int(n), Eigen::Matrix4d::Identity(), out, file, 0);
+    for (int n : m.scenes[size_t(scene)].nodes) addNode(m, n, Eigen::Matrix4d::Identity(), out, file, 0, visited);
+  } else {  // no scene: every root (a node nobody lists as a child)
+    std::vector<char> child(m.nodes.size(), 0);
+    for (const auto& node : m.nodes)
+      for (int c : node.children)
+        if (c >= 0 && size_t(c) < child.size()) child[size_t(c)] = 1;
+    for (size_t n = 0; n < m.nodes.size(); ++n)
+      if (!child[n]) addNode(m, int(n), Eigen::Matrix4d::Identity(), out, file, 0, visited);
   }
   return out;
 }
@@ -285,6 +303,7 @@ struct GlbBuilder {
 SurfaceModel loadSurfaceModel(const fs::path& path) {
   std::error_code ec;
   if (!fs::exists(path, ec)) fail(path, "mesh file does not exist");
+  if (!fs::is_regular_file(path, ec)) fail(path, "is a folder or a device, not a mesh file");
   if (fs::file_size(path, ec) == 0) fail(path, "mesh file is empty");
   std::string ext = path.extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);

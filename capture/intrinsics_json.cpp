@@ -11,9 +11,20 @@ nlohmann::json intrinsicsToJson(const CameraIntrinsics& K) {
           {"cx", K.cx},       {"cy", K.cy},         {"distortion", {d.k1, d.k2, d.p1, d.p2, d.k3}}};
 }
 
+namespace {
+// An image size: a whole number of pixels (512.9 is refused, not cut to 512).
+int pixelCount(const nlohmann::json& j, const char* key, int fallback) {
+  if (!j.contains(key)) return fallback;
+  const auto& v = j.at(key);
+  if (!v.is_number_integer() || v.get<long long>() <= 0 || v.get<long long>() > 100000)
+    throw std::invalid_argument(std::string(key) + " must be a whole number of pixels in [1, 100000]");
+  return v.get<int>();
+}
+}  // namespace
+
 void updateIntrinsicsFromJson(const nlohmann::json& j, CameraIntrinsics& K) {
-  K.width = j.value("width", K.width);
-  K.height = j.value("height", K.height);
+  K.width = pixelCount(j, "width", K.width);
+  K.height = pixelCount(j, "height", K.height);
   K.fx = j.value("fx", K.fx);
   K.fy = j.value("fy", K.fy);
   K.cx = j.value("cx", K.cx);

@@ -59,7 +59,9 @@ class PlyParser {
   void parse(std::vector<Eigen::Vector3f>& v, std::vector<Eigen::Vector3f>& n, std::vector<Rgb>& c,
              std::vector<Eigen::Vector3i>* faces) {
     readHeader();
+    checkElementCounts();
     for (const auto& e : elements_) {
+      if (e.props.empty()) continue;  // records of nothing: no data to read, however many
       const bool is_vertex = e.name == "vertex", is_face = e.name == "face";
       std::map<std::string, int> idx;
       for (size_t k = 0; k < e.props.size(); ++k) idx[e.props[k].name] = int(k);
@@ -102,6 +104,22 @@ class PlyParser {
 
  private:
   [[noreturn]] void fail(const std::string& why) const { throw std::runtime_error(path_.string() + ": " + why); }
+
+  // Every record takes at least its scalars' bytes (binary) or two characters per value
+  // (ASCII: a digit and a separator), list counts included: an element whose count cannot fit
+  // in the rest of the file is refused before anything is read (overflow-safe: by division).
+  void checkElementCounts() const {
+    size_t remaining = data_.size() - pos_;
+    for (const auto& e : elements_) {
+      size_t record = 0;
+      for (const auto& p : e.props)
+        record += format_ == "ascii" ? 2 : typeSize(p.list_count_type.empty() ? p.type : p.list_count_type);
+      if (record == 0 || e.count == 0) continue;
+      if (e.count > remaining / record)
+        fail("element '" + e.name + "' claims " + std::to_string(e.count) + " records, more than the file can hold (truncated?)");
+      remaining -= e.count * record;
+    }
+  }
 
   void readHeader() {
     if (data_.compare(0, 3, "ply") != 0) fail("not a PLY file (no 'ply' magic)");

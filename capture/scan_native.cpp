@@ -40,7 +40,7 @@ nlohmann::json detail::readJsonFile(const fs::path& file) {
   const std::string text = readFileBytes(file);
   try {
     return json::parse(text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse errors, and out_of_range for numbers like 1e309
     throw std::runtime_error(file.string() + ": malformed JSON: " + e.what());
   }
 }
@@ -62,8 +62,10 @@ Scan detail::readNativeScan(const fs::path& folder) {
     s.depth_scale = d.value("scale", 1000.0);
     s.min_depth = d.value("min_depth", 0.0);
     s.max_depth = d.value("max_depth", 10.0);
-    if (!(s.depth_scale > 0) || !(s.max_depth > s.min_depth))
-      throw std::invalid_argument("depth scale must be positive and max_depth > min_depth");
+    if (!(s.depth_scale > 0) || !std::isfinite(s.depth_scale) || s.depth_scale > 1e6)
+      throw std::invalid_argument("depth scale must be a positive number of units per metre (at most 1e6)");
+    if (!(s.min_depth >= 0) || !(s.max_depth > s.min_depth) || !(s.max_depth <= 100))
+      throw std::invalid_argument("need 0 <= min_depth < max_depth <= 100 m");
     s.depth_intrinsics.validate("depth intrinsics");
     if (j.contains("color")) {
       const json& c = j.at("color");

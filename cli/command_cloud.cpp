@@ -19,6 +19,7 @@ struct CloudArgs {
 };
 
 void runCloud(CloudArgs& a) {
+  refuseOutputOverInput(a.output, a.scan.folder);
   const Scan scan = a.scan.open();
   if (a.frame < 0 || size_t(a.frame) >= scan.frames.size())
     throw std::runtime_error(a.scan.folder + ": --frame " + std::to_string(a.frame) + " does not exist (" +
@@ -56,25 +57,25 @@ void addCloudCommand(CLI::App& app) {
   auto* cmd = app.add_subcommand("cloud", "export the preprocessed point cloud of one frame as binary PLY");
   static CloudArgs a;
   a.scan.addTo(cmd);
-  cmd->add_option("--frame", a.frame, "frame index (0-based)")->capture_default_str();
+  cmd->add_option("--frame", a.frame, "frame index (0-based)")->capture_default_str()->check(CLI::NonNegativeNumber);
   cmd->add_option("-o,--output", a.output, "output .ply")->required();
-  cmd->add_option("--min-depth", a.min_depth, "near limit in metres (default: the sensor's)");
-  cmd->add_option("--max-depth", a.max_depth, "far limit in metres (default: the sensor's)");
+  cmd->add_option("--min-depth", a.min_depth, "near limit in metres (default: the sensor's)")->check(finiteIn(0, FlagBounds::kMaxDepth));
+  cmd->add_option("--max-depth", a.max_depth, "far limit in metres (default: the sensor's)")->check(finiteIn(0.01, FlagBounds::kMaxDepth));
   cmd->add_option("--crop", a.crop, "keep points in the camera-frame box xmin,ymin,zmin,xmax,ymax,zmax (m)");
   cmd->add_flag("--keep-flying-pixels", a.keep_flying, "skip the flying-pixel (depth edge) filter");
   cmd->add_option("--flying-jump", a.o.flying.max_jump, "depth jump to a neighbour that marks a flying pixel (m)")
-      ->capture_default_str();
+      ->capture_default_str()->check(finiteIn(0.001, 1.0));
   cmd->add_flag("--remove-plane", a.o.remove_plane, "remove the dominant plane (floor, table)");
-  cmd->add_option("--plane-distance", a.o.plane_distance, "plane inlier distance (m)")->capture_default_str();
+  cmd->add_option("--plane-distance", a.o.plane_distance, "plane inlier distance (m)")->capture_default_str()->check(finiteIn(0.001, 0.5));
   cmd->add_flag("--central-cluster", a.o.keep_central_cluster, "keep only the cluster nearest the centre");
-  cmd->add_option("--cluster-tolerance", a.o.cluster_tolerance, "cluster gap (m)")->capture_default_str();
-  cmd->add_option("--voxel", a.o.voxel_size, "voxel size for downsampling (m, 0 = off)")->capture_default_str();
+  cmd->add_option("--cluster-tolerance", a.o.cluster_tolerance, "cluster gap (m)")->capture_default_str()->check(finiteIn(0.001, 1.0));
+  cmd->add_option("--voxel", a.o.voxel_size, "voxel size for downsampling (m, 0 = off)")->capture_default_str()->check(zeroOrFiniteIn(FlagBounds::kMinVoxel, 1.0));
   cmd->add_flag("--keep-outliers", a.keep_outliers, "skip statistical outlier removal");
-  cmd->add_option("--sor-k", a.o.outlier_k, "neighbours for outlier removal")->capture_default_str();
+  cmd->add_option("--sor-k", a.o.outlier_k, "neighbours for outlier removal")->capture_default_str()->check(CLI::Range(1, 500));
   cmd->add_option("--sor-alpha", a.o.outlier_alpha, "keep mean kNN distance within mu + alpha sigma")
-      ->capture_default_str();
+      ->capture_default_str()->check(finiteIn(0.01, 100));
   cmd->add_option("--normal-radius", a.o.normal_radius, "normal estimation radius (m, 0 = no normals)")
-      ->capture_default_str();
+      ->capture_default_str()->check(zeroOrFiniteIn(0.001, 1.0));
   cmd->add_flag("--world", a.world, "write in world coordinates (needs a known or ground-truth pose)");
   cmd->callback([] { runCloud(a); });
 }

@@ -38,7 +38,7 @@ void addPlantCommand(CLI::App& app) {
   cmd->add_option("--species", a.species, "sugarcane, maize, sorghum or pepper")->capture_default_str();
   cmd->add_option("--seed", a.seed, "random seed")->capture_default_str();
   cmd->add_option("--detail", a.detail, "mesh resolution (1: ~20k triangles, 5: >200k)")
-      ->capture_default_str()->check(CLI::Range(0.1, 50.0));
+      ->capture_default_str()->check(finiteIn(0.1, 50.0));
   cmd->add_option("-o,--output", a.output, "output .glb (or .ply); traits go to <name>.traits.json")->required();
   cmd->callback([] { runPlant(a); });
 }

@@ -54,7 +54,11 @@ std::optional<TriangleMesh> truthMesh(const std::filesystem::path& dir) {
 }
 
 void runReconstruct(const ReconstructArgs& a) {
+  refuseOutputOverInput(a.output, a.scan.folder);
+  if (a.truncation < 2 * a.tsdf_voxel)
+    throw CLI::ValidationError("--truncation", "must be at least twice --tsdf-voxel (" + std::to_string(a.tsdf_voxel) + " m)");
   const Scan scan = a.scan.open();
+  OutputFolder out_folder(a.output, "report.json");  // refuses a folder of something else before any work
   ReconstructionOptions o;
   o.registration.method = registrationMethodFromName(a.method);
   o.registration.voxel = a.voxel;
@@ -104,7 +108,8 @@ void runReconstruct(const ReconstructArgs& a) {
   }
   nlohmann::json evj;
   if (ev) evj = evaluationJson(*ev);
-  writeReconstruction(a.output, rec, scan, ev ? &evj : nullptr);
+  writeReconstruction(out_folder.path(), rec, scan, ev ? &evj : nullptr);
+  out_folder.commit();
   const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
   int kept = 0, rejected = 0, loops = 0;
@@ -126,7 +131,10 @@ void runReconstruct(const ReconstructArgs& a) {
   std::printf("\n  model          %zu cloud points, %zu mesh triangles\n", rec.cloud.size(), rec.mesh.triangles.size());
   for (const auto& w : rec.warnings) std::printf("  warning        %s\n", w.c_str());
   if (ev) printEvaluation(*ev);
-  std::printf("wrote %s/{trajectory.log, cloud.ply, mesh.ply, mesh.glb, report.json}\n", a.output.c_str());
+  std::string files = "trajectory.log";
+  if (!rec.cloud.empty()) files += ", cloud.ply";
+  if (!rec.mesh.triangles.empty()) files += ", mesh.ply, mesh.glb";
+  std::printf("wrote %s/{%s, report.json}\n", a.output.c_str(), files.c_str());
 }
 
 struct EvaluateArgs {
@@ -137,14 +145,25 @@ void runEvaluate(const EvaluateArgs& a) {
   const std::filesystem::path out = a.output, gt = a.truth;
   const auto est = readRedwoodLog(out / "trajectory.log");
   const auto truth = readRedwoodLog(gt / "trajectory.log");
+  if (est.empty()) throw std::runtime_error((out / "trajectory.log").string() + ": no poses to evaluate");
   if (est.size() != truth.size())
     throw std::runtime_error((out / "trajectory.log").string() + ": " + std::to_string(est.size()) + " poses, but the truth has " +
                              std::to_string(truth.size()));
   std::vector<bool> registered(est.size(), true);
   nlohmann::json report;
   if (std::filesystem::exists(out / "report.json")) {
-    report = nlohmann::json::parse(readFileBytes(out / "report.json"));
-    for (int v : report.value("unregistered_views", std::vector<int>{})) registered[size_t(v)] = false;
+    try {
+      report = nlohmann::json::parse(readFileBytes(out / "report.json"));
+      for (int v : report.value("unregistered_views", std::vector<int>{})) {
+        if (v < 0 || size_t(v) >= registered.size())
+          throw std::runtime_error("unregistered_views names view " + std::to_string(v) + " of " + std::to_string(registered.size()));
+        registered[size_t(v)] = false;
+      }
+    } catch (const nlohmann::json::exception& e) {
+      throw std::runtime_error((out / "report.json").string() + ": " + e.what());
+    } catch (const std::runtime_error& e) {
+      throw std::runtime_error((out / "report.json").string() + ": " + e.what());
+    }
   }
   std::optional<TriangleMesh> mesh;
   std::optional<PointCloud> cloud;
@@ -156,7 +175,12 @@ void runEvaluate(const EvaluateArgs& a) {
   const auto ev = evaluateReconstruction(est, truth, registered, mesh ? &*mesh : nullptr, cloud ? &*cloud : nullptr,
                                          gt_mesh ? *gt_mesh : none);
   printEvaluation(ev);
-  report["evaluation"] = evaluationJson(ev);
+  nlohmann::json evaluation = evaluationJson(ev);
+  // The ceiling (fusion on the true poses) only reconstruct computes: keep what it wrote.
+  if (report.contains("evaluation") && report["evaluation"].is_object())
+    for (const auto& [key, value] : report["evaluation"].items())
+      if (key.rfind("ceiling", 0) == 0 && !evaluation.contains(key)) evaluation[key] = value;
+  report["evaluation"] = evaluation;
   writeFileAtomic(out / "report.json", report.dump(2) + "\n");
 }
 
@@ -167,12 +191,12 @@ void addReconstructCommand(CLI::App& app) {
   static ReconstructArgs a;
   a.scan.addTo(cmd);
   cmd->add_option("-o,--output", a.output, "output folder")->required();
-  cmd->add_option("--method", a.method, "pairwise registration: gnc-icp, paper, icp")->capture_default_str();
-  cmd->add_option("--voxel", a.voxel, "registration feature voxel, m")->capture_default_str();
-  cmd->add_option("--fine-voxel", a.fine_voxel, "finest ICP voxel, m")->capture_default_str();
-  cmd->add_option("--tsdf-voxel", a.tsdf_voxel, "TSDF voxel, m")->capture_default_str();
-  cmd->add_option("--truncation", a.truncation, "TSDF truncation, m")->capture_default_str();
-  cmd->add_option("--max-depth", a.max_depth, "crop: depth beyond this is background, m")->capture_default_str();
+  cmd->add_option("--method", a.method, "pairwise registration: gnc-icp, paper, icp")->capture_default_str()->check(CLI::IsMember({"gnc-icp", "paper", "icp"}));
+  cmd->add_option("--voxel", a.voxel, "registration feature voxel, m")->capture_default_str()->check(finiteIn(0.002, FlagBounds::kMaxVoxel));
+  cmd->add_option("--fine-voxel", a.fine_voxel, "finest ICP voxel, m")->capture_default_str()->check(finiteIn(FlagBounds::kMinVoxel, FlagBounds::kMaxVoxel));
+  cmd->add_option("--tsdf-voxel", a.tsdf_voxel, "TSDF voxel, m")->capture_default_str()->check(finiteIn(0.001, 0.05));
+  cmd->add_option("--truncation", a.truncation, "TSDF truncation, m")->capture_default_str()->check(finiteIn(0.002, 0.5));
+  cmd->add_option("--max-depth", a.max_depth, "crop: depth beyond this is background, m")->capture_default_str()->check(finiteIn(0.2, FlagBounds::kMaxDepth));
   cmd->add_option("--seed", a.seed, "random seed")->capture_default_str();
   cmd->add_flag("--static-background", a.static_background,
                 "fixed camera (turntable): remove what stays in place (default: when scan.json says rig turntable)");

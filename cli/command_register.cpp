@@ -72,12 +72,18 @@ void runRegister(const RegisterArgs& a) {
   std::optional<TargetView> target_view;
   std::optional<Eigen::Vector3d> source_up, target_up;
   std::optional<TurntableAxis> turntable_axis;
+  for (const auto& in : a.inputs)
+    if (!a.output.empty()) refuseOutputOverInput(a.output, in);
+  std::optional<OutputFolder> out_folder;
+  if (!a.output.empty()) out_folder.emplace(a.output, "registration.json");
   if (a.inputs.size() == 2) {
     if (!a.pair.empty()) throw std::runtime_error("--pair goes with a scan folder, not with two PLY files");
     source = readPlyCloud(a.inputs[0]);
     target = readPlyCloud(a.inputs[1]);
   } else if (a.inputs.size() == 1) {
     if (a.pair.size() != 2) throw std::runtime_error(a.inputs[0] + ": give the views to align with --pair I J");
+    if (a.pair[0] == a.pair[1]) throw std::runtime_error(a.inputs[0] + ": --pair needs two different views (got " +
+                                                         std::to_string(a.pair[0]) + " twice)");
     ScanArgument sa{a.inputs[0], a.intrinsics};
     const Scan scan = sa.open();
     ViewPreprocessingOptions p;
@@ -160,9 +166,10 @@ void runRegister(const RegisterArgs& a) {
   if (!a.output.empty()) {
     PointCloud moved = source;
     moved.transform(r.T_target_source);
-    writePlyCloud(std::filesystem::path(a.output) / "source_aligned.ply", moved);
-    writePlyCloud(std::filesystem::path(a.output) / "target.ply", target);
-    writeFileAtomic(std::filesystem::path(a.output) / "registration.json", resultJson(r, err).dump(2) + "\n");
+    writePlyCloud(out_folder->path() / "source_aligned.ply", moved);
+    writePlyCloud(out_folder->path() / "target.ply", target);
+    writeFileAtomic(out_folder->path() / "registration.json", resultJson(r, err).dump(2) + "\n");
+    out_folder->commit();
     if (!a.json) std::printf("wrote         %s/{source_aligned,target}.ply, registration.json\n", a.output.c_str());
   }
   if (r.verdict == Verdict::Failed) throw std::runtime_error("registration failed: " + r.reason);
@@ -175,12 +182,12 @@ void addRegisterCommand(CLI::App& app) {
   static RegisterArgs a;
   cmd->add_option("inputs", a.inputs, "a scan folder, or two PLY clouds (source first: it is moved onto the target)")
       ->required()->expected(1, 2);
-  cmd->add_option("--pair", a.pair, "with a scan: source view I and target view J")->expected(2);
-  cmd->add_option("--method", a.method, "gnc-icp (default), paper, icp")->capture_default_str();
+  cmd->add_option("--pair", a.pair, "with a scan: source view I and target view J")->expected(2)->check(CLI::NonNegativeNumber);
+  cmd->add_option("--method", a.method, "gnc-icp (default), paper, icp")->capture_default_str()->check(CLI::IsMember({"gnc-icp", "paper", "icp"}));
   cmd->add_option("--init", a.init, "initial guess T_target_source: a file with a 4x4 matrix, or 16 numbers a,b,...");
-  cmd->add_option("--voxel", a.voxel, "gnc-icp: feature voxel size, m")->capture_default_str();
-  cmd->add_option("--fine-voxel", a.fine_voxel, "finest ICP voxel and assessment grid, m")->capture_default_str();
-  cmd->add_option("--max-depth", a.max_depth, "with a scan: drop depth beyond this, m")->capture_default_str();
+  cmd->add_option("--voxel", a.voxel, "gnc-icp: feature voxel size, m")->capture_default_str()->check(finiteIn(0.002, FlagBounds::kMaxVoxel));
+  cmd->add_option("--fine-voxel", a.fine_voxel, "finest ICP voxel and assessment grid, m")->capture_default_str()->check(finiteIn(FlagBounds::kMinVoxel, FlagBounds::kMaxVoxel));
+  cmd->add_option("--max-depth", a.max_depth, "with a scan: drop depth beyond this, m")->capture_default_str()->check(finiteIn(0.1, FlagBounds::kMaxDepth));
   cmd->add_flag("--keep-plane", a.keep_plane, "with a scan: do not remove the dominant plane (floor, table)");
   cmd->add_flag("--central-cluster", a.central_cluster, "with a scan: keep only the plant at the centre (clutter, turntable rooms)");
   cmd->add_flag("--static-background", a.static_background,

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <iostream>
 
+#include "capture/atomic_file.hpp"
 #include "cli/commands.hpp"
 #include "sim/plant_generator.hpp"
 #include "sim/scan_simulation.hpp"
@@ -23,6 +24,9 @@ struct SimulateArgs {
 };
 
 void runSimulate(const SimulateArgs& a) {
+  if (!a.plant.empty()) refuseOutputOverInput(a.output, a.plant);
+  if (!a.sensor.empty()) refuseOutputOverInput(a.output, a.sensor);
+  OutputFolder out(a.output, "scan.json");
   SurfaceModel plant;
   std::optional<PlantTraits> traits;
   if (!a.plant.empty()) {
@@ -67,7 +71,8 @@ void runSimulate(const SimulateArgs& a) {
     else if (done == total || done % 10 == 0) std::fprintf(stderr, "  rendering frame %d/%d (%.1f s)\n", done, total, s);
     if (terminal && done == total) std::fprintf(stderr, "\n");
   };
-  const Scan scan = simulateScan(plant, traits ? &*traits : nullptr, o, a.output);
+  const Scan scan = simulateScan(plant, traits ? &*traits : nullptr, o, out.path());
+  out.commit();
   std::cout << "wrote " << a.output << ": " << scan.frames.size() << " frames (" << (a.turntable > 0 ? "turntable" : "orbit")
             << ", scene " << a.scene << ", seed " << a.seed << "), ground truth in " << a.output << "/groundtruth\n";
 }
@@ -83,17 +88,17 @@ void addSimulateCommand(CLI::App& app) {
   cmd->add_option("--sensor", a.sensor, "sensor preset JSON (default: built-in Kinect v2, see assets/sensors)");
   cmd->add_option("--views", a.views, "orbit: views per ring")->capture_default_str()->check(CLI::Range(1, 1000));
   cmd->add_option("--rings", a.rings, "orbit: camera heights of the rings, m, comma-separated")->capture_default_str();
-  cmd->add_option("--radius", a.radius, "camera distance from the plant axis, m")->capture_default_str();
-  cmd->add_option("--look-at", a.look_at, "height of the point the camera aims at, m")->capture_default_str();
-  cmd->add_option("--turntable", a.turntable, "turntable scan with this many steps per turn (camera fixed)");
-  cmd->add_option("--camera-height", a.camera_height, "turntable: camera height, m")->capture_default_str();
-  cmd->add_option("--jitter-position", a.jitter_position, "hand-held: sigma of the camera position, m");
-  cmd->add_option("--jitter-aim", a.jitter_aim, "hand-held: sigma of the aim, degrees");
-  cmd->add_option("--scene", a.scene, "surroundings: none, floor, room, clutter, greenhouse")->capture_default_str();
+  cmd->add_option("--radius", a.radius, "camera distance from the plant axis, m")->capture_default_str()->check(finiteIn(0.2, 10));
+  cmd->add_option("--look-at", a.look_at, "height of the point the camera aims at, m")->capture_default_str()->check(finiteIn(-5, 5));
+  cmd->add_option("--turntable", a.turntable, "turntable scan with this many steps per turn (camera fixed)")->check(CLI::Range(1, 3600));
+  cmd->add_option("--camera-height", a.camera_height, "turntable: camera height, m")->capture_default_str()->check(finiteIn(-5, 5));
+  cmd->add_option("--jitter-position", a.jitter_position, "hand-held: sigma of the camera position, m")->check(finiteIn(0, 0.5));
+  cmd->add_option("--jitter-aim", a.jitter_aim, "hand-held: sigma of the aim, degrees")->check(finiteIn(0, 30));
+  cmd->add_option("--scene", a.scene, "surroundings: none, floor, room, clutter, greenhouse")->capture_default_str()->check(CLI::IsMember({"none", "floor", "room", "clutter", "greenhouse"}));
   cmd->add_option("--ambient", a.ambient, "ambient light: indoor (the default) or daylight (greenhouse; overrides the preset's)")
       ->check(CLI::IsMember({"indoor", "daylight"}));
-  cmd->add_option("--noise-scale", a.noise_scale, "multiply the axial noise (1 = Kinect v2)");
-  cmd->add_option("--multipath", a.multipath, "multipath bias at full exposure, m (0 = off)");
+  cmd->add_option("--noise-scale", a.noise_scale, "multiply the axial noise (1 = Kinect v2)")->check(finiteIn(0, 100));
+  cmd->add_option("--multipath", a.multipath, "multipath bias at full exposure, m (0 = off)")->check(finiteIn(0, 0.5));
   cmd->add_flag("--no-flying-pixels", a.no_mixed, "one ray per pixel: no mixed pixels at edges");
   cmd->add_flag("--registered-color", a.registered, "write colour registered to the depth image (512x424)");
   cmd->add_flag("--known-poses", a.known_poses, "write poses.txt (camera-to-plant poses a turntable or tracker knows)");

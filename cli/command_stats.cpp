@@ -117,9 +117,9 @@ void addStatsCommand(CLI::App& app) {
   cmd->add_option("--fit-species", a.setup.species, "fit: plant of the simulated scene")->capture_default_str();
   cmd->add_option("--fit-scene", a.scene, "fit: surroundings of the simulated scene")->capture_default_str();
   cmd->add_option("--fit-views", a.setup.views, "fit: views around the plant")->capture_default_str()->check(CLI::Range(1, 360));
-  cmd->add_option("--fit-distance", a.setup.distance, "fit: camera to plant, m")->capture_default_str()->check(CLI::Range(0.5, 4.5));
-  cmd->add_option("--fit-camera-height", a.setup.camera_height, "fit: camera above the floor, m")->capture_default_str()->check(CLI::Range(0.1, 4.0));
-  cmd->add_option("--fit-look-at", a.setup.look_at_height, "fit: height the camera aims at, m above the floor")->capture_default_str()->check(CLI::Range(0.0, 4.0));
+  cmd->add_option("--fit-distance", a.setup.distance, "fit: camera to plant, m")->capture_default_str()->check(finiteIn(0.5, 4.5));
+  cmd->add_option("--fit-camera-height", a.setup.camera_height, "fit: camera above the floor, m")->capture_default_str()->check(finiteIn(0.1, 4.0));
+  cmd->add_option("--fit-look-at", a.setup.look_at_height, "fit: height the camera aims at, m above the floor")->capture_default_str()->check(finiteIn(0.0, 4.0));
   cmd->add_option("--fit-evaluations", a.max_evaluations, "fit: at most this many simulations")->capture_default_str()->check(CLI::Range(1, 1000));
   cmd->callback([] { runStats(a); });
 }

@@ -21,7 +21,18 @@ void addStatsCommand(CLI::App& app);
 // it: no run writes over what it reads.
 void refuseOutputOverInput(const std::string& output, const std::string& input);
 
-// Parses "a,b,c" into exactly n numbers; throws CLI::ValidationError naming the flag.
+// CLI11 checks for numeric flags (CLI::Range lets NaN through): a finite number in [lo, hi];
+// or 0 (a switch-off value) or a finite number in [lo, hi]. The error names the range.
+CLI::Validator finiteIn(double lo, double hi);
+CLI::Validator zeroOrFiniteIn(double lo, double hi);
+
+// Sane bounds shared by several commands' flags, metres.
+struct FlagBounds {
+  static constexpr double kMinVoxel = 0.0005, kMaxVoxel = 0.1;   // registration and TSDF grids
+  static constexpr double kMaxDepth = 20;                        // beyond any ToF camera's range
+};
+
+// Parses "a,b,c" into exactly n finite numbers; throws CLI::ValidationError naming the flag.
 std::vector<double> parseNumberList(const std::string& text, size_t n, const std::string& flag);
 
 // Adds --intrinsics (for TUM folders, which carry none) and opens the scan with it.

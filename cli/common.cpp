@@ -1,10 +1,52 @@
+#include <cmath>
 #include <filesystem>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
 #include "cli/commands.hpp"
 
 namespace plantrec::cli {
+
+namespace {
+std::optional<double> parseFinite(const std::string& text) {
+  try {
+    size_t used = 0;
+    const double v = std::stod(text, &used);
+    if (used != text.size() || !std::isfinite(v)) return std::nullopt;
+    return v;
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+}
+
+std::string rangeText(double lo, double hi) {
+  std::ostringstream ss;
+  ss << "[" << lo << ", " << hi << "]";
+  return ss.str();
+}
+}  // namespace
+
+CLI::Validator finiteIn(double lo, double hi) {
+  return CLI::Validator(
+      [lo, hi](std::string& text) -> std::string {
+        const auto v = parseFinite(text);
+        if (!v || *v < lo || *v > hi) return "'" + text + "' is not a finite number in " + rangeText(lo, hi);
+        return "";
+      },
+      "in " + rangeText(lo, hi));
+}
+
+CLI::Validator zeroOrFiniteIn(double lo, double hi) {
+  return CLI::Validator(
+      [lo, hi](std::string& text) -> std::string {
+        const auto v = parseFinite(text);
+        if (!v || (*v != 0 && (*v < lo || *v > hi)))
+          return "'" + text + "' is neither 0 nor a finite number in " + rangeText(lo, hi);
+        return "";
+      },
+      "0 or in " + rangeText(lo, hi));
+}
 
 std::vector<double> parseNumberList(const std::string& text, size_t n, const std::string& flag) {
   std::vector<double> out;
@@ -14,9 +56,9 @@ std::vector<double> parseNumberList(const std::string& text, size_t n, const std
     try {
       size_t used = 0;
       out.push_back(std::stod(item, &used));
-      if (used != item.size()) throw std::invalid_argument(item);
+      if (used != item.size() || !std::isfinite(out.back())) throw std::invalid_argument(item);
     } catch (const std::exception&) {
-      throw CLI::ValidationError(flag, "'" + item + "' is not a number");
+      throw CLI::ValidationError(flag, "'" + item + "' is not a finite number");
     }
   }
   if (n && out.size() != n)

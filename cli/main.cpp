@@ -10,7 +10,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", "plantrec 0.1.0");
   int threads = 0;
-  app.add_option("--threads", threads, "cap the number of threads (0 = all cores)")->check(CLI::NonNegativeNumber);
+  app.add_option("--threads", threads, "cap the number of threads (0 = all cores)")->check(CLI::Range(0, 1024));
   app.parse_complete_callback([&] {
     if (threads > 0) omp_set_num_threads(threads);
   });
@@ -27,6 +27,9 @@ int main(int argc, char** argv) {
     return app.exit(e);
   } catch (const std::exception& e) {
     std::cerr << "plantrec: error: " << e.what() << "\n";
+    return 1;
+  } catch (...) {
+    std::cerr << "plantrec: error: an unknown internal error\n";
     return 1;
   }
   return 0;

@@ -50,7 +50,7 @@ TEST(Cli, BadInputExitsNonZeroWithAMessageNamingTheProblem) {
   r = test::runPlantrec("cloud '" + data.string() + "' --crop 1,2,x -o /tmp/never.ply");
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.output.find("--crop"), std::string::npos) << r.output;
-  r = test::runPlantrec("cloud '" + data.string() + "' --min-depth 50 -o /tmp/never.ply");
+  r = test::runPlantrec("cloud '" + data.string() + "' --min-depth 15 -o /tmp/never.ply");  // nothing that far
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.output.find("no points left"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists("/tmp/never.ply"));
