@@ -1,6 +1,8 @@
 #include "register/registration.hpp"
 
+#include <cmath>
 #include <stdexcept>
+#include <string>
 
 #include "capture/preprocess.hpp"
 
@@ -30,7 +32,20 @@ void detail::assessOnGrid(const PointCloud& source, const PointCloud& target, do
   assessAlignment(s, t, o.quality, r, o.target_view ? &*o.target_view : nullptr);
 }
 
+namespace {
+// Grids finer than this or coarser than that are no registration settings but mistakes: thrown
+// here, before any parallel region (an exception cannot leave one: it would end the process).
+constexpr double kMinGrid = 1e-4, kMaxGrid = 1.0;  // m
+void checkOptions(const RegistrationOptions& o) {
+  auto grid = [](double v) { return std::isfinite(v) && v >= kMinGrid && v <= kMaxGrid; };
+  if (!grid(o.voxel)) throw std::invalid_argument("registration: voxel must be in [1e-4, 1] m, got " + std::to_string(o.voxel));
+  if (!grid(o.fine_voxel))
+    throw std::invalid_argument("registration: fine_voxel must be in [1e-4, 1] m, got " + std::to_string(o.fine_voxel));
+}
+}  // namespace
+
 RegistrationResult registerPair(const PointCloud& source_in, const PointCloud& target_in, const RegistrationOptions& o) {
+  checkOptions(o);
   RegistrationResult r;
   r.method = registrationMethodName(o.method);
   const PointCloud source = source_in.finitePoints(), target = target_in.finitePoints();

@@ -46,7 +46,7 @@ struct RegistrationOptions {
 };
 
 // Never throws for bad geometry: empty, degenerate or unrelated clouds come back with the
-// verdict `failed` and a reason.
+// verdict `failed` and a reason. Throws std::invalid_argument for impossible options (grids).
 RegistrationResult registerPair(const PointCloud& source, const PointCloud& target, const RegistrationOptions& options);
 
 namespace detail {
