@@ -15,18 +15,20 @@ cv::Mat removeFlyingPixels(const cv::Mat& depth, double depth_scale, const Flyin
       if (d == 0) continue;
       const double z = d / depth_scale;
       const double limit = std::max(opt.max_jump, opt.relative_jump * z) * depth_scale;
-      bool edge = false;
-      for (int dv = -1; dv <= 1 && !edge; ++dv)
+      // A mixed pixel lies between two surfaces: a neighbour nearer and one farther by more
+      // than the limit. A pixel with a jump on one side only is a real edge (a leaf's rim
+      // before the background) and stays; noise alone seldom puts both sides that far off.
+      bool nearer = false, farther = false;
+      for (int dv = -1; dv <= 1; ++dv)
         for (int du = -1; du <= 1; ++du) {
           const int x = u + du, y = v + dv;
           if (x < 0 || y < 0 || x >= depth.cols || y >= depth.rows) continue;
           const uint16_t n = depth.at<uint16_t>(y, x);
-          if (n != 0 && std::abs(double(n) - double(d)) > limit) {
-            edge = true;
-            break;
-          }
+          if (n == 0) continue;
+          nearer |= double(n) < double(d) - limit;
+          farther |= double(n) > double(d) + limit;
         }
-      if (edge) out.at<uint16_t>(v, u) = 0;
+      if (nearer && farther) out.at<uint16_t>(v, u) = 0;
     }
   }
   return out;

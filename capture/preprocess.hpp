@@ -17,11 +17,13 @@ PointCloud cropBox(const PointCloud& cloud, const Eigen::AlignedBox3f& box,
                    const Eigen::Isometry3d& T_box_cloud = Eigen::Isometry3d::Identity());
 
 struct FlyingPixelOptions {
-  double max_jump = 0.04;       // metres: a jump this large to any 3x3 neighbour ...
-  double relative_jump = 0.02;  // ... or this fraction of the pixel's depth, whichever is larger
+  double max_jump = 0.02;       // metres: a neighbour nearer and one farther by this much ...
+  double relative_jump = 0.01;  // ... or this fraction of the pixel's depth, whichever is larger
 };
-// libfreenect2-style edge filter on the depth image: zeroes pixels whose depth jumps to a
-// valid 3x3 neighbour by more than the threshold. Returns the filtered copy.
+// Mixed (flying) pixels on the depth image: zeroes pixels that lie between two surfaces, with
+// a valid 3x3 neighbour nearer and another farther by more than the threshold. (Zeroing every
+// pixel with a jump to one side, like libfreenect2's edge filter, takes thin leaves whole and,
+// in daylight noise, tears the plant apart.) Returns the filtered copy.
 cv::Mat removeFlyingPixels(const cv::Mat& depth, double depth_scale, const FlyingPixelOptions& opt = {});
 
 // Static background of a fixed camera (turntable rigs): where at least half the frames (and
@@ -47,11 +49,21 @@ struct PlaneRemovalResult {
   PointCloud remaining;
   std::optional<Eigen::Vector4f> plane;  // a x + b y + c z + d = 0, when one was removed
   size_t removed = 0;
+  double residual_sigma = 0;             // m: robust σ of the plane's inliers (the view's noise there)
 };
 // Removes the dominant plane (floor, table) found by RANSAC (fixed seed) when it holds at least
-// `min_share` of the points.
+// `min_share` of the points: every point behind it (seen from the camera) and within a band in
+// front of it of max(distance, 3 σ) — σ the robust spread of its inliers, so that the speckled,
+// noisy floor of a daylight frame (σ 5–15 mm) goes as a whole, not as a cloud of outliers.
 PlaneRemovalResult removeDominantPlane(const PointCloud& cloud, double distance = 0.01,
                                        double min_share = 0.1, int iterations = 1000);
+
+// The object the camera is aimed at: of the Euclidean clusters (gap `tolerance`, 50 points or
+// more) that the optical axis passes within 10° of, the nearest (median depth) that is not a
+// fragment (a tenth of the largest of them): the plant before a person or pole behind it. With
+// it go, transitively, the clusters whose bounding boxes come within `merge_gap` of what is
+// kept (leaves cut off by a thin stalk, speckle or occlusion).
+PointCloud keepAimedCluster(const PointCloud& cloud, double tolerance, double merge_gap = 0.15);
 
 // Euclidean clustering with `tolerance`; keeps the cluster (of at least min_points) whose
 // centroid is nearest to `centre` (default: the median point of the cloud).

@@ -21,16 +21,16 @@ PointCloud preprocessView(const Frame& frame, const Scan& scan, const ViewPrepro
     PlaneRemovalResult plane = removeDominantPlane(cloud, o.plane_distance);
     cloud = std::move(plane.remaining);
     note("plane removal", cloud);
-    if (plane.plane && report) {
-      // The camera (the origin) is above the floor: orient the normal so that n·0 + d > 0.
-      const Eigen::Vector4f pl = (*plane.plane)[3] < 0 ? Eigen::Vector4f(-*plane.plane) : *plane.plane;
-      report->up = pl.head<3>().normalized();
-      report->floor = pl / pl.head<3>().norm();
+    if (plane.plane && report) {  // unit normal towards the camera (the origin): n·0 + d > 0
+      report->up = plane.plane->head<3>();
+      report->floor = *plane.plane;
+      report->floor_sigma = plane.residual_sigma;
     }
   }
   if (o.keep_central_cluster) cloud = keepCentralCluster(cloud, o.cluster_tolerance), note("central cluster", cloud);
   if (o.voxel_size > 0) cloud = voxelDownsample(cloud, o.voxel_size), note("voxel grid", cloud);
   if (o.remove_outliers) cloud = removeStatisticalOutliers(cloud, o.outlier_k, o.outlier_alpha), note("outlier removal", cloud);
+  if (o.isolate_plant) cloud = keepAimedCluster(cloud, o.isolation_gap, o.isolation_merge_gap), note("aimed-at object", cloud);
   if (o.normal_radius > 0) estimateNormals(cloud, o.normal_radius, Eigen::Vector3f::Zero());
   return cloud;
 }
@@ -61,6 +61,7 @@ FixedCameraViews preprocessFixedCameraViews(const std::vector<Frame>& frames, co
   ViewPreprocessingOptions first_pass = options;
   first_pass.normal_radius = 0;
   first_pass.remove_outliers = false;
+  first_pass.isolate_plant = false;  // the static room must stay to be learnt; the second pass isolates
   for (size_t i = 0; i < frames.size(); ++i) {
     ViewPreprocessingReport report;
     const bool any = cv::countNonZero(frames[i].depth) > 0;

@@ -27,6 +27,12 @@ struct ViewPreprocessingOptions {
   bool remove_outliers = true;                 // the paper's statistical outlier removal
   int outlier_k = 50;
   double outlier_alpha = 1.0;
+  // The plant alone (after outlier removal): the object the camera is aimed at, clusters with
+  // gaps up to `isolation_gap`, merged with those within `isolation_merge_gap` of it
+  // (keepAimedCluster): people, poles and benches of a greenhouse go.
+  bool isolate_plant = false;
+  double isolation_gap = 0.05;                 // m
+  double isolation_merge_gap = 0.15;           // m: a pole or person nearer than this stays
   double normal_radius = 0.015;                // 0: no normals
 };
 
@@ -39,10 +45,12 @@ struct ViewPreprocessingReport {
   std::vector<StageCount> stages;          // the point count after each stage
   std::optional<Eigen::Vector3f> up;       // the removed plane's normal, facing the camera
   std::optional<Eigen::Vector4f> floor;    // the removed plane, n·x + d = 0 with n = up (d > 0)
+  double floor_sigma = 0;                  // m: the noise of the view on it (robust σ of its residuals)
 };
 
 // Runs the stages in this order: flying pixels (on the depth image), depth -> cloud with the
-// range limits, crop box, dominant plane, central cluster, voxel grid, outliers, normals.
+// range limits, crop box, dominant plane, central cluster, voxel grid, outliers, the aimed-at
+// object (isolate_plant), normals.
 PointCloud preprocessView(const Frame& frame, const Scan& scan, const ViewPreprocessingOptions& options,
                           ViewPreprocessingReport* report = nullptr);
 

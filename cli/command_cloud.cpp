@@ -68,6 +68,7 @@ void addCloudCommand(CLI::App& app) {
   cmd->add_flag("--remove-plane", a.o.remove_plane, "remove the dominant plane (floor, table)");
   cmd->add_option("--plane-distance", a.o.plane_distance, "plane inlier distance (m)")->capture_default_str()->check(finiteIn(0.001, 0.5));
   cmd->add_flag("--central-cluster", a.o.keep_central_cluster, "keep only the cluster nearest the centre");
+  cmd->add_flag("--isolate-plant", a.o.isolate_plant, "keep only the object the camera is aimed at (as reconstruct does)");
   cmd->add_option("--cluster-tolerance", a.o.cluster_tolerance, "cluster gap (m)")->capture_default_str()->check(finiteIn(0.001, 1.0));
   cmd->add_option("--voxel", a.o.voxel_size, "voxel size for downsampling (m, 0 = off)")->capture_default_str()->check(zeroOrFiniteIn(FlagBounds::kMinVoxel, 1.0));
   cmd->add_flag("--keep-outliers", a.keep_outliers, "skip statistical outlier removal");

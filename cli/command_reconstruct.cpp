@@ -25,7 +25,7 @@ struct ReconstructArgs {
          truncation = 0.012, max_depth = 2.5;
   uint64_t seed = 1;
   int mesh_min_views = ReconstructionOptions{}.mesh_min_views;
-  bool no_ceiling = false, static_background = false, keep_plane = false, no_axis_restore = false, no_floor = false;
+  bool no_ceiling = false, no_isolate = false, static_background = false, keep_plane = false, no_axis_restore = false, no_floor = false;
 };
 
 void printModel(const char* name, const ModelError& m) {
@@ -70,6 +70,7 @@ void runReconstruct(const ReconstructArgs& a) {
   o.max_depth = a.max_depth;
   if (a.static_background) o.static_background = true;
   if (a.keep_plane) o.preprocessing.remove_plane = false;
+  if (a.no_isolate) o.preprocessing.isolate_plant = false;
   o.mesh_min_views = a.mesh_min_views;
   o.restore_axis = !a.no_axis_restore;
   o.floor_constraints = !a.no_floor;
@@ -200,6 +201,8 @@ void addReconstructCommand(CLI::App& app) {
   cmd->add_option("--seed", a.seed, "random seed")->capture_default_str();
   cmd->add_flag("--static-background", a.static_background,
                 "fixed camera (turntable): remove what stays in place (default: when scan.json says rig turntable)");
+  cmd->add_flag("--no-isolate", a.no_isolate,
+                "keep everything in range, not only the object the cameras are aimed at (the plant and its pot)");
   cmd->add_flag("--keep-plane", a.keep_plane, "do not remove the dominant plane (rooms: the floor is part of the scene)");
   cmd->add_option("--mesh-min-views", a.mesh_min_views, "mesh only where at least this many views saw the surface")
       ->capture_default_str()

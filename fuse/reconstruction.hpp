@@ -21,6 +21,7 @@ struct ReconstructionOptions {
   ReconstructionOptions() {
     preprocessing.remove_plane = true;   // plants stand on floors and tables
     preprocessing.voxel_size = 0.002;    // before outlier removal and normals: 3-4x fewer points
+    preprocessing.isolate_plant = true;  // the plant, not the room: what the camera is aimed at
     // Finer than a single pair's default (4 mm): the rotation error of a view moves the plant
     // by error × distance, and the pairwise errors carry a bias that grows with the grid (see
     // the note of issue 5). Bench fuse, fine voxel 3 / 2 mm: ATE 0.70 / 0.53 mm (2x12 orbit),

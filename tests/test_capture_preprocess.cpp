@@ -131,7 +131,8 @@ TEST(ViewPreprocessing, OutlierAndFlyingPixelStagesReportTheirCounts) {
   const auto& log = report.stages;
   ASSERT_GE(log.size(), 3u);
   EXPECT_EQ(log[0].stage, "depth to cloud");
-  EXPECT_LT(log[0].points_after, size_t(512 * 424 - 1));  // the range limit and the edge filter removed pixels
+  // The range limit removed the far pixel; its neighbours on the plane lie between nothing: they stay.
+  EXPECT_EQ(log[0].points_after, size_t(512 * 424 - 1));
   EXPECT_TRUE(c.hasNormals());
   EXPECT_EQ(log.back().points_after, c.size());
 }

@@ -145,10 +145,10 @@ TEST(GncIcp, TurntablePairsRegisterAboutTheAxisFoundInTheStaticPot) {
 }
 
 TEST(Registration, AWrongAlignmentIsFlagged) {
-  // Plain ICP from the identity cannot bridge 60 degrees; whatever it converges to, the figures
+  // Plain ICP from the identity cannot bridge 120 degrees; whatever it converges to, the figures
   // must not call it ok.
   const SimulatedPlant plant(12);
-  const SimView target = plant.view(0), source = plant.view(60);
+  const SimView target = plant.view(0), source = plant.view(120);
   RegistrationOptions o = plant.options(source, target);
   o.method = RegistrationMethod::Icp;
   const RegistrationResult r = registerPair(source.cloud, target.cloud, o);

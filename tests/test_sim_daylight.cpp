@@ -12,6 +12,7 @@
 #include "sim/sensor_fit.hpp"
 #include "sim/tof_sensor.hpp"
 #include "sim/view_planner.hpp"
+#include "capture/view_preprocessing.hpp"
 
 using namespace plantrec;
 
@@ -175,4 +176,45 @@ TEST(DaylightSensor, ThePresetFileHoldsTheBuiltInDaylightValues) {
   EXPECT_DOUBLE_EQ(file.intensity_bias, built_in.intensity_bias);
   TofSensorModel m;
   EXPECT_THROW(m.setAmbientPreset("moonlight"), std::invalid_argument);
+}
+
+TEST(Greenhouse, ThePreprocessedViewHoldsThePlantAndPotNotThePersonOrThePoles) {
+  // A daylight greenhouse as the real recording has it; each view preprocessed as a
+  // reconstruction does (floor band, the aimed-at object): the kept pixels, looked up in the
+  // ground-truth object ids, must be the plant's.
+  const RecordingSetup setup;
+  const SurfaceModel plant = recordingSetupPlant(setup);
+  const ScanSimulationOptions o = recordingSetupOptions(setup, plant, daylightSensor());
+  SimulationScene s = buildSimulationScene(plant, o);
+  const TofSensor sensor(o.sensor);
+  const Scan meta = simulatedScanMetadata(o.sensor, true);
+  ViewPreprocessingOptions p;
+  p.max_depth = 2.5;
+  p.remove_plane = true;
+  p.voxel_size = 0.002;
+  p.isolate_plant = true;
+  const auto views = planViews(o);
+  size_t person_seen = 0;
+  for (size_t i = 0; i < views.size(); ++i) {
+    const DepthRender r = sensor.render(*s.scene, views[i].T_world_cam, o.seed, i, true);
+    Frame f;
+    f.depth = r.depth;
+    const PointCloud cloud = preprocessView(f, meta, p);
+    const cv::Mat kept = keptDepth(f, cloud, meta.depth_intrinsics);
+    size_t plant_px = 0, other = 0, plant_valid = 0;
+    for (int v = 0; v < r.depth.rows; ++v)
+      for (int u = 0; u < r.depth.cols; ++u) {
+        const int id = r.object_id.at<int>(v, u);
+        const bool is_plant = id >= s.plant_first && id < s.plant_end;
+        person_seen += !is_plant && id >= 0 && s.scene->objectName(id) == "person" && r.depth.at<uint16_t>(v, u) && r.truth.at<float>(v, u) < 2.5f;
+        plant_valid += is_plant && r.depth.at<uint16_t>(v, u) != 0;
+        if (!kept.at<uint16_t>(v, u)) continue;
+        (is_plant ? plant_px : other)++;
+      }
+    // The kept mask is dilated by a pixel: the floor right below the pot and a rim of background
+    // around leaves count as "other"; a pole or the person would be thousands of pixels.
+    EXPECT_GT(plant_px, 0.6 * plant_valid) << "view " << i << ": the plant lost";
+    EXPECT_LT(other, 0.35 * plant_px) << "view " << i << ": " << other << " pixels of something else kept";
+  }
+  EXPECT_GT(person_seen, 500u) << "the scene must put the person in range of some view";
 }
