@@ -10,6 +10,7 @@
 #include "capture/trajectory.hpp"
 #include "capture/view_preprocessing.hpp"
 #include "cli/commands.hpp"
+#include "fuse/reconstruction.hpp"
 #include "eval/pose_error.hpp"
 #include "register/registration.hpp"
 
@@ -21,7 +22,7 @@ struct RegisterArgs {
   std::vector<int> pair;
   std::string method = "gnc-icp", init, output, intrinsics;
   double voxel = 0.01, fine_voxel = 0.004, max_depth = 2.5;
-  bool json = false, keep_plane = false, central_cluster = false, static_background = false;
+  bool json = false, keep_plane = false, central_cluster = false, isolate_plant = false, static_background = false;
   uint64_t seed = 1;
 };
 
@@ -55,6 +56,7 @@ nlohmann::json resultJson(const RegistrationResult& r, const std::optional<PoseE
   j["overlap"] = r.overlap;
   j["inlier_rmse"] = r.inlier_rmse;
   j["normal_agreement"] = r.normal_agreement;
+  j["stability"] = r.stability;
   j["free_space_violation"] = r.free_space_violation;
   j["inliers"] = r.inliers;
   j["iterations"] = r.iterations;
@@ -90,6 +92,8 @@ void runRegister(const RegisterArgs& a) {
     p.max_depth = a.max_depth;
     p.remove_plane = !a.keep_plane;
     p.keep_central_cluster = a.central_cluster;
+    p.isolate_plant = a.isolate_plant;
+    if (a.isolate_plant) p.voxel_size = ReconstructionOptions{}.preprocessing.voxel_size;
     p.cluster_tolerance = 0.05;
     std::vector<Frame> frames;
     for (int k = 0; k < 2; ++k) {
@@ -189,6 +193,7 @@ void addRegisterCommand(CLI::App& app) {
   cmd->add_option("--fine-voxel", a.fine_voxel, "finest ICP voxel and assessment grid, m")->capture_default_str()->check(finiteIn(FlagBounds::kMinVoxel, FlagBounds::kMaxVoxel));
   cmd->add_option("--max-depth", a.max_depth, "with a scan: drop depth beyond this, m")->capture_default_str()->check(finiteIn(0.1, FlagBounds::kMaxDepth));
   cmd->add_flag("--keep-plane", a.keep_plane, "with a scan: do not remove the dominant plane (floor, table)");
+  cmd->add_flag("--isolate-plant", a.isolate_plant, "with a scan: keep only the object the camera is aimed at, as reconstruct does");
   cmd->add_flag("--central-cluster", a.central_cluster, "with a scan: keep only the plant at the centre (clutter, turntable rooms)");
   cmd->add_flag("--static-background", a.static_background,
                 "with a scan from a fixed camera (turntable): drop what is the same in both frames");

@@ -36,6 +36,7 @@ nlohmann::json reconstructionReport(const Reconstruction& rec, const Scan& scan)
       ej["inlier_rmse"] = e.pairwise.inlier_rmse;
       ej["overlap"] = e.pairwise.overlap;
       ej["free_space_violation"] = e.pairwise.free_space_violation;
+      ej["stability"] = e.pairwise.stability;
       ej["seconds"] = e.pairwise.totalSeconds();
     }
     edges.push_back(ej);

@@ -26,6 +26,27 @@ Eigen::Matrix<double, 6, 6> informationMatrix(const std::vector<Eigen::Vector3f>
   return I;
 }
 
+double pointToPlaneStability(const std::vector<Eigen::Vector3f>& p, const std::vector<Eigen::Vector3f>& n) {
+  if (p.size() < 6 || p.size() != n.size()) return -1;
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  for (const auto& x : p) c += x.cast<double>();
+  c /= double(p.size());
+  double ss = 0;
+  for (const auto& x : p) ss += (x.cast<double>() - c).squaredNorm();
+  const double L = std::sqrt(ss / double(p.size()));
+  if (!(L > 0)) return 0;
+  Eigen::Matrix<double, 6, 6> C = Eigen::Matrix<double, 6, 6>::Zero();
+  for (size_t i = 0; i < p.size(); ++i) {
+    Eigen::Matrix<double, 6, 1> J;
+    const Eigen::Vector3d ni = n[i].cast<double>();
+    J << ((p[i].cast<double>() - c) / L).cross(ni), ni;
+    C.noalias() += J * J.transpose();
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> eig(C);
+  const double lmax = eig.eigenvalues().maxCoeff();
+  return lmax > 0 ? std::max(0.0, eig.eigenvalues().minCoeff()) / lmax : 0.0;
+}
+
 FreeSpaceTest::FreeSpaceTest(const TargetView& view, double margin) : view_(view), margin_(margin) {
   // "Near a measurement": within 5 pixels of a 512-pixel-wide image, scaled with the resolution.
   const int k = std::max(3, int(std::lround(11.0 * view.intrinsics.width / 512)) | 1);
@@ -75,7 +96,7 @@ void assessAlignment(const PointCloud& source, const PointCloud& target, const Q
   const Eigen::Matrix3f R = T.linear();
   size_t in_overlap = 0, agree = 0;
   double se = 0;
-  std::vector<Eigen::Vector3f> inlier_targets;
+  std::vector<Eigen::Vector3f> inlier_targets, inlier_normals;
   for (size_t i = 0; i < source.size(); ++i) {
     const Eigen::Vector3f p = T * source.points[i];
     float d2 = 0;
@@ -86,6 +107,7 @@ void assessAlignment(const PointCloud& source, const PointCloud& target, const Q
     ++r.inliers;
     se += d2;
     inlier_targets.push_back(target.points[size_t(j)]);
+    if (target.hasNormals()) inlier_normals.push_back(target.normals[size_t(j)]);
     // Unoriented: a leaf seen from its two sides has opposite camera-facing normals.
     if (source.hasNormals() && target.hasNormals() &&
         std::abs((R * source.normals[i]).dot(target.normals[size_t(j)])) > std::cos(30.0 * M_PI / 180))
@@ -104,6 +126,7 @@ void assessAlignment(const PointCloud& source, const PointCloud& target, const Q
   r.normal_agreement = r.inliers ? double(agree) / r.inliers : 0.0;
   if (!source.hasNormals() || !target.hasNormals()) r.normal_agreement = 1.0;  // not measurable
   r.information = informationMatrix(inlier_targets);
+  r.stability = target.hasNormals() ? pointToPlaneStability(inlier_targets, inlier_normals) : -1;
   // Degenerate geometry (a plane, a line) leaves directions of the pose unconstrained.
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> eig(r.information);
   const double lmin = eig.eigenvalues().minCoeff(), lmax = eig.eigenvalues().maxCoeff();

@@ -37,6 +37,9 @@ struct TargetView {
 // camera saw through it: its pixel and the pixels next to it all measured a depth more than
 // `margin` behind the point (one pixel of slack for noisy edges), or its pixel measured
 // nothing far (5 px) from any measurement (it looked into empty space).
+// RegistrationResult::stability of points with normals (-1 for fewer than 6).
+double pointToPlaneStability(const std::vector<Eigen::Vector3f>& points, const std::vector<Eigen::Vector3f>& normals);
+
 class FreeSpaceTest {
  public:
   FreeSpaceTest(const TargetView& view, double margin);

@@ -25,6 +25,11 @@ struct RegistrationResult {
   // Share of the moved source points that the target camera saw through (its depth there lies
   // well behind them): impossible for a right alignment; -1 when no target depth image was given.
   double free_space_violation = -1;
+  // Point-to-plane stability of the inliers (Gelfand et al. 2003, "Geometrically stable sampling
+  // for the ICP algorithm"): λ_min / λ_max of Σ J Jᵀ, J = [((p − c)/L) × n; n] about their
+  // centroid c, L their RMS distance from it. Near 0: a motion the surfaces do not resist — a
+  // round pot turned about its axis, a plane slid along itself. -1 without normals.
+  double stability = -1;
   size_t inliers = 0;
   Eigen::Matrix<double, 6, 6> information = Eigen::Matrix<double, 6, 6>::Zero();  // (rotation, translation)
   int iterations = 0;        // refinement iterations, all scales
