@@ -67,8 +67,8 @@ void printTable(const std::vector<std::string>& names, const std::vector<const D
 
 void runFit(const StatsArgs& a, const DepthStatistics& target) {
   TofSensorModel start;
-  if (!a.sensor.empty()) start = readSensorPreset(a.sensor);
-  start.setAmbientPreset(a.start);
+  if (!a.sensor.empty()) start = readSensorPreset(a.sensor);  // its own ambient block
+  else start.setAmbientPreset(a.start);
   RecordingSetup setup = a.setup;
   setup.surroundings = surroundingsFromName(a.scene);
   const SurfaceModel plant = recordingSetupPlant(setup);
@@ -112,7 +112,7 @@ void addStatsCommand(CLI::App& app) {
   a.scan.addTo(cmd);
   cmd->add_flag("--json", a.json, "print one JSON object (valid_share, local_noise_mm, discontinuity_share, flying_share, isolated_share)");
   cmd->add_option("--fit-sensor", a.fit_output, "write a sensor preset (JSON) whose simulation reproduces these statistics");
-  cmd->add_option("--fit-start", a.start, "fit: ambient light to start from (indoor, daylight)")->capture_default_str();
+  cmd->add_option("--fit-start", a.start, "fit: ambient light to start from (indoor, daylight), unless --fit-base gives a preset")->capture_default_str();
   cmd->add_option("--fit-base", a.sensor, "fit: sensor preset to start from (default: built-in Kinect v2)");
   cmd->add_option("--fit-species", a.setup.species, "fit: plant of the simulated scene")->capture_default_str();
   cmd->add_option("--fit-scene", a.scene, "fit: surroundings of the simulated scene")->capture_default_str();
