@@ -1,5 +1,8 @@
 #include "fuse/tsdf_volume.hpp"
 
+#include <stdexcept>
+#include <string>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -119,7 +122,16 @@ void updateVoxel(Voxel& x, float sdf, float w, float trunc, const Eigen::Vector3
 
 }  // namespace
 
-TsdfVolume::TsdfVolume(const TsdfOptions& options) : impl_(std::make_unique<Impl>()) { impl_->o = options; }
+TsdfVolume::TsdfVolume(const TsdfOptions& options) : impl_(std::make_unique<Impl>()) {
+  // Thrown here, before any parallel region (an exception cannot leave one).
+  if (!(options.voxel >= 1e-4 && options.voxel <= 1))
+    throw std::invalid_argument("TSDF: voxel must be in [1e-4, 1] m, got " + std::to_string(options.voxel));
+  if (!(options.truncation >= 2 * options.voxel && options.truncation <= 1))
+    throw std::invalid_argument("TSDF: truncation must be in [2 voxels, 1 m], got " + std::to_string(options.truncation));
+  if (!(options.max_depth > 0 && options.max_depth <= 100))
+    throw std::invalid_argument("TSDF: max_depth must be in (0, 100] m");
+  impl_->o = options;
+}
 TsdfVolume::~TsdfVolume() = default;
 TsdfVolume::TsdfVolume(TsdfVolume&&) noexcept = default;
 size_t TsdfVolume::blockCount() const { return impl_->storage.size(); }

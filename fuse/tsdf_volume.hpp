@@ -23,6 +23,7 @@ struct TsdfOptions {
 
 class TsdfVolume {
  public:
+  // Throws std::invalid_argument for an impossible voxel, truncation or depth limit.
   explicit TsdfVolume(const TsdfOptions& options);
   ~TsdfVolume();
   TsdfVolume(TsdfVolume&&) noexcept;
