@@ -1,5 +1,9 @@
 #include "capture/image_io.hpp"
 
+#include <algorithm>
+
+#include "capture/npy_depth.hpp"
+
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
@@ -36,11 +40,7 @@ void checkComplete(const std::filesystem::path& p, const std::string& b) {
 
 cv::Mat decode(const std::filesystem::path& p, int flags) {
   std::string bytes;
-  try {
-    bytes = readFileBytes(p);
-  } catch (const std::exception&) {
-    fail(p, "file is missing or unreadable");
-  }
+  bytes = readFileBytes(p);  // names the file: missing, unreadable, or a folder
   if (bytes.empty()) fail(p, "file is empty");
   checkComplete(p, bytes);
   cv::Mat img;
@@ -56,7 +56,9 @@ cv::Mat decode(const std::filesystem::path& p, int flags) {
 }  // namespace
 
 cv::Mat readDepthImage(const std::filesystem::path& path, cv::Size expected_size) {
-  cv::Mat img = decode(path, cv::IMREAD_UNCHANGED);
+  std::string ext = path.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
+  cv::Mat img = ext == ".npy" ? readNpyDepth(path) : decode(path, cv::IMREAD_UNCHANGED);
   if (img.channels() != 1)
     fail(path, "depth image has " + std::to_string(img.channels()) +
                    " channels; expected a single-channel 16-bit image");

@@ -9,6 +9,7 @@ namespace plantrec {
 // A 16-bit single-channel PNG. Throws std::runtime_error naming the file when it is missing,
 // truncated, not decodable, 8-bit, multi-channel, or (when expected_size is non-empty) of
 // another size.
+// A .npy file (Python capture scripts: float millimetres) is read with readNpyDepth.
 cv::Mat readDepthImage(const std::filesystem::path& path, cv::Size expected_size = {});
 
 // An 8-bit colour JPEG or PNG as BGR (CV_8UC3); grey images are expanded to three channels.

@@ -68,8 +68,11 @@ Frame loadFrame(const Scan& scan, size_t i) {
     if (f.color.cols != C.width || f.color.rows != C.height)
       throw std::runtime_error(ff.color.string() + ": colour image is " + std::to_string(f.color.cols) +
                                "x" + std::to_string(f.color.rows) + " but " +
-                               (scan.color_registered ? "the depth image" : "the colour intrinsics") +
-                               " say " + std::to_string(C.width) + "x" + std::to_string(C.height));
+                               (scan.color_registered ? "the depth image is" : "the colour intrinsics say") + " " +
+                               std::to_string(C.width) + "x" + std::to_string(C.height) +
+                               (f.color.cols == 1920 && f.color.rows == 1080
+                                    ? " (1920x1080 is the Kinect v2's raw colour: `plantrec init-scan` writes a scan.json that maps it)"
+                                    : ""));
   }
   if (scan.mirrored) {
     cv::flip(f.depth, f.depth, 1);

@@ -12,13 +12,14 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::vector<fs::path> imagesIn(const fs::path& dir) {
+std::vector<fs::path> imagesIn(const fs::path& dir, bool depth = false) {
   std::vector<fs::path> files;
   if (!fs::is_directory(dir)) return files;
   for (const auto& e : fs::directory_iterator(dir)) {
     std::string ext = e.path().extension().string();
     std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
-    if (e.is_regular_file() && (ext == ".png" || ext == ".jpg" || ext == ".jpeg")) files.push_back(e.path());
+    if (e.is_regular_file() && (ext == ".png" || ext == ".jpg" || ext == ".jpeg" || (depth && ext == ".npy")))
+      files.push_back(e.path());
   }
   std::sort(files.begin(), files.end());  // any zero-padding: sorted by name
   return files;
@@ -55,11 +56,13 @@ Scan detail::readOpen3DScan(const fs::path& folder) {
   s.sensor = "open3d";
   const fs::path intr = folder / "camera_intrinsic.json";
   if (!fs::exists(intr))
-    throw std::runtime_error(intr.string() + ": missing (the Open3D layout needs the camera intrinsics)");
+    throw std::runtime_error(intr.string() + ": missing. A folder of depth/ (and color/) frames needs its camera: "
+                             "`plantrec init-scan " + folder.string() + "` writes a scan.json with Kinect v2 defaults "
+                             "(docs/scan-format.md), or give Open3D's camera_intrinsic.json (width, height, intrinsic_matrix)");
   s.depth_intrinsics = readOpen3DIntrinsics(intr);
   s.color_intrinsics = s.depth_intrinsics;
   s.color_registered = true;
-  const auto depth = imagesIn(folder / "depth");
+  const auto depth = imagesIn(folder / "depth", true);
   const auto color = imagesIn(folder / "color");
   if (depth.empty()) throw std::runtime_error((folder / "depth").string() + ": no depth images");
   if (!color.empty() && color.size() != depth.size())

@@ -1,4 +1,4 @@
-add_executable(plantrec main.cpp common.cpp command_info.cpp command_cloud.cpp command_plant.cpp command_simulate.cpp command_register.cpp command_reconstruct.cpp command_stats.cpp)
+add_executable(plantrec main.cpp common.cpp command_info.cpp command_cloud.cpp command_plant.cpp command_simulate.cpp command_register.cpp command_reconstruct.cpp command_stats.cpp command_init_scan.cpp)
 target_compile_options(plantrec PRIVATE ${PLANTREC_WARNINGS})
 target_link_libraries(plantrec PRIVATE plantrec_capture plantrec_sim plantrec_register plantrec_fuse
                       plantrec_eval CLI11::CLI11 nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)

@@ -16,6 +16,7 @@ void addSimulateCommand(CLI::App& app);
 void addRegisterCommand(CLI::App& app);
 void addReconstructCommand(CLI::App& app);
 void addStatsCommand(CLI::App& app);
+void addInitScanCommand(CLI::App& app);
 
 // Throws std::runtime_error naming both when `output` is `input`, lies inside it, or contains
 // it: no run writes over what it reads.

@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   plantrec::cli::addRegisterCommand(app);
   plantrec::cli::addReconstructCommand(app);
   plantrec::cli::addStatsCommand(app);
+  plantrec::cli::addInitScanCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

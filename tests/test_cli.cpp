@@ -1,7 +1,9 @@
 // cli/: the plantrec command as a user runs it.
 #include <gtest/gtest.h>
 
+#include "capture/image_io.hpp"
 #include "capture/ply_io.hpp"
+#include "capture/scan.hpp"
 #include "test_support.hpp"
 
 using namespace plantrec;
@@ -95,4 +97,73 @@ TEST(Cli, StatsOfTheRedwoodFolderAndAGreenhouseScanAsJson) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("fitted simulation"), std::string::npos) << r.output;
   ASSERT_EQ(test::runPlantrec(sim + "'" + (dir / "fitted").string() + "' --sensor '" + (dir / "fit.json").string() + "'").exit_code, 0);
+}
+
+namespace {
+// A depth frame as a NumPy .npy array of float32 millimetres, as Python capture scripts save it.
+void writeNpyFloatMillimetres(const fs::path& path, const cv::Mat& depth16) {
+  std::string header = "{'descr': '<f4', 'fortran_order': False, 'shape': (" + std::to_string(depth16.rows) + ", " +
+                       std::to_string(depth16.cols) + "), }";
+  while ((10 + header.size() + 1) % 64) header += ' ';
+  header += '\n';
+  std::string bytes = std::string("\x93NUMPY\x01\x00", 8);
+  bytes += char(header.size() & 0xff), bytes += char(header.size() >> 8), bytes += header;
+  for (int v = 0; v < depth16.rows; ++v)
+    for (int u = 0; u < depth16.cols; ++u) {
+      const float mm = depth16.at<uint16_t>(v, u);
+      bytes.append(reinterpret_cast<const char*>(&mm), 4);
+    }
+  test::writeBytes(path, bytes);
+}
+
+// depth/ and color/ of a simulated scan, renamed as a capture script would name them, nothing else.
+fs::path bareFolder(const fs::path& scan, const fs::path& out, bool npy) {
+  fs::create_directories(out / "depth");
+  fs::create_directories(out / "color");
+  const Scan s = openScan(scan);
+  for (size_t i = 0; i < s.frames.size(); ++i) {
+    const std::string name = "frame_" + std::to_string(i);
+    if (npy) writeNpyFloatMillimetres(out / "depth" / (name + ".npy"), readDepthImage(s.frames[i].depth));
+    else fs::copy_file(s.frames[i].depth, out / "depth" / (name + ".png"));
+    fs::copy_file(s.frames[i].color, out / "color" / (name + s.frames[i].color.extension().string()));
+  }
+  return out;
+}
+}  // namespace
+
+TEST(Cli, AFolderOfOnesOwnFramesGoesThroughInitScanToAReconstruction) {
+  test::TempDir dir("cli-init");
+  ASSERT_EQ(test::runPlantrec("simulate --views 8 --rings 0.8 -o '" + (dir / "sim").string() + "'").exit_code, 0);
+  const fs::path bare = bareFolder(dir / "sim", dir / "bare", false);
+  auto r = test::runPlantrec("info '" + bare.string() + "'");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find("plantrec init-scan"), std::string::npos) << "the missing-intrinsics error names the command\n" << r.output;
+  r = test::runPlantrec("init-scan '" + bare.string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("not a calibration"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("raw 1920x1080"), std::string::npos) << r.output;
+  r = test::runPlantrec("init-scan '" + bare.string() + "'");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find("--force"), std::string::npos) << r.output;
+  EXPECT_EQ(openScan(bare).frames.size(), 8u);
+  r = test::runPlantrec("reconstruct '" + bare.string() + "' -o '" + (dir / "out").string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("views          8, registered 8"), std::string::npos) << r.output;
+  EXPECT_TRUE(fs::exists(dir / "out" / "mesh.ply"));
+}
+
+TEST(Cli, NpyDepthFramesReadAsTheirPngTwins) {
+  test::TempDir dir("cli-npy");
+  ASSERT_EQ(test::runPlantrec("simulate --views 2 --rings 0.8 --registered-color -o '" + (dir / "sim").string() + "'").exit_code, 0);
+  const fs::path bare = bareFolder(dir / "sim", dir / "bare", true);
+  auto r = test::runPlantrec("init-scan '" + bare.string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("registered to the depth image"), std::string::npos) << r.output;
+  const Scan png = openScan(dir / "sim"), npy = openScan(bare);
+  for (size_t i = 0; i < 2; ++i)
+    EXPECT_EQ(cv::countNonZero(loadFrame(png, i).depth != loadFrame(npy, i).depth), 0) << "frame " << i;
+  test::writeBytes(bare / "depth" / "frame_0.npy", std::string("\x93NUMPY\x01\x00\x20\x00{'descr': '<f4', 'shape': (424, 512)}", 44));
+  r = test::runPlantrec("cloud '" + bare.string() + "' --frame 0 -o '" + (dir / "c.ply").string() + "'");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find("frame_0.npy"), std::string::npos) << r.output;
 }
