@@ -35,8 +35,14 @@ void printModel(const char* name, const ModelError& m) {
 }
 
 void printEvaluation(const ReconstructionEvaluation& e) {
-  std::printf("ground truth\n  trajectory     ATE %.2f mm, worst view %.3f deg / %.2f mm\n", e.trajectory.ate_rmse_mm,
-              e.trajectory.max_rotation_deg, e.trajectory.max_translation_mm);
+  // One registered view is its own alignment: no error to report.
+  if (e.trajectory.per_view.size() < 2)
+    std::printf("ground truth\n  trajectory     %zu registered view(s): too few to measure a trajectory error\n",
+                e.trajectory.per_view.size());
+  else
+    std::printf("ground truth\n  trajectory     ATE %.2f mm over %zu views, worst view %.3f deg / %.2f mm\n",
+                e.trajectory.ate_rmse_mm, e.trajectory.per_view.size(), e.trajectory.max_rotation_deg,
+                e.trajectory.max_translation_mm);
   if (!e.mesh && !e.cloud) std::printf("  model          no ground-truth surface (mesh.ply or mesh.glb): trajectory only\n");
   if (e.mesh) printModel("mesh", *e.mesh);
   if (e.cloud) printModel("cloud", *e.cloud);

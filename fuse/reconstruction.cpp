@@ -84,7 +84,7 @@ Reconstruction reconstructScan(const Scan& scan, const ReconstructionOptions& o,
     const auto [i, j] = candidates[c];
     const RegistrationResult r = registerViews(i, j, Eigen::Isometry3d(T[j].inverse() * T[i]));
     if (usable(r)) addEdge(i, j, r, true);
-    progress("loop closures", int(c) + 1, int(candidates.size()));
+    progress("loop candidates", int(c) + 1, int(candidates.size()));  // tried; the summary counts those kept
   }
   for (const auto& e : extra) {
     ReconstructionEdge re;
