@@ -74,6 +74,15 @@ class AccessorView {
   int comps_, csize_;
 };
 
+// glTF 2.0 is +Y up (§3.4, metres, right-handed); plantrec is +Z up. Reading turns the file's
+// y-up world into ours, R_x(+90°): (x, y, z) -> (x, −z, y); writing puts our z-up data under one
+// root node with the inverse, R_x(−90°), so viewers (Blender, three.js) show the plant upright.
+Eigen::Matrix4d yUpToZUp() {
+  Eigen::Matrix4d M = Eigen::Matrix4d::Identity();
+  M.block<3, 3>(0, 0) = Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  return M;
+}
+
 Eigen::Matrix4d nodeMatrix(const tinygltf::Node& n) {
   Eigen::Matrix4d M = Eigen::Matrix4d::Identity();
   if (n.matrix.size() == 16) {
@@ -197,14 +206,14 @@ SurfaceModel loadGltf(const fs::path& file) {
   const int scene = m.defaultScene >= 0 ? m.defaultScene : 0;
   std::vector<char> visited(m.nodes.size(), 0);
   if (!m.scenes.empty() && size_t(scene) < m.scenes.size()) {
-    for (int n : m.scenes[size_t(scene)].nodes) addNode(m, n, Eigen::Matrix4d::Identity(), out, file, 0, visited);
+    for (int n : m.scenes[size_t(scene)].nodes) addNode(m, n, yUpToZUp(), out, file, 0, visited);
   } else {  // no scene: every root (a node nobody lists as a child)
     std::vector<char> child(m.nodes.size(), 0);
     for (const auto& node : m.nodes)
       for (int c : node.children)
         if (c >= 0 && size_t(c) < child.size()) child[size_t(c)] = 1;
     for (size_t n = 0; n < m.nodes.size(); ++n)
-      if (!child[n]) addNode(m, int(n), Eigen::Matrix4d::Identity(), out, file, 0, visited);
+      if (!child[n]) addNode(m, int(n), yUpToZUp(), out, file, 0, visited);
   }
   return out;
 }
@@ -323,6 +332,7 @@ void writeGlb(const fs::path& path, const SurfaceModel& model) {
   if (mesh.triangles.empty()) fail(path, "refusing to write a mesh without triangles");
   GlbBuilder b;
   tinygltf::Scene scene;
+  std::vector<int> root_children;
   const bool has_colors = mesh.colors.size() == mesh.vertices.size();
   const bool has_normals = mesh.normals.size() == mesh.vertices.size();
   const size_t parts = std::max<size_t>(1, model.part_names.size());
@@ -376,8 +386,14 @@ void writeGlb(const fs::path& path, const SurfaceModel& model) {
     node.name = name;
     node.mesh = int(b.model.meshes.size() - 1);
     b.model.nodes.push_back(node);
-    scene.nodes.push_back(int(b.model.nodes.size() - 1));
+    root_children.push_back(int(b.model.nodes.size() - 1));
   }
+  tinygltf::Node root;  // z up (ours) -> y up (glTF): R_x(−90°) as a quaternion (x, y, z, w)
+  root.name = "plantrec_z_up";
+  root.rotation = {-std::sqrt(0.5), 0.0, 0.0, std::sqrt(0.5)};
+  root.children = root_children;
+  b.model.nodes.push_back(root);
+  scene.nodes.push_back(int(b.model.nodes.size() - 1));
   b.model.scenes.push_back(scene);
   b.model.defaultScene = 0;
   tinygltf::TinyGLTF writer;

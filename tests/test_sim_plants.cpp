@@ -1,7 +1,10 @@
 // sim/plant_generator and the glTF round trip: plants as the traits say, files that read back.
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
+#include <cstring>
 #include <fstream>
+#include <nlohmann/json.hpp>
 
 #include "capture/atomic_file.hpp"
 #include "capture/ply_io.hpp"
@@ -89,7 +92,8 @@ TEST(Gltf, NodeTransformsAndVertexColoursOfAHandWrittenGltfAreApplied) {
   const SurfaceModel m = loadSurfaceModel(dir / "tri.gltf");
   ASSERT_EQ(m.mesh.triangles.size(), 1u);
   EXPECT_EQ(m.part_names[0], "leaf");
-  EXPECT_TRUE(m.mesh.vertices[1].isApprox(Eigen::Vector3f(3, 2, 3)));
+  // (1, 0, 0) scaled and moved to (3, 2, 3) in glTF's y-up world, which is (3, −3, 2) in ours (z up).
+  EXPECT_TRUE(m.mesh.vertices[1].isApprox(Eigen::Vector3f(3, -3, 2))) << m.mesh.vertices[1].transpose();
   EXPECT_NEAR(m.mesh.area(), 2.0, 1e-6);
   ASSERT_EQ(m.mesh.colors.size(), 3u);
   EXPECT_EQ(m.mesh.colors[0], (Rgb{255, 0, 0}));
@@ -158,4 +162,46 @@ TEST(PlantGenerator, PepperIsABranchingBroadleafInABlackPot) {
   const auto again = generatePlant(plantSpecies("pepper"), 2);
   EXPECT_EQ(again.model.mesh.vertices.size(), p.model.mesh.vertices.size());
   EXPECT_EQ(again.traits.height, p.traits.height);
+}
+
+TEST(Gltf, OurFilesStandUpInYUpViewersAndYUpFilesStandUpInOurs) {
+  test::TempDir dir("gltf-up");
+  const auto p = generatePlant(plantSpecies("sugarcane"), 3);
+  writeGlb(dir / "plant.glb", p.model);
+  // Read the file as a viewer does: the JSON chunk of the GLB, the root node's rotation applied
+  // to every POSITION accessor's bounds; the plant's height must lie along +Y.
+  const std::string glb = readFileBytes(dir / "plant.glb");
+  ASSERT_GT(glb.size(), 20u);
+  uint32_t json_length = 0;
+  std::memcpy(&json_length, glb.data() + 12, 4);
+  const auto j = nlohmann::json::parse(glb.substr(20, json_length));
+  const auto& scene = j.at("scenes").at(0).at("nodes");
+  ASSERT_EQ(scene.size(), 1u) << "one root node";
+  const auto& root = j.at("nodes").at(scene.at(0).get<size_t>());
+  const auto q = root.at("rotation").get<std::vector<double>>();
+  const Eigen::Matrix3d R = Eigen::Quaterniond(q[3], q[0], q[1], q[2]).toRotationMatrix();
+  double y_lo = 1e9, y_hi = -1e9;
+  for (const auto& child : root.at("children")) {
+    const auto& node = j.at("nodes").at(child.get<size_t>());
+    const auto& prim = j.at("meshes").at(node.at("mesh").get<size_t>()).at("primitives").at(0);
+    const auto& acc = j.at("accessors").at(prim.at("attributes").at("POSITION").get<size_t>());
+    const auto lo = acc.at("min").get<std::vector<double>>(), hi = acc.at("max").get<std::vector<double>>();
+    for (int c = 0; c < 8; ++c) {
+      const Eigen::Vector3d corner(c & 1 ? hi[0] : lo[0], c & 2 ? hi[1] : lo[1], c & 4 ? hi[2] : lo[2]);
+      const double y = (R * corner).y();
+      y_lo = std::min(y_lo, y), y_hi = std::max(y_hi, y);
+    }
+  }
+  EXPECT_NEAR(y_hi, p.traits.height, 1e-4) << "the top of the plant at +Y = its height";
+  EXPECT_NEAR(y_lo, p.model.mesh.bounds().min().z(), 1e-4) << "the pot's bottom at the lowest Y";
+  // A tall box as a y-up tool writes it (1 m along +Y, no node transform) is read standing: 1 m along +z.
+  const float v[] = {0, 0, 0, 0.1f, 0, 0, 0, 1, 0};
+  test::writeBytes(dir / "tall.bin", std::string(reinterpret_cast<const char*>(v), sizeof v));
+  test::writeBytes(dir / "tall.gltf", R"({"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}],
+    "nodes": [{"mesh": 0}], "meshes": [{"primitives": [{"attributes": {"POSITION": 0}}]}],
+    "buffers": [{"uri": "tall.bin", "byteLength": 36}], "bufferViews": [{"buffer": 0, "byteLength": 36}],
+    "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3", "min": [0,0,0], "max": [0.1,1,0]}]})");
+  const auto box = loadSurfaceModel(dir / "tall.gltf").mesh.bounds();
+  EXPECT_NEAR(box.max().z() - box.min().z(), 1.0, 1e-6);
+  EXPECT_NEAR(box.max().z(), 1.0, 1e-6);
 }
