@@ -131,6 +131,10 @@ void runReconstruct(const ReconstructArgs& a) {
     if (!e.kept) std::printf("    rejected     %d -> %d%s\n", e.edge.source, e.edge.target, e.injected ? " (injected)" : "");
   std::printf("  floor          %s\n", rec.floor_views > 0 ? ("one plane for " + std::to_string(rec.floor_views) + " views in the pose graph").c_str()
                                                             : "not used (turntable, no floor seen, or --no-floor)");
+  std::printf("  frame          %s\n", rec.frame.up == UpSource::Floor
+                                          ? "plant: z up from the floor, origin on the floor under the plant, x towards view 0"
+                                          : rec.frame.up == UpSource::KnownPoses ? "the known poses' (poses.txt)"
+                                                                                 : "view 0's camera (x right, y down, z forward): no floor to find up by");
   std::printf("  time           %.2f s:", reconstruction_s);
   for (const auto& t : rec.times) std::printf(" %s %.2f;", t.stage.c_str(), t.seconds);
   std::printf(" then %s%.2f s", ev ? (ev->ceiling_cloud ? "evaluation, ceiling + writing " : "evaluation + writing ") : "writing ",

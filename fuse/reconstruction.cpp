@@ -133,6 +133,18 @@ Reconstruction reconstructScan(const Scan& scan, const ReconstructionOptions& o,
     clock.lap("turntable axis");
   }
   detail::fuseViews(scan, views, o, rec, clock);
+
+  // 7. Every output in the plant frame (z up), when the floor tells where up is.
+  if (scan.hasKnownPoses()) {
+    rec.frame.up = UpSource::KnownPoses;
+  } else {
+    std::vector<std::optional<Eigen::Vector4d>> floors;
+    for (const auto& v : views) floors.push_back(v.floor);
+    rec.frame = plantFrameFromFloor(rec.T_world_cam, rec.registered, floors, rec.cloud);
+    for (auto& T : rec.T_world_cam) T = rec.frame.T_plant_world * T;
+    rec.cloud.transform(rec.frame.T_plant_world);
+    rec.mesh.transform(rec.frame.T_plant_world);
+  }
   return rec;
 }
 

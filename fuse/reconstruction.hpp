@@ -11,6 +11,7 @@
 #include "capture/scan.hpp"
 #include "capture/view_preprocessing.hpp"
 #include "fuse/multiview_refinement.hpp"
+#include "fuse/plant_frame.hpp"
 #include "fuse/pose_graph.hpp"
 #include "fuse/tsdf_volume.hpp"
 #include "register/registration.hpp"
@@ -66,7 +67,11 @@ struct ReconstructionEdge {
 };
 
 struct Reconstruction {
-  std::vector<Eigen::Isometry3d> T_world_cam;  // per view; frame of view 0, or of the known poses
+  // Per view. The world is the plant frame (z up, origin on the floor under the plant, x
+  // towards view 0; fuse/plant_frame.hpp) when the floor gave the up direction, else view 0's
+  // camera frame, or the frame of the known poses. `frame` says which, and how it was found.
+  std::vector<Eigen::Isometry3d> T_world_cam;
+  PlantFrame frame;  // T_plant_world maps view 0's camera frame (the registration's world) into it
   std::vector<bool> registered;                // in view 0's component of the pose graph
   std::vector<ReconstructionEdge> edges;
   std::vector<std::vector<int>> components;

@@ -16,6 +16,13 @@ nlohmann::json reconstructionReport(const Reconstruction& rec, const Scan& scan)
   j["views"] = scan.frames.size();
   j["turntable_detected"] = rec.turntable;
   j["floor_views"] = rec.floor_views;
+  std::vector<double> T;
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c) T.push_back(rec.frame.T_plant_world.matrix()(r, c));
+  j["frame"] = {{"name", rec.frame.up == UpSource::Floor ? "plant" : rec.frame.up == UpSource::KnownPoses ? "known poses" : "first camera"},
+                {"up_from", upSourceName(rec.frame.up)},
+                {"units", "metres"},
+                {"T_frame_firstcam", T}};
   std::vector<int> unregistered;
   for (size_t i = 0; i < rec.registered.size(); ++i)
     if (!rec.registered[i]) unregistered.push_back(int(i));

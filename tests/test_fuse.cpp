@@ -277,6 +277,32 @@ TEST(Reconstruction, ASimulatedOrbitScanComesOutWithEveryViewWithinHalfADegreeAn
   EXPECT_GT(ev.cloud->scores[0].f, 0.97 * cev.cloud->scores[0].f);
 }
 
+TEST(Reconstruction, TheModelStandsUprightInThePlantFrameOnTheFloor) {
+  // The sugarcane of orbitScan (generated with seed 21): soil at z = 0, pot down to the floor.
+  const Scan scan = openScan(orbitScan());
+  const Reconstruction rec = reconstructScan(scan, ReconstructionOptions{});
+  ASSERT_EQ(rec.frame.up, UpSource::Floor);
+  const TriangleMesh truth = loadSurfaceModel(orbitScan() / "groundtruth/mesh.glb").mesh;
+  const double truth_height = truth.bounds().max().z() - truth.bounds().min().z();  // floor to top
+  const Eigen::AlignedBox3f box = rec.cloud.bounds();
+  EXPECT_NEAR(box.min().z(), 0.0, 0.03) << "the pot's foot on the floor (the floor band removes its last cm)";
+  EXPECT_NEAR(box.max().z(), truth_height, 0.01) << "the top of the plant, 1 cm";
+  // The pot (the lowest 15 cm) stands at the origin: its points' centre within 2 cm of the z axis.
+  Eigen::Vector3d pot = Eigen::Vector3d::Zero();
+  int n = 0;
+  for (const auto& p : rec.cloud.points)
+    if (p.z() < 0.15f) pot += p.cast<double>(), ++n;
+  ASSERT_GT(n, 100);
+  pot /= n;
+  EXPECT_LT(std::hypot(pot.x(), pot.y()), 0.02) << "the pot's centre " << pot.transpose();
+  // x towards the first camera.
+  const Eigen::Vector3d c0 = rec.T_world_cam[0].translation();
+  EXPECT_GT(c0.x(), 0.5);
+  EXPECT_NEAR(c0.y(), 0.0, 1e-6);
+  // The camera of view 0 looks along its z: towards the plant, slightly down.
+  EXPECT_LT(rec.T_world_cam[0].linear().col(2).x(), -0.5);
+}
+
 TEST(Reconstruction, ATurntableScanKeepsThePotAndStalkThatLookStaticAboutTheAxis) {
   // Removing the static background of a turntable scan also removes what is round about the
   // axis (pot, stalk base); once the poses are known it comes back, and the turntable disc
