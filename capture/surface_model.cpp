@@ -1,6 +1,42 @@
 #include "capture/surface_model.hpp"
 
+#include <Eigen/Geometry>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
 namespace plantrec {
+
+Eigen::Affine3d toMetresZUp(const std::string& up, const std::string& units) {
+  double scale = 0;
+  if (units == "m") scale = 1;
+  else if (units == "cm") scale = 0.01;
+  else if (units == "mm") scale = 0.001;
+  else throw std::invalid_argument("unknown length unit '" + units + "' (known: m, cm, mm)");
+  const bool negative = up.size() == 2 && up[0] == '-';
+  const std::string axis = negative ? up.substr(1) : up;
+  Eigen::Vector3d from;
+  if (axis == "x") from = Eigen::Vector3d::UnitX();
+  else if (axis == "y") from = Eigen::Vector3d::UnitY();
+  else if (axis == "z") from = Eigen::Vector3d::UnitZ();
+  else throw std::invalid_argument("unknown up axis '" + up + "' (known: x, y, z, -x, -y, -z)");
+  if (negative) from = -from;
+  // The rotation taking the file's up to +Z (a half turn about x for -z).
+  const Eigen::Matrix3d R = from.isApprox(-Eigen::Vector3d::UnitZ())
+                                ? Eigen::Matrix3d(Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()))
+                                : Eigen::Quaterniond::FromTwoVectors(from, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  Eigen::Affine3d T = Eigen::Affine3d::Identity();
+  T.linear() = scale * R;
+  return T;
+}
+
+void transformModel(SurfaceModel& model, const Eigen::Affine3d& T) {
+  const Eigen::Matrix3f A = T.linear().cast<float>();
+  const Eigen::Vector3f t = T.translation().cast<float>();
+  for (auto& v : model.mesh.vertices) v = A * v + t;
+  const Eigen::Matrix3f N = T.linear().inverse().transpose().cast<float>();
+  for (auto& n : model.mesh.normals) n = (N * n).normalized();
+}
 
 int SurfaceModel::addPart(const std::string& name, TriangleMesh part, const SurfaceMaterial& material) {
   const int id = int(part_names.size());

@@ -2,6 +2,7 @@
 // glTF file holds, reduced to what plantrec renders and measures.
 #pragma once
 
+#include <Eigen/Geometry>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -30,6 +31,14 @@ struct SurfaceModel {
 // base-colour textures are sampled at the vertices into vertex colours), .ply and .obj.
 // Throws std::runtime_error naming the file when it is missing, corrupt or has no triangles.
 SurfaceModel loadSurfaceModel(const std::filesystem::path& path);
+
+// A mesh from another tool in its own units and up axis: `up` names the file's axis that points
+// up ("x", "y", "z", "-x", "-y", "-z"), `units` its length unit ("m", "cm", "mm"). Returns the
+// similarity that maps it into plantrec's metres with +Z up (a rotation, then the scale).
+// Throws std::invalid_argument naming the value for anything else.
+Eigen::Affine3d toMetresZUp(const std::string& up, const std::string& units);
+// Applies it to the mesh's vertices (and normals).
+void transformModel(SurfaceModel& model, const Eigen::Affine3d& T);
 
 // Binary glTF 2.0: one node and mesh per part, positions, normals, optional vertex colours
 // (COLOR_0), one material per part (double-sided, base colour, extras.ir_reflectivity).

@@ -19,7 +19,7 @@ struct SimulateArgs {
   int views = 12, turntable = 0;
   double radius = 1.4, look_at = 0.45, camera_height = 0.8, jitter_position = 0, jitter_aim = 0;
   double noise_scale = -1, multipath = -1;
-  std::string ambient;
+  std::string ambient, up, units;
   bool registered = false, known_poses = false, no_mixed = false;
 };
 
@@ -31,6 +31,11 @@ void runSimulate(const SimulateArgs& a) {
   std::optional<PlantTraits> traits;
   if (!a.plant.empty()) {
     plant = loadSurfaceModel(a.plant);
+    const std::string ext = std::filesystem::path(a.plant).extension().string();
+    const bool gltf = ext == ".glb" || ext == ".gltf" || ext == ".GLB" || ext == ".GLTF";
+    if (gltf && (!a.up.empty() || !a.units.empty()))
+      throw CLI::ValidationError("--up/--units", "glTF files are +Y up and in metres by their specification: give these for PLY/OBJ only");
+    if (!a.up.empty() || !a.units.empty()) transformModel(plant, toMetresZUp(a.up.empty() ? "z" : a.up, a.units.empty() ? "m" : a.units));
   } else {
     GeneratedPlant g = generatePlant(plantSpecies(a.species), a.plant_seed);
     plant = std::move(g.model);
@@ -83,6 +88,10 @@ void addSimulateCommand(CLI::App& app) {
   auto* cmd = app.add_subcommand("simulate", "simulate a Kinect v2 scan of a plant (native scan folder + ground truth)");
   static SimulateArgs a;
   cmd->add_option("--plant", a.plant, "plant mesh (.glb, .gltf, .ply, .obj); default: generate one");
+  cmd->add_option("--up", a.up, "--plant PLY/OBJ: the file's up axis (x, y, z, -x, -y, -z; default z)")
+      ->check(CLI::IsMember({"x", "y", "z", "-x", "-y", "-z"}));
+  cmd->add_option("--units", a.units, "--plant PLY/OBJ: the file's length unit (m, cm, mm; default m)")
+      ->check(CLI::IsMember({"m", "cm", "mm"}));
   cmd->add_option("--species", a.species, "species to generate when no --plant is given")->capture_default_str();
   cmd->add_option("--plant-seed", a.plant_seed, "seed of the generated plant")->capture_default_str();
   cmd->add_option("--sensor", a.sensor, "sensor preset JSON (default: built-in Kinect v2, see assets/sensors)");

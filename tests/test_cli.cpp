@@ -167,3 +167,25 @@ TEST(Cli, NpyDepthFramesReadAsTheirPngTwins) {
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.output.find("frame_0.npy"), std::string::npos) << r.output;
 }
+
+TEST(Cli, APlyPlantFromAYUpCentimetreToolIsSimulatedStanding) {
+  test::TempDir dir("cli-up");
+  ASSERT_EQ(test::runPlantrec("plant --species maize --seed 3 -o '" + (dir / "m.ply").string() + "'").exit_code, 0);
+  TriangleMesh mesh = readPlyMesh(dir / "m.ply");
+  const Eigen::AlignedBox3f original = mesh.bounds();
+  // As a y-up tool in centimetres would write it: (x, y, z) m -> (x, z, -y) cm.
+  Eigen::Isometry3d to_tool = Eigen::Isometry3d::Identity();
+  to_tool.linear() = Eigen::AngleAxisd(-M_PI / 2, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  mesh.transform(to_tool);
+  for (auto& v : mesh.vertices) v *= 100.0f;
+  writePlyMesh(dir / "tool.ply", mesh);
+  auto r = test::runPlantrec("simulate --plant '" + (dir / "tool.ply").string() + "' --up y --units cm --views 1 --rings 0.8 -o '" +
+                             (dir / "s").string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const Eigen::AlignedBox3f back = readPlyMesh(dir / "s" / "groundtruth" / "mesh.ply").bounds();
+  EXPECT_TRUE(back.min().isApprox(original.min(), 1e-4f)) << back.min().transpose() << " vs " << original.min().transpose();
+  EXPECT_TRUE(back.max().isApprox(original.max(), 1e-4f)) << back.max().transpose() << " vs " << original.max().transpose();
+  r = test::runPlantrec("simulate --plant '" + (dir / "s" / "groundtruth" / "mesh.glb").string() + "' --up y -o '" + (dir / "t").string() + "'");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find("glTF files are +Y up"), std::string::npos) << r.output;
+}

@@ -205,3 +205,16 @@ TEST(Gltf, OurFilesStandUpInYUpViewersAndYUpFilesStandUpInOurs) {
   EXPECT_NEAR(box.max().z() - box.min().z(), 1.0, 1e-6);
   EXPECT_NEAR(box.max().z(), 1.0, 1e-6);
 }
+
+TEST(PlantAssets, EveryShippedPlantLoadsStandingAndMatchesItsGenerator) {
+  // assets/plants/ is written by scripts/make_plant_assets.sh: species, seed 1.
+  for (const std::string species : {"sugarcane", "maize", "sorghum", "pepper"}) {
+    const std::string base = std::string(PLANTREC_SOURCE_DIR) + "/assets/plants/" + species;
+    const SurfaceModel m = loadSurfaceModel(base + ".glb");
+    const PlantTraits t = readTraitsJson(base + ".traits.json");
+    EXPECT_NEAR(m.mesh.bounds().max().z(), t.height, 1e-4) << species << ": height along +z";
+    const auto g = generatePlant(plantSpecies(species), 1);
+    EXPECT_EQ(m.mesh.triangles.size(), g.model.mesh.triangles.size()) << species << ": regenerate with scripts/make_plant_assets.sh";
+    EXPECT_NEAR(t.height, g.traits.height, 1e-9) << species;
+  }
+}
