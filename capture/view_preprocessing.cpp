@@ -66,7 +66,7 @@ FixedCameraViews preprocessFixedCameraViews(const std::vector<Frame>& frames, co
     ViewPreprocessingReport report;
     const bool any = cv::countNonZero(frames[i].depth) > 0;
     const PointCloud first = any ? preprocessView(frames[i], scan, first_pass, &report) : PointCloud{};
-    if (i < out.views.size()) out.views[i].up = report.up;
+    if (i < out.views.size()) out.views[i].up = report.up, out.views[i].floor = report.floor;
     kept.push_back(keptDepth(frames[i], first, scan.depth_intrinsics));  // floor, range, outliers gone
     moving.push_back(kept.back().clone());
     if (progress) progress(int(i) + 1, int(frames.size()));

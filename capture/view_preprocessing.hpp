@@ -60,6 +60,7 @@ cv::Mat keptDepth(const Frame& frame, const PointCloud& cloud, const CameraIntri
 struct PreprocessedView {
   PointCloud cloud;
   std::optional<Eigen::Vector3f> up;  // the floor's normal in this camera's frame
+  std::optional<Eigen::Vector4f> floor;  // the floor plane (n = up), as ViewPreprocessingReport::floor
   cv::Mat kept_depth;    // preprocessFixedCameraViews: the depth its first pass kept (static parts too)
   cv::Mat moving_depth;  // ... and the depth behind `cloud` (keptDepth of the second pass)
 };

@@ -26,7 +26,8 @@ struct PlantFrame {
 };
 
 // z: the mean of the registered views' floor normals in the world (each view's plane n·x + d = 0
-// in its camera frame, n towards the camera); the origin: the floor point under the median
+// in its camera frame, n towards the camera; a turntable's floor, perpendicular to its axis, is
+// the same plane in the turning plant's world from every view); the origin: the floor point under the median
 // horizontal position of the fused cloud's lowest 10 cm (the pot or the stem's foot: the soil
 // reference is the floor, not yet the pot rim); x: towards the first camera's centre, in the floor plane. Views
 // whose floor normal is more than `kFloorAgreementDeg` off the mean do not count (a table or a

@@ -98,7 +98,8 @@ Reconstruction reconstructScan(const Scan& scan, const ReconstructionOptions& o,
   std::vector<PoseGraphEdge> edges;
   for (const auto& e : rec.edges) edges.push_back(e.edge);
   PoseGraphOptions go;
-  if (o.floor_constraints)
+  // A turntable's camera does not move against its floor: no floor in its pose graph.
+  if (o.floor_constraints && !ps.turntable)
     for (const auto& v : views) go.floor_planes.push_back(v.floor);
   if (scan.hasKnownPoses()) {
     for (const auto& f : scan.frames) go.priors.push_back(f.T_world_cam_known);

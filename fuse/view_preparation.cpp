@@ -41,6 +41,7 @@ PreparedScan prepareViews(const Scan& scan, const ReconstructionOptions& o, Reco
       const PreprocessedView& f = fixed.views[i];
       views[i].cloud = f.cloud;
       if (f.up) views[i].up = f.up->cast<double>();
+      if (f.floor) views[i].floor = f.floor->cast<double>();  // for the plant frame only (not the pose graph)
       views[i].with_static = f.kept_depth;
       views[i].frame.depth = f.moving_depth;
     }

@@ -18,7 +18,7 @@ struct PreparedView {
   Frame frame;            // depth masked to what preprocessing kept (the plant)
   PointCloud cloud;       // camera frame, with normals
   std::optional<Eigen::Vector3d> up;
-  std::optional<Eigen::Vector4d> floor;  // the floor plane in the camera frame (orbit scans)
+  std::optional<Eigen::Vector4d> floor;  // the floor plane in the camera frame
   cv::Mat raw_depth;      // as recorded, for the free-space test
   cv::Mat with_static;    // turntable: kept depth before the static background went
 };

@@ -333,6 +333,25 @@ TEST(Reconstruction, ATurntableScanKeepsThePotAndStalkThatLookStaticAboutTheAxis
   EXPECT_TRUE(found);
 }
 
+TEST(Reconstruction, ATurntableModelStandsUprightOnItsDisc) {
+  // The floor a fixed camera sees is perpendicular to the turntable's axis: one plane in the
+  // turning plant's world from every view, so it gives the up direction there too.
+  test::TempDir dir("fuse-turntable-frame");
+  const auto plant = generatePlant(plantSpecies("sugarcane"), 24);
+  ScanSimulationOptions so;
+  TurntablePlan t;
+  t.steps = 24;
+  so.turntable = t;
+  simulateScan(plant.model, &plant.traits, so, dir.path());
+  const Reconstruction rec = reconstructScan(openScan(dir.path()), ReconstructionOptions{});
+  ASSERT_EQ(rec.frame.up, UpSource::Floor);
+  const TriangleMesh truth = loadSurfaceModel(dir.path() / "groundtruth/mesh.glb").mesh;
+  // The simulated disc is 3 cm thick: the pot stands on it, 3 cm above the floor.
+  const double top = truth.bounds().max().z() - truth.bounds().min().z() + 0.03;
+  EXPECT_NEAR(rec.cloud.bounds().max().z(), top, 0.01);
+  EXPECT_GT(rec.cloud.bounds().min().z(), -0.01) << "nothing below the floor";
+}
+
 TEST(Reconstruction, AnInjectedWrongEdgeIsRejectedAndTheResultStaysRight) {
   const Scan scan = openScan(orbitScan());
   PoseGraphEdge wrong;
