@@ -115,7 +115,14 @@ void runReconstruct(const ReconstructArgs& a) {
   }
   nlohmann::json evj;
   if (ev) evj = evaluationJson(*ev);
-  writeReconstruction(out_folder.path(), rec, scan, ev ? &evj : nullptr);
+  const nlohmann::json provenance{
+      {"version", kVersion},
+      {"command_line", commandLine()},
+      {"options", {{"method", a.method}, {"voxel_m", a.voxel}, {"fine_voxel_m", a.fine_voxel}, {"tsdf_voxel_m", a.tsdf_voxel},
+                   {"truncation_m", a.truncation}, {"max_depth_m", a.max_depth}, {"mesh_min_views", a.mesh_min_views},
+                   {"seed", a.seed}, {"isolate_plant", !a.no_isolate}, {"remove_plane", !a.keep_plane},
+                   {"floor_constraints", !a.no_floor}, {"ceiling", !a.no_ceiling}}}};
+  writeReconstruction(out_folder.path(), rec, scan, ev ? &evj : nullptr, &provenance);
   out_folder.commit();
   const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 

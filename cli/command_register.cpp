@@ -54,7 +54,7 @@ nlohmann::json resultJson(const RegistrationResult& r, const std::optional<PoseE
   j["reason"] = r.reason;
   j["inlier_ratio"] = r.inlier_ratio;
   j["overlap"] = r.overlap;
-  j["inlier_rmse"] = r.inlier_rmse;
+  j["inlier_rmse_mm"] = 1000 * r.inlier_rmse;
   j["normal_agreement"] = r.normal_agreement;
   j["stability"] = r.stability;
   j["free_space_violation"] = r.free_space_violation;

@@ -18,6 +18,11 @@ void addReconstructCommand(CLI::App& app);
 void addStatsCommand(CLI::App& app);
 void addInitScanCommand(CLI::App& app);
 
+// The command line of this run (set by main), for the reports that record it.
+const std::vector<std::string>& commandLine();
+void setCommandLine(int argc, char** argv);
+constexpr const char* kVersion = "0.1.0";
+
 // Throws std::runtime_error naming both when `output` is `input`, lies inside it, or contains
 // it: no run writes over what it reads.
 void refuseOutputOverInput(const std::string& output, const std::string& input);

@@ -86,6 +86,13 @@ bool within(const std::filesystem::path& inner, const std::filesystem::path& out
 }
 }  // namespace
 
+namespace {
+std::vector<std::string> g_command_line;
+}  // namespace
+
+const std::vector<std::string>& commandLine() { return g_command_line; }
+void setCommandLine(int argc, char** argv) { g_command_line.assign(argv, argv + argc); }
+
 void refuseOutputOverInput(const std::string& output, const std::string& input) {
   if (within(output, input) || within(input, output))
     throw std::runtime_error("output " + output + " would overwrite or lie inside the input " + input +

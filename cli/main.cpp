@@ -8,7 +8,8 @@
 int main(int argc, char** argv) {
   CLI::App app{"plantrec: multi-view 3D reconstruction of plants from Kinect v2 depth scans"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "plantrec 0.1.0");
+  plantrec::cli::setCommandLine(argc, argv);
+  app.set_version_flag("--version", std::string("plantrec ") + plantrec::cli::kVersion);
   int threads = 0;
   app.add_option("--threads", threads, "cap the number of threads (0 = all cores)")->check(CLI::Range(0, 1024));
   app.parse_complete_callback([&] {

@@ -40,7 +40,7 @@ nlohmann::json reconstructionReport(const Reconstruction& rec, const Scan& scan)
                       {"verdict", e.injected ? "injected" : verdictName(e.pairwise.verdict)}};
     if (!e.injected) {
       ej["inlier_ratio"] = e.pairwise.inlier_ratio;
-      ej["inlier_rmse"] = e.pairwise.inlier_rmse;
+      ej["inlier_rmse_mm"] = 1000 * e.pairwise.inlier_rmse;
       ej["overlap"] = e.pairwise.overlap;
       ej["free_space_violation"] = e.pairwise.free_space_violation;
       ej["stability"] = e.pairwise.stability;
@@ -55,7 +55,7 @@ nlohmann::json reconstructionReport(const Reconstruction& rec, const Scan& scan)
 }
 
 void writeReconstruction(const std::filesystem::path& out, const Reconstruction& rec, const Scan& scan,
-                         const nlohmann::json* evaluation) {
+                         const nlohmann::json* evaluation, const nlohmann::json* provenance) {
   std::filesystem::create_directories(out);
   writeRedwoodLog(out / "trajectory.log", rec.T_world_cam);
   if (!rec.cloud.empty()) writePlyCloud(out / "cloud.ply", rec.cloud);
@@ -67,6 +67,7 @@ void writeReconstruction(const std::filesystem::path& out, const Reconstruction&
   }
   nlohmann::json report = reconstructionReport(rec, scan);
   if (evaluation) report["evaluation"] = *evaluation;
+  if (provenance) report["plantrec"] = *provenance;
   writeFileAtomic(out / "report.json", report.dump(2) + "\n");
 }
 

@@ -9,9 +9,10 @@
 
 namespace plantrec {
 
-// `evaluation` (may be null) is added to report.json under "evaluation".
+// `evaluation` (may be null) is added to report.json under "evaluation", `provenance` (may be
+// null: version, command line, options) under "plantrec". docs/outputs.md lists every field.
 void writeReconstruction(const std::filesystem::path& out, const Reconstruction& rec, const Scan& scan,
-                         const nlohmann::json* evaluation);
+                         const nlohmann::json* evaluation, const nlohmann::json* provenance = nullptr);
 
 nlohmann::json reconstructionReport(const Reconstruction& rec, const Scan& scan);
 

@@ -1,6 +1,7 @@
 // cli/: the plantrec command as a user runs it.
 #include <gtest/gtest.h>
 
+#include "capture/atomic_file.hpp"
 #include "capture/image_io.hpp"
 #include "capture/ply_io.hpp"
 #include "capture/scan.hpp"
@@ -188,4 +189,21 @@ TEST(Cli, APlyPlantFromAYUpCentimetreToolIsSimulatedStanding) {
   r = test::runPlantrec("simulate --plant '" + (dir / "s" / "groundtruth" / "mesh.glb").string() + "' --up y -o '" + (dir / "t").string() + "'");
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.output.find("glTF files are +Y up"), std::string::npos) << r.output;
+}
+
+TEST(Cli, TheReportRecordsTheRunAndEvaluateKeepsTheCeiling) {
+  test::TempDir dir("cli-report");
+  ASSERT_EQ(test::runPlantrec("simulate --views 6 --rings 0.8 -o '" + (dir / "s").string() + "'").exit_code, 0);
+  auto r = test::runPlantrec("reconstruct '" + (dir / "s").string() + "' -o '" + (dir / "o").string() + "' --seed 3");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string report = readFileBytes(dir / "o" / "report.json");
+  for (const char* key : {"\"command_line\"", "\"version\"", "\"--seed\"", "\"options\"", "\"frame\"", "\"up_from\"",
+                          "\"inlier_rmse_mm\"", "\"ceiling_cloud\""})
+    EXPECT_NE(report.find(key), std::string::npos) << key;
+  EXPECT_EQ(report.find("\"inlier_rmse\""), std::string::npos) << "lengths carry their unit";
+  r = test::runPlantrec("evaluate '" + (dir / "o").string() + "' --truth '" + (dir / "s" / "groundtruth").string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string after = readFileBytes(dir / "o" / "report.json");
+  EXPECT_NE(after.find("\"ceiling_cloud\""), std::string::npos) << "evaluate dropped the ceiling";
+  EXPECT_NE(after.find("\"command_line\""), std::string::npos);
 }
