@@ -43,11 +43,6 @@ struct DepthStatistics {
   double isolated_share = 0;       // of valid pixels
   std::array<std::optional<double>, kNoiseBands.size()> local_noise_mm;  // median per band, nullopt: no window
   std::array<size_t, kNoiseBands.size()> noise_windows{};
-
-  double validShare() const { return valid_share; }
-  double discontinuityShare() const { return discontinuity_share; }
-  double flyingShare() const { return flying_share; }
-  double isolatedShare() const { return isolated_share; }
 };
 
 // As `plantrec stats --json` writes it: valid_share, local_noise_mm {"0.8-1.5": mm or null, …},

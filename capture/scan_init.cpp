@@ -4,25 +4,13 @@
 #include <stdexcept>
 
 #include "capture/image_io.hpp"
+#include "capture/scan_readers.hpp"
 
 namespace plantrec {
 
 namespace fs = std::filesystem;
 
 namespace {
-
-std::vector<fs::path> filesIn(const fs::path& dir, const std::vector<std::string>& extensions) {
-  std::vector<fs::path> files;
-  if (!fs::is_directory(dir)) return files;
-  for (const auto& e : fs::directory_iterator(dir)) {
-    std::string ext = e.path().extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
-    if (e.is_regular_file() && std::find(extensions.begin(), extensions.end(), ext) != extensions.end())
-      files.push_back(e.path());
-  }
-  std::sort(files.begin(), files.end());
-  return files;
-}
 
 std::string size(const cv::Size& s) { return std::to_string(s.width) + "x" + std::to_string(s.height); }
 
@@ -41,8 +29,8 @@ ScanInitResult initScan(const fs::path& folder, const ScanInitOptions& o) {
   if (!fs::is_directory(folder)) throw std::runtime_error(folder.string() + ": not a folder");
   if (fs::exists(folder / "scan.json") && !o.overwrite)
     throw std::runtime_error((folder / "scan.json").string() + ": exists; --force replaces it");
-  const auto depth = filesIn(folder / "depth", {".png", ".npy"});
-  const auto color = filesIn(folder / "color", {".jpg", ".jpeg", ".png"});
+  const auto depth = detail::filesWithExtensions(folder / "depth", detail::kDepthFrameExtensions);
+  const auto color = detail::filesWithExtensions(folder / "color", detail::kColorFrameExtensions);
   if (depth.empty()) throw std::runtime_error((folder / "depth").string() + ": no depth frames (16-bit PNG or .npy millimetres)");
   if (!color.empty() && color.size() != depth.size())
     throw std::runtime_error(folder.string() + ": " + std::to_string(color.size()) + " colour frames but " +

@@ -10,22 +10,21 @@ namespace plantrec {
 
 namespace fs = std::filesystem;
 
-namespace {
+const std::vector<std::string> detail::kDepthFrameExtensions{".png", ".npy"};
+const std::vector<std::string> detail::kColorFrameExtensions{".jpg", ".jpeg", ".png"};
 
-std::vector<fs::path> imagesIn(const fs::path& dir, bool depth = false) {
+std::vector<fs::path> detail::filesWithExtensions(const fs::path& dir, const std::vector<std::string>& extensions) {
   std::vector<fs::path> files;
   if (!fs::is_directory(dir)) return files;
   for (const auto& e : fs::directory_iterator(dir)) {
     std::string ext = e.path().extension().string();
     std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
-    if (e.is_regular_file() && (ext == ".png" || ext == ".jpg" || ext == ".jpeg" || (depth && ext == ".npy")))
+    if (e.is_regular_file() && std::find(extensions.begin(), extensions.end(), ext) != extensions.end())
       files.push_back(e.path());
   }
   std::sort(files.begin(), files.end());  // any zero-padding: sorted by name
   return files;
 }
-
-}  // namespace
 
 CameraIntrinsics detail::readOpen3DIntrinsics(const fs::path& file) {
   const nlohmann::json j = readJsonFile(file);
@@ -62,8 +61,9 @@ Scan detail::readOpen3DScan(const fs::path& folder) {
   s.depth_intrinsics = readOpen3DIntrinsics(intr);
   s.color_intrinsics = s.depth_intrinsics;
   s.color_registered = true;
-  const auto depth = imagesIn(folder / "depth", true);
-  const auto color = imagesIn(folder / "color");
+  // JPEGs too, so that an 8-bit depth frame is refused by name rather than overlooked.
+  const auto depth = filesWithExtensions(folder / "depth", {".png", ".npy", ".jpg", ".jpeg"});
+  const auto color = filesWithExtensions(folder / "color", kColorFrameExtensions);
   if (depth.empty()) throw std::runtime_error((folder / "depth").string() + ": no depth images");
   if (!color.empty() && color.size() != depth.size())
     throw std::runtime_error(folder.string() + ": " + std::to_string(color.size()) + " colour images but " +

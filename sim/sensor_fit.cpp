@@ -20,8 +20,8 @@ constexpr double kSumWeight = 0.2;
 // Log-ratios of every compared statistic.
 std::vector<double> logRatios(const DepthStatistics& s, const DepthStatistics& t) {
   auto lr = [](double a, double b) { return std::log(std::max(a, kShareFloor) / std::max(b, kShareFloor)); };
-  std::vector<double> r{lr(s.validShare(), t.validShare()), lr(s.discontinuityShare(), t.discontinuityShare()),
-                        lr(s.flyingShare(), t.flyingShare()), lr(s.isolatedShare(), t.isolatedShare())};
+  std::vector<double> r{lr(s.valid_share, t.valid_share), lr(s.discontinuity_share, t.discontinuity_share),
+                        lr(s.flying_share, t.flying_share), lr(s.isolated_share, t.isolated_share)};
   for (size_t b = 0; b < kNoiseBands.size(); ++b) {
     const auto &x = s.local_noise_mm[b], &y = t.local_noise_mm[b];
     if (x && y) r.push_back(std::log(*x / *y));

@@ -14,7 +14,7 @@ struct Sample {
   float z = 0;          // depth along the optical axis, 0 = miss
   float cos_theta = 0;  // incidence
   float amplitude = 0;  // IR amplitude of this ray's return
-  float ambient_weight = 0;  // reflectivity · (1 + n_z)/2: the daylight it returns (ambientAmplitude)
+  float ambient_weight = 0;  // reflectivity · (1 + n_z)/2: the daylight it returns (Mixture::background)
   int object = -1;
 };
 
@@ -56,28 +56,27 @@ enum Stream : uint64_t { kLateralU = 0, kLateralV = 1, kAxial = 2, kConfidence =
 // The amplitude-weighted mixture of a pixel's rays: a flying pixel where their depths differ.
 struct Mixture {
   double amplitude = 0, depth = 0;
-  double cos_theta = 1, ambient_weight = 0;  // of the ray that contributes most
+  double cos_theta = 1;  // of the ray that contributes most
+  // Background (ambient) amplitude the pixel integrates besides its signal, of that ray's
+  // surface: daylight from above falls on a surface in proportion to the sky it sees,
+  // (1 + n_z)/2 for an isotropic sky (the view factor of a tilted surface, Liu & Jordan 1963):
+  // the floor gets all, a wall half.
+  double background = 0;
 };
 
-Mixture mixRays(const PixelRays& p) {
+Mixture mixRays(const PixelRays& p, double ambient) {
   Mixture m;
   double zsum = 0, best = -1;
   for (int k = 0; k < p.n; ++k) {
     const double w = (p.n == 1 ? 1.0f : kWeight[k]) * p.s[k].amplitude;
     m.amplitude += w;
     zsum += w * p.s[k].z;
-    if (w > best) best = w, m.cos_theta = p.s[k].cos_theta, m.ambient_weight = p.s[k].ambient_weight;
+    if (w > best) best = w, m.cos_theta = p.s[k].cos_theta, m.background = ambient * p.s[k].ambient_weight;
   }
   if (m.amplitude > 0) m.depth = zsum / m.amplitude;
   return m;
 }
 
-// Background (ambient) amplitude the pixel integrates besides its signal: daylight from above
-// falls on a surface in proportion to the sky it sees, (1 + n_z)/2 for an isotropic sky (the
-// view factor of a tilted surface, Liu & Jordan 1963): the floor gets all, a wall half.
-double ambientAmplitude(const Mixture& mix, const TofSensorModel& m) {
-  return m.ambient * mix.ambient_weight;
-}
 
 // libfreenect2's validity tests: too weak (hard limit, then a rising chance below the soft
 // one), too low a signal-to-noise ratio under ambient light (speckle), grazing incidence.
@@ -86,7 +85,7 @@ bool keepPixel(const Mixture& mix, const TofSensorModel& m, const CounterRng& rn
   if (A <= 0 || A < m.min_amplitude) return false;
   if (A < m.soft_amplitude && rng.uniform(kDropout) < (m.soft_amplitude - A) / (m.soft_amplitude - m.min_amplitude))
     return false;
-  if (m.min_snr > 0 && A / std::sqrt(A + ambientAmplitude(mix, m)) + m.snr_spread * rng.normal(kConfidence) < m.min_snr) return false;
+  if (m.min_snr > 0 && A / std::sqrt(A + mix.background) + m.snr_spread * rng.normal(kConfidence) < m.min_snr) return false;
   return mix.cos_theta >= cos_grazing;
 }
 
@@ -115,7 +114,7 @@ double noisyDepth(double z, const Mixture& mix, const TofSensorModel& m, const C
   if (m.intensity_bias != 0) z += m.intensity_bias * std::max(0.0, 1.0 - A / m.amplitude_gain);
   double sigma = m.axialSigmaFromCos(z, mix.cos_theta);
   if (m.ambient > 0 && m.ambient_noise > 0) {
-    const double shot = m.ambient_noise * std::sqrt(ambientAmplitude(mix, m)) / A;
+    const double shot = m.ambient_noise * std::sqrt(mix.background) / A;
     sigma = std::sqrt(sigma * sigma + shot * shot);
   }
   return z + sigma * rng.normal(kAxial);
@@ -271,7 +270,7 @@ DepthRender TofSensor::render(const RayScene& scene, const Eigen::Isometry3d& T_
         scene.intersect(origin, dirs, 5, tnear, tfar, hits);
         for (int k = 0; k < 5; ++k) p.s[k] = toSample(hits[k], dirs[k], cam[k].norm(), scene, gain);
       }
-      const Mixture mix = mixRays(p);
+      const Mixture mix = mixRays(p, m.ambient);
       if (with_truth) out.amplitude.at<float>(v, u) = float(mix.amplitude);
       if (!keepPixel(mix, m, rng, cos_grazing)) continue;
       double z = mix.depth;

@@ -43,6 +43,17 @@ const fs::path& orbitScan() {
   return dir.path();
 }
 
+// A simulated turntable scan of a sugarcane (plant `seed`, `steps` per turn) written into `dir`.
+Scan turntableScan(const fs::path& dir, uint64_t seed, int steps) {
+  const auto plant = generatePlant(plantSpecies("sugarcane"), seed);
+  ScanSimulationOptions so;
+  TurntablePlan t;
+  t.steps = steps;
+  so.turntable = t;
+  simulateScan(plant.model, &plant.traits, so, dir);
+  return openScan(dir);
+}
+
 std::vector<Eigen::Isometry3d> truthOf(const Scan& s) {
   std::vector<Eigen::Isometry3d> t;
   for (const auto& f : s.frames) t.push_back(*f.T_world_cam_truth);
@@ -308,13 +319,7 @@ TEST(Reconstruction, ATurntableScanKeepsThePotAndStalkThatLookStaticAboutTheAxis
   // axis (pot, stalk base); once the poses are known it comes back, and the turntable disc
   // under the pot does not.
   test::TempDir dir("fuse-turntable");
-  const auto plant = generatePlant(plantSpecies("sugarcane"), 23);
-  ScanSimulationOptions so;
-  TurntablePlan t;
-  t.steps = 12;
-  so.turntable = t;
-  simulateScan(plant.model, &plant.traits, so, dir.path());
-  const Scan scan = openScan(dir.path());
+  const Scan scan = turntableScan(dir.path(), 23, 12);
   ASSERT_EQ(scan.rig, "turntable");
   const auto truth = truthOf(scan);
   ReconstructionOptions without;
@@ -337,13 +342,7 @@ TEST(Reconstruction, ATurntableModelStandsUprightOnItsDisc) {
   // The floor a fixed camera sees is perpendicular to the turntable's axis: one plane in the
   // turning plant's world from every view, so it gives the up direction there too.
   test::TempDir dir("fuse-turntable-frame");
-  const auto plant = generatePlant(plantSpecies("sugarcane"), 24);
-  ScanSimulationOptions so;
-  TurntablePlan t;
-  t.steps = 24;
-  so.turntable = t;
-  simulateScan(plant.model, &plant.traits, so, dir.path());
-  const Reconstruction rec = reconstructScan(openScan(dir.path()), ReconstructionOptions{});
+  const Reconstruction rec = reconstructScan(turntableScan(dir.path(), 24, 24), ReconstructionOptions{});
   ASSERT_EQ(rec.frame.up, UpSource::Floor);
   const TriangleMesh truth = loadSurfaceModel(dir.path() / "groundtruth/mesh.glb").mesh;
   // The simulated disc is 3 cm thick: the pot stands on it, 3 cm above the floor.
