@@ -97,7 +97,8 @@ void runStats(const StatsArgs& a) {
   const DepthStatistics s = statisticsOf(a);
   if (a.json) std::cout << depthStatisticsToJson(s);
   else {
-    std::printf("%s: %zu frames\n", a.scan.folder.c_str(), s.frames);
+    if (s.frames > 0) std::printf("%s: %zu frames\n", a.scan.folder.c_str(), s.frames);
+    else std::printf("%s: statistics as recorded (no frames here)\n", a.scan.folder.c_str());
     printTable({"scan"}, {&s});
   }
   if (!a.fit_output.empty()) runFit(a, s);

@@ -107,6 +107,27 @@ double multipathExposure(const RayScene& scene, const Eigen::Vector3f& at, const
   return exposure;
 }
 
+// Optical crosstalk: light scattered inside the lens and between neighbouring sensor pixels
+// moves a share `eps` of each pixel's signal to each 4-neighbour, as phasors (Mure-Dubois &
+// Hügli 2007, "Real-time scattering compensation for time-of-flight camera"). Amplitude-weighted
+// depths approximate the phasor sum for the short ranges involved. On a smooth surface it is a
+// no-op to first order; beside a near, bright edge the dim far pixel is pulled towards it — the
+// trails of flying pixels real frames show on the background side of leaves and pots.
+Mixture withCrosstalk(const Mixture* mixture, int W, int H, int u, int v, double eps) {
+  Mixture mix = mixture[size_t(v) * W + u];
+  const double own = 1.0 - 4.0 * eps;  // the point-spread function conserves the light
+  double amplitude = own * mix.amplitude, zsum = own * mix.amplitude * mix.depth;
+  const int nb[4][2] = {{u - 1, v}, {u + 1, v}, {u, v - 1}, {u, v + 1}};
+  for (const auto& n : nb) {
+    if (n[0] < 0 || n[1] < 0 || n[0] >= W || n[1] >= H) continue;
+    const Mixture& o = mixture[size_t(n[1]) * W + n[0]];
+    amplitude += eps * o.amplitude, zsum += eps * o.amplitude * o.depth;
+  }
+  if (mix.amplitude <= 0) return mix;  // left invalid: halos into empty space are not modelled
+  mix.depth = zsum / amplitude, mix.amplitude = amplitude;
+  return mix;
+}
+
 // The measured depth: intensity-related bias, then axial noise (Fankhauser, plus the shot
 // noise of the ambient light in quadrature; TofSensorModel documents both).
 double noisyDepth(double z, const Mixture& mix, const TofSensorModel& m, const CounterRng& rng) {
@@ -152,6 +173,7 @@ DepthRender TofSensor::render(const RayScene& scene, const Eigen::Isometry3d& T_
   static thread_local std::vector<Sample> centre_buf, corner_buf;
   static thread_local std::vector<Eigen::Vector3f> normal_buf;
   static thread_local std::vector<uint8_t> needs_buf;
+  static thread_local std::vector<Mixture> mixture_buf;
   Sample* centre = scratch(centre_buf, size_t(W) * H);
   const bool multipath = m.multipath_bias > 0;
   Eigen::Vector3f* centre_normal = multipath ? scratch(normal_buf, size_t(W) * H) : nullptr;
@@ -241,11 +263,12 @@ DepthRender TofSensor::render(const RayScene& scene, const Eigen::Isometry3d& T_
   };
 
   // Pass 3: each pixel mixes its rays; edges are re-sampled with lateral jitter.
+  Mixture* mixture = scratch(mixture_buf, size_t(W) * H);
 #pragma omp parallel for schedule(dynamic, 4)
   for (int v = 0; v < H; ++v) {
-    uint16_t* depth_row = out.depth.ptr<uint16_t>(v);
     for (int u = 0; u < W; ++u) {
       const size_t pix = size_t(v) * W + u;
+      mixture[pix] = Mixture{};
       PixelRays p;
       p.s[0] = centre[pix];
       if (mixed && needs_corners[pix]) {
@@ -259,9 +282,9 @@ DepthRender TofSensor::render(const RayScene& scene, const Eigen::Isometry3d& T_
         out.object_id.at<int>(v, u) = p.s[0].object;
       }
       if (p.s[0].z <= 0 && (p.n == 1 || (p.s[1].z <= 0 && p.s[2].z <= 0 && p.s[3].z <= 0 && p.s[4].z <= 0))) continue;
-      const CounterRng rng(seed, frame, pix);
       if (p.n == 5 && m.lateral_noise_px > 0 && isEdge(p, m.edge_depth_spread)) {
         // Lateral noise: at an edge the pixel sees the scene shifted by N(0, σ_lateral) pixels.
+        const CounterRng rng(seed, frame, pix);
         const double x = u + m.lateral_noise_px * rng.normal(kLateralU), y = v + m.lateral_noise_px * rng.normal(kLateralV);
         const double off[5][2] = {{0, 0}, {-0.5, -0.5}, {0.5, -0.5}, {-0.5, 0.5}, {0.5, 0.5}};
         Eigen::Vector3f cam[5], dirs[5];
@@ -270,8 +293,20 @@ DepthRender TofSensor::render(const RayScene& scene, const Eigen::Isometry3d& T_
         scene.intersect(origin, dirs, 5, tnear, tfar, hits);
         for (int k = 0; k < 5; ++k) p.s[k] = toSample(hits[k], dirs[k], cam[k].norm(), scene, gain);
       }
-      const Mixture mix = mixRays(p, m.ambient);
+      mixture[pix] = mixRays(p, m.ambient);
+    }
+  }
+
+  // Pass 4: crosstalk, then libfreenect2's validity tests, multipath and noise.
+#pragma omp parallel for schedule(dynamic, 4)
+  for (int v = 0; v < H; ++v) {
+    uint16_t* depth_row = out.depth.ptr<uint16_t>(v);
+    for (int u = 0; u < W; ++u) {
+      const size_t pix = size_t(v) * W + u;
+      const Mixture mix = m.crosstalk > 0 ? withCrosstalk(mixture, W, H, u, v, m.crosstalk) : mixture[pix];
       if (with_truth) out.amplitude.at<float>(v, u) = float(mix.amplitude);
+      if (mix.amplitude <= 0) continue;
+      const CounterRng rng(seed, frame, pix);
       if (!keepPixel(mix, m, rng, cos_grazing)) continue;
       double z = mix.depth;
       if (multipath && centre[pix].z > 0) {

@@ -16,8 +16,8 @@ using nlohmann::json;
 
 namespace {
 // The daylight preset (see setAmbientPreset).
-constexpr double kDaylightAmbient = 1000, kDaylightAmbientNoise = 0.05, kDaylightMinSnr = 1.25;
-constexpr double kDaylightSnrSpread = 1.19, kDaylightIntensityBias = 0.003;
+constexpr double kDaylightAmbient = 1000, kDaylightAmbientNoise = 0.047, kDaylightMinSnr = 1.25;
+constexpr double kDaylightSnrSpread = 1.34, kDaylightIntensityBias = 0.003, kDaylightCrosstalk = 0.05;
 }  // namespace
 
 double TofSensorModel::axialSigma(double z, double theta) const {
@@ -67,11 +67,12 @@ void TofSensorModel::validate(const std::string& what) const {
   if (!(min_snr >= 0) || min_snr > 100) fail("min_snr must be in [0, 100]");
   if (!(snr_spread > 0) || snr_spread > 100) fail("snr_spread must be in (0, 100]");
   if (!(std::abs(intensity_bias) <= 0.1)) fail("intensity_bias must be within +-0.1 m");
+  if (!(crosstalk >= 0) || crosstalk > 0.25) fail("crosstalk must be in [0, 0.25]");
 }
 
 void TofSensorModel::setAmbientPreset(const std::string& preset) {
   if (preset == "indoor") {
-    ambient = 0, ambient_noise = 0, min_snr = 0, snr_spread = 1, intensity_bias = 0;
+    ambient = 0, ambient_noise = 0, min_snr = 0, snr_spread = 1, intensity_bias = 0, crosstalk = 0;
     return;
   }
   if (preset == "daylight") {
@@ -79,7 +80,7 @@ void TofSensorModel::setAmbientPreset(const std::string& preset) {
     // (../shared/data/kinect-v2-greenhouse/stats.json; bench `sim` shows the fit).
     ambient = kDaylightAmbient, ambient_noise = kDaylightAmbientNoise, min_snr = kDaylightMinSnr;
     snr_spread = kDaylightSnrSpread;
-    intensity_bias = kDaylightIntensityBias;
+    intensity_bias = kDaylightIntensityBias, crosstalk = kDaylightCrosstalk;
     return;
   }
   throw std::invalid_argument("unknown ambient light '" + preset + "' (known: indoor, daylight)");
@@ -124,6 +125,7 @@ TofSensorModel readSensorPreset(const std::filesystem::path& path) {
     m.min_snr = j.value("min_snr", m.min_snr);
     m.snr_spread = j.value("snr_spread", m.snr_spread);
     m.intensity_bias = j.value("intensity_bias", m.intensity_bias);
+    m.crosstalk = j.value("crosstalk", m.crosstalk);
     m.validate("sensor preset");
   } catch (const json::exception& e) {
     throw std::runtime_error(path.string() + ": " + e.what());
@@ -161,6 +163,7 @@ void writeSensorPreset(const std::filesystem::path& path, const TofSensorModel& 
   j["min_snr"] = m.min_snr;
   j["snr_spread"] = m.snr_spread;
   j["intensity_bias"] = m.intensity_bias;
+  j["crosstalk"] = m.crosstalk;
   writeFileAtomic(path, j.dump(2) + "\n");
 }
 

@@ -33,6 +33,10 @@ struct TofSensorModel {
   bool mixed_pixels = true;
   double edge_depth_spread = 0.01;    // m: centre this far off the corners' plane = edge (lateral noise)
 
+  // Optical crosstalk: each pixel adds this share of each 4-neighbour's signal (lens and sensor
+  // scattering, Mure-Dubois & Hügli 2007); it trails flying pixels behind near, bright edges.
+  double crosstalk = 0.0;             // 0 = off
+
   // Multipath: a positive bias where the surface sees other surfaces close by (concave parts).
   double multipath_bias = 0.0;        // m at full exposure; 0 = off
   double multipath_range = 0.25;      // m

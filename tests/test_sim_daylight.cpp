@@ -102,6 +102,34 @@ TEST(DaylightSensor, SpeckleRisesWithDistanceAndDarkness) {
   EXPECT_GT(patch(renderWall(TofSensorModel{}, 3.0, 0.1f, 0.6f), 100).valid_share, 0.99);
 }
 
+TEST(DaylightSensor, CrosstalkTrailsFlyingPixelsBehindANearEdgeAndLeavesAWallAlone) {
+  // A bright plate 1 m away covering the left of the view, a wall 2.5 m behind it: with
+  // crosstalk the dim wall pixels beside the plate's edge are pulled towards it (between).
+  SurfaceModel s = twoToneWall(2.5, 0.5f, 0.5f);
+  TriangleMesh plate;
+  for (const auto& p : {Eigen::Vector3d(1, 0.0, -1), Eigen::Vector3d(1, 2, -1), Eigen::Vector3d(1, 2, 1), Eigen::Vector3d(1, 0.0, 1)})
+    plate.vertices.push_back(p.cast<float>());
+  plate.triangles = {{0, 1, 2}, {0, 2, 3}};
+  s.addPart("plate", plate, {{0.5f, 0.5f, 0.5f}, 0.6f});
+  RayScene scene;
+  scene.add(s, false);
+  scene.commit();
+  const auto T = lookAt(Eigen::Vector3d::Zero(), Eigen::Vector3d(1, 0, 0));
+  TofSensorModel m;  // indoor: no speckle, so only the edge model differs
+  const DepthStatistics plain = computeDepthStatistics(TofSensor(m).render(scene, T, 3, 0).depth);
+  m.crosstalk = 0.05;
+  const DepthStatistics cross = computeDepthStatistics(TofSensor(m).render(scene, T, 3, 0).depth);
+  ASSERT_GT(plain.discontinuity_share, 0.0);
+  EXPECT_GT(cross.flying_share, plain.flying_share + 0.08) << plain.flying_share << " -> " << cross.flying_share;
+  // On the flat wall alone the point-spread function conserves the light: same depths, same noise.
+  TofSensorModel flat;
+  const DepthRender a = renderWall(flat, 1.5, 0.5f, 0.5f);
+  flat.crosstalk = 0.05;
+  const DepthRender b = renderWall(flat, 1.5, 0.5f, 0.5f);
+  EXPECT_NEAR(patch(a, 256).std_mm, patch(b, 256).std_mm, 0.05);
+  EXPECT_NEAR(cv::mean(a.depth)[0], cv::mean(b.depth)[0], 0.5);
+}
+
 TEST(DaylightSensor, FramesAreTheSameForAnyThreadCount) {
   const TofSensorModel m = daylightSensor();
   RayScene scene;
@@ -159,11 +187,11 @@ TEST(DepthStatistics, TheDaylightGreenhouseIsFarWorseThanIndoorsAndNearTheRealRe
   EXPECT_GT(day.isolated_share, 10 * indoor.isolated_share);
   EXPECT_LT(day.valid_share, 0.8 * indoor.valid_share);
   // Against the real recording's figures (../shared/data/kinect-v2-greenhouse/stats.json, quoted
-  // in the realism issue): every statistic within 35 % (the benchmark prints each).
+  // in the realism issue): every statistic within 30 % (the benchmark prints each; 27 % today).
   DepthStatistics real;
   real.valid_share = 0.265, real.discontinuity_share = 0.0593, real.flying_share = 0.497, real.isolated_share = 0.0319;
   real.local_noise_mm = {6.29, 10.44, 10.34, 9.90};
-  EXPECT_LT(worstRelativeError(day, real), 0.35);
+  EXPECT_LT(worstRelativeError(day, real), 0.30);
 }
 
 TEST(DaylightSensor, ThePresetFileHoldsTheBuiltInDaylightValues) {
@@ -174,6 +202,7 @@ TEST(DaylightSensor, ThePresetFileHoldsTheBuiltInDaylightValues) {
   EXPECT_DOUBLE_EQ(file.min_snr, built_in.min_snr);
   EXPECT_DOUBLE_EQ(file.snr_spread, built_in.snr_spread);
   EXPECT_DOUBLE_EQ(file.intensity_bias, built_in.intensity_bias);
+  EXPECT_DOUBLE_EQ(file.crosstalk, built_in.crosstalk);
   TofSensorModel m;
   EXPECT_THROW(m.setAmbientPreset("moonlight"), std::invalid_argument);
 }
