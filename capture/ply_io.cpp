@@ -191,20 +191,28 @@ class PlyParser {
 
 }  // namespace
 
-void writePlyCloud(const std::filesystem::path& path, const PointCloud& cloud) {
+namespace {
+std::string headerComments(const std::string& frame) {
+  std::string s = "comment written by plantrec\ncomment units: metres\n";
+  if (!frame.empty()) s += "comment frame: " + frame + "\n";
+  return s;
+}
+}  // namespace
+
+void writePlyCloud(const std::filesystem::path& path, const PointCloud& cloud, const std::string& frame) {
   const PointCloud c = cloud.finitePoints();
   writeFileAtomic(path, [&](std::ostream& out) {
-    out << "ply\nformat binary_little_endian 1.0\ncomment written by plantrec\n"
+    out << "ply\nformat binary_little_endian 1.0\n" << headerComments(frame)
         << vertexHeader(c.size(), c.hasNormals(), c.hasColors()) << "end_header\n";
     writeVertices(out, c.points, c.hasNormals() ? &c.normals : nullptr, c.hasColors() ? &c.colors : nullptr);
   });
 }
 
-void writePlyMesh(const std::filesystem::path& path, const TriangleMesh& m) {
+void writePlyMesh(const std::filesystem::path& path, const TriangleMesh& m, const std::string& frame) {
   const bool n = m.normals.size() == m.vertices.size() && !m.vertices.empty();
   const bool c = m.colors.size() == m.vertices.size() && !m.vertices.empty();
   writeFileAtomic(path, [&](std::ostream& out) {
-    out << "ply\nformat binary_little_endian 1.0\ncomment written by plantrec\n"
+    out << "ply\nformat binary_little_endian 1.0\n" << headerComments(frame)
         << vertexHeader(m.vertices.size(), n, c) << "element face " << m.triangles.size()
         << "\nproperty list uchar int vertex_indices\nend_header\n";
     writeVertices(out, m.vertices, n ? &m.normals : nullptr, c ? &m.colors : nullptr);

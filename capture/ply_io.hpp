@@ -3,14 +3,16 @@
 #pragma once
 
 #include <filesystem>
+#include <string>
 
 #include "capture/point_cloud.hpp"
 #include "capture/triangle_mesh.hpp"
 
 namespace plantrec {
 
-void writePlyCloud(const std::filesystem::path& path, const PointCloud& cloud);
-void writePlyMesh(const std::filesystem::path& path, const TriangleMesh& mesh);
+// `frame` names the coordinate frame in a header comment ("frame: ..."), beside "units: metres".
+void writePlyCloud(const std::filesystem::path& path, const PointCloud& cloud, const std::string& frame = "");
+void writePlyMesh(const std::filesystem::path& path, const TriangleMesh& mesh, const std::string& frame = "");
 
 // Reads ASCII or binary (little/big endian) PLY: vertex x y z (float or double), optional
 // normals (nx.. or normal_x..), colours (red green blue), faces (vertex_indices/vertex_index).

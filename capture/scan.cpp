@@ -10,6 +10,22 @@ namespace plantrec {
 
 namespace fs = std::filesystem;
 
+const char* rigName(Rig rig) {
+  switch (rig) {
+    case Rig::Orbit: return "orbit";
+    case Rig::Turntable: return "turntable";  // camera fixed, plant turning
+    case Rig::Handheld: return "handheld";
+    case Rig::Unknown: return "unknown";
+  }
+  return "unknown";
+}
+
+Rig rigFromName(const std::string& name) {
+  for (Rig r : {Rig::Orbit, Rig::Turntable, Rig::Handheld, Rig::Unknown})
+    if (name == rigName(r)) return r;
+  throw std::invalid_argument("\"rig\" must be orbit, turntable, handheld or unknown, not \"" + name + "\"");
+}
+
 const char* layoutName(ScanLayout layout) {
   switch (layout) {
     case ScanLayout::Native: return "native";

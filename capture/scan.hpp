@@ -16,6 +16,12 @@ namespace plantrec {
 enum class ScanLayout { Native, Open3D, Tum };
 const char* layoutName(ScanLayout layout);
 
+// How the views were taken: scan.json "rig" ("orbit", "turntable", "handheld", "unknown").
+enum class Rig { Unknown, Orbit, Turntable, Handheld };
+const char* rigName(Rig rig);
+// Throws std::invalid_argument naming the known rigs.
+Rig rigFromName(const std::string& name);
+
 struct FrameFiles {
   int index = 0;
   double timestamp = 0;
@@ -38,7 +44,7 @@ struct Scan {
   double depth_scale = 1000;             // depth units per metre
   double min_depth = 0.0, max_depth = 10.0;  // valid measurement range, metres
   bool mirrored = false;  // images stored mirrored (left-right); the reader un-mirrors them
-  std::string rig = "unknown";  // "orbit", "turntable" (camera fixed, plant turning), "handheld", "unknown"
+  Rig rig = Rig::Unknown;  // scan.json "rig"
   std::vector<FrameFiles> frames;
   std::filesystem::path groundtruth_dir;  // native layout: groundtruth/ if present
 

@@ -56,7 +56,7 @@ Scan detail::readNativeScan(const fs::path& folder) {
       throw std::invalid_argument(std::string("\"format\" must be \"") + kFormat + "\"");
     s.sensor = j.value("sensor", std::string("unknown"));
     s.mirrored = j.value("mirrored", false);
-    s.rig = j.value("rig", std::string("unknown"));
+    s.rig = rigFromName(j.value("rig", std::string("unknown")));
     const json& d = j.at("depth");
     updateIntrinsicsFromJson(d, s.depth_intrinsics);
     s.depth_scale = d.value("scale", 1000.0);
@@ -117,7 +117,7 @@ void writeScanJson(const Scan& s) {
   j["version"] = kVersion;
   j["sensor"] = s.sensor;
   j["mirrored"] = s.mirrored;
-  j["rig"] = s.rig;
+  j["rig"] = rigName(s.rig);
   j["depth"] = intrinsicsToJson(s.depth_intrinsics);
   j["depth"]["scale"] = s.depth_scale;
   j["depth"]["min_depth"] = s.min_depth;

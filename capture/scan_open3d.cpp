@@ -52,7 +52,7 @@ Scan detail::readOpen3DScan(const fs::path& folder) {
   Scan s;
   s.root = folder;
   s.layout = ScanLayout::Open3D;
-  s.sensor = "open3d";
+  s.sensor = "unknown";  // the layout does not record it
   const fs::path intr = folder / "camera_intrinsic.json";
   if (!fs::exists(intr))
     throw std::runtime_error(intr.string() + ": missing. A folder of depth/ (and color/) frames needs its camera: "

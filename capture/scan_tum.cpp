@@ -63,7 +63,7 @@ Scan detail::readTumScan(const fs::path& folder, const ScanOpenOptions& options)
   Scan s;
   s.root = folder;
   s.layout = ScanLayout::Tum;
-  s.sensor = "tum";
+  s.sensor = "unknown";  // the layout does not record it
   s.depth_scale = 5000;
   if (options.intrinsics) {
     s.depth_intrinsics = *options.intrinsics;

@@ -46,7 +46,7 @@ void runCloud(CloudArgs& a) {
     if (!T) throw std::runtime_error(a.scan.folder + ": --world needs a known or ground-truth pose for the frame");
     cloud.transform(*T);
   }
-  writePlyCloud(a.output, cloud);
+  writePlyCloud(a.output, cloud, a.world ? "the scan's world (known or true poses)" : "frame " + std::to_string(a.frame) + "'s camera (x right, y down, z forward)");
   std::cout << "wrote " << a.output << ": " << cloud.size() << " points"
             << (cloud.hasColors() ? ", colour" : "") << (cloud.hasNormals() ? ", normals" : "") << "\n";
 }

@@ -25,11 +25,15 @@ void runInfo(const ScanArgument& arg) {
   const Scan scan = arg.open();
   std::printf("scan         %s\n", folder.c_str());
   std::printf("layout       %s\n", layoutName(scan.layout));
-  std::printf("sensor       %s%s\n", scan.sensor.c_str(), scan.mirrored ? " (images stored mirrored)" : "");
+  const bool native = scan.layout == ScanLayout::Native;
+  std::printf("sensor       %s%s%s\n", scan.sensor.c_str(), native ? "" : " (this layout does not record it)",
+              scan.mirrored ? " (images stored mirrored)" : "");
   std::printf("frames       %zu\n", scan.frames.size());
   std::printf("depth        %s\n", describe(scan.depth_intrinsics).c_str());
-  std::printf("depth scale  %g units per metre, sensor range %.2f-%.2f m\n", scan.depth_scale, scan.min_depth,
-              scan.max_depth);
+  if (native)
+    std::printf("depth scale  %g units per metre, sensor range %.2f-%.2f m\n", scan.depth_scale, scan.min_depth, scan.max_depth);
+  else
+    std::printf("depth scale  %g units per metre; sensor range not recorded by this layout (all depths read)\n", scan.depth_scale);
   if (!scan.hasColor()) std::printf("colour       none\n");
   else if (scan.color_registered) std::printf("colour       registered to the depth image\n");
   else {

@@ -59,6 +59,43 @@ std::optional<TriangleMesh> truthMesh(const std::filesystem::path& dir) {
   return std::nullopt;
 }
 
+// What `reconstruct` prints after the work: views and the groups they fell into, edges, frame,
+// times, model, warnings and advice, then the evaluation against ground truth.
+void printReconstructionSummary(const std::string& folder, const Scan& scan, const Reconstruction& rec, double reconstruction_s,
+                                double total_s, const ReconstructionEvaluation* ev) {
+  int kept = 0, rejected = 0, loops = 0;
+  for (const auto& e : rec.edges) (e.kept ? kept : rejected)++, loops += e.edge.loop_closure;
+  std::printf("reconstruction of %s (%s%s)\n", folder.c_str(), layoutName(scan.layout), rec.turntable ? ", turntable" : "");
+  std::printf("  views          %zu, registered %zu%s\n", scan.frames.size(), rec.components[0].size(),
+              rec.components.size() > 1 ? (": the model is views " + viewList(rec.components[0])).c_str() : "");
+  for (size_t g = 1; g < rec.components.size(); ++g)
+    for (const auto& d : rec.diagnosis.dropped)
+      if (d.group == int(g)) {
+        std::printf("  left out       views %s: %s\n", viewList(rec.components[g]).c_str(), d.reason.c_str());
+        break;
+      }
+  std::printf("  edges          %zu (%d loop closures): %d kept, %d rejected by the pose graph; %zu pairs rejected before it\n",
+              rec.edges.size(), loops, kept, rejected, rec.rejected.size());
+  for (const auto& e : rec.edges)
+    if (!e.kept) std::printf("    rejected     %d -> %d%s\n", e.edge.source, e.edge.target, e.injected ? " (injected)" : "");
+  if (rec.diagnosis.neighbour_angle_deg)
+    std::printf("  neighbours     about %.0f deg apart, %.0f %% overlap (median of the pairs in frame order)\n",
+                *rec.diagnosis.neighbour_angle_deg, 100 * rec.diagnosis.neighbour_overlap.value_or(0));
+  std::printf("  floor          %s\n", rec.floor_views > 0 ? ("one plane for " + std::to_string(rec.floor_views) + " views in the pose graph").c_str()
+                                                            : "not used (turntable, no floor seen, or --no-floor)");
+  std::printf("  frame          %s%s\n", frameDescription(rec.frame.up).c_str(),
+              rec.frame.up == UpSource::None ? ": no floor to find up by" : "");
+  std::printf("  time           %.2f s:", reconstruction_s);
+  for (const auto& t : rec.times) std::printf(" %s %.2f;", t.stage.c_str(), t.seconds);
+  std::printf(" then %s%.2f s", ev ? (ev->ceiling_cloud ? "evaluation, ceiling + writing " : "evaluation + writing ") : "writing ",
+              total_s - reconstruction_s);
+  std::printf("\n  model          %zu cloud points, %zu mesh triangles; %.0f %% of the surface seen by one view only\n",
+              rec.cloud.size(), rec.mesh.triangles.size(), 100 * rec.coverage.seenOnceShare());
+  for (const auto& w : rec.warnings) std::printf("  warning        %s\n", w.c_str());
+  for (const auto& w : rec.diagnosis.advice) std::printf("  advice         %s\n", w.c_str());
+  if (ev) printEvaluation(*ev);
+}
+
 void runReconstruct(const ReconstructArgs& a) {
   refuseOutputOverInput(a.output, a.scan.folder);
   if (a.truncation < 2 * a.tsdf_voxel)
@@ -126,29 +163,7 @@ void runReconstruct(const ReconstructArgs& a) {
   out_folder.commit();
   const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
-  int kept = 0, rejected = 0, loops = 0;
-  for (const auto& e : rec.edges) (e.kept ? kept : rejected)++, loops += e.edge.loop_closure;
-  int registered = 0;
-  for (bool r : rec.registered) registered += r;
-  std::printf("reconstruction of %s (%s%s)\n", a.scan.folder.c_str(), layoutName(scan.layout), rec.turntable ? ", turntable" : "");
-  std::printf("  views          %zu, registered %d%s\n", scan.frames.size(), registered,
-              rec.components.size() > 1 ? (", " + std::to_string(rec.components.size() - 1) + " unregistered group(s)").c_str() : "");
-  std::printf("  edges          %zu (%d loop closures): %d kept, %d rejected by the pose graph\n", rec.edges.size(), loops, kept, rejected);
-  for (const auto& e : rec.edges)
-    if (!e.kept) std::printf("    rejected     %d -> %d%s\n", e.edge.source, e.edge.target, e.injected ? " (injected)" : "");
-  std::printf("  floor          %s\n", rec.floor_views > 0 ? ("one plane for " + std::to_string(rec.floor_views) + " views in the pose graph").c_str()
-                                                            : "not used (turntable, no floor seen, or --no-floor)");
-  std::printf("  frame          %s\n", rec.frame.up == UpSource::Floor
-                                          ? "plant: z up from the floor, origin on the floor under the plant, x towards view 0"
-                                          : rec.frame.up == UpSource::KnownPoses ? "the known poses' (poses.txt)"
-                                                                                 : "view 0's camera (x right, y down, z forward): no floor to find up by");
-  std::printf("  time           %.2f s:", reconstruction_s);
-  for (const auto& t : rec.times) std::printf(" %s %.2f;", t.stage.c_str(), t.seconds);
-  std::printf(" then %s%.2f s", ev ? (ev->ceiling_cloud ? "evaluation, ceiling + writing " : "evaluation + writing ") : "writing ",
-              total - reconstruction_s);
-  std::printf("\n  model          %zu cloud points, %zu mesh triangles\n", rec.cloud.size(), rec.mesh.triangles.size());
-  for (const auto& w : rec.warnings) std::printf("  warning        %s\n", w.c_str());
-  if (ev) printEvaluation(*ev);
+  printReconstructionSummary(a.scan.folder, scan, rec, reconstruction_s, total, ev ? &*ev : nullptr);
   std::string files = "trajectory.log";
   if (!rec.cloud.empty()) files += ", cloud.ply";
   if (!rec.mesh.triangles.empty()) files += ", mesh.ply, mesh.glb";

@@ -52,6 +52,7 @@ nlohmann::json resultJson(const RegistrationResult& r, const std::optional<PoseE
   j["T_target_source"] = T;
   j["verdict"] = verdictName(r.verdict);
   j["reason"] = r.reason;
+  j["cause"] = verdictReasonName(r.cause);
   j["inlier_ratio"] = r.inlier_ratio;
   j["overlap"] = r.overlap;
   j["inlier_rmse_mm"] = 1000 * r.inlier_rmse;
@@ -170,8 +171,8 @@ void runRegister(const RegisterArgs& a) {
   if (!a.output.empty()) {
     PointCloud moved = source;
     moved.transform(r.T_target_source);
-    writePlyCloud(out_folder->path() / "source_aligned.ply", moved);
-    writePlyCloud(out_folder->path() / "target.ply", target);
+    writePlyCloud(out_folder->path() / "source_aligned.ply", moved, "the target's camera (x right, y down, z forward)");
+    writePlyCloud(out_folder->path() / "target.ply", target, "the target's camera (x right, y down, z forward)");
     writeFileAtomic(out_folder->path() / "registration.json", resultJson(r, err).dump(2) + "\n");
     out_folder->commit();
     if (!a.json) std::printf("wrote         %s/{source_aligned,target}.ply, registration.json\n", a.output.c_str());

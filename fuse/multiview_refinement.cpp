@@ -43,10 +43,11 @@ MultiviewRefinementResult refineViewsAgainstModel(const std::vector<const PointC
   for (size_t i = 0; i < n; ++i)
     if (registered[i] && clouds[i] && clouds[i]->hasNormals()) grids[i] = voxelDownsample(*clouds[i], o.voxel);
   const double max_rad = o.max_correction_deg * M_PI / 180;
+  const size_t anchor = size_t(std::find(registered.begin(), registered.end(), true) - registered.begin());
   for (int round = 0; round < o.rounds; ++round) {
     std::vector<Eigen::Isometry3d> next = out.T_world_cam;
     for (size_t i = 0; i < n; ++i) {
-      if (grids[i].empty() || (o.fix_first && i == 0)) continue;
+      if (grids[i].empty() || (o.fix_first && i == anchor)) continue;
       const PointCloud model = modelAround(i, grids, out.T_world_cam, registered, o.overlap_max_angle_deg);
       if (model.size() < 3) continue;
       // ICP of view i onto the model finds A with A p ≈ q' in view i's frame: T_i ← T_i A.

@@ -26,7 +26,7 @@ struct MultiviewRefinementOptions {
   // A correction larger than this is not a refinement: the view keeps the graph's pose.
   double max_correction_deg = 1.0;
   double max_correction_m = 0.01;
-  bool fix_first = true;            // view 0 holds the gauge (no known poses)
+  bool fix_first = true;            // the first registered view holds the gauge (no known poses)
 };
 
 struct MultiviewRefinementResult {

@@ -70,8 +70,10 @@ PlantFrame plantFrameFromFloor(const std::vector<Eigen::Isometry3d>& T, const st
   }
   const Eigen::Vector3d centre = median(u) * a + median(v) * b;
   const Eigen::Vector3d origin = centre - (up.dot(centre) + d) * up;  // on the floor (n·x + d = 0)
-  // x towards the first camera, in the floor plane; y = z × x.
-  const Eigen::Vector3d to_cam = (T[0].translation() - origin) - (T[0].translation() - origin).dot(up) * up;
+  // x towards the model's first camera, in the floor plane; y = z × x.
+  const size_t first = size_t(std::find(registered.begin(), registered.end(), true) - registered.begin());
+  const Eigen::Vector3d c0 = T[first < T.size() ? first : 0].translation();
+  const Eigen::Vector3d to_cam = (c0 - origin) - (c0 - origin).dot(up) * up;
   const Eigen::Vector3d x = to_cam.norm() > 1e-9 ? Eigen::Vector3d(to_cam.normalized()) : a, y = up.cross(x);
   Eigen::Matrix3d R;
   R.row(0) = x.transpose(), R.row(1) = y.transpose(), R.row(2) = up.transpose();

@@ -12,6 +12,16 @@ namespace plantrec {
 using detail::PreparedScan;
 using detail::PreparedView;
 
+namespace {
+// The groups of views, the one the model is built from first: the largest (a stable sort keeps
+// view 0's group ahead of an equal one). A scan whose first view failed still makes a model of
+// the views that agree.
+std::vector<std::vector<int>> modelGroupFirst(std::vector<std::vector<int>> groups) {
+  std::stable_sort(groups.begin(), groups.end(), [](const auto& a, const auto& b) { return a.size() > b.size(); });
+  return groups;
+}
+}  // namespace
+
 Reconstruction reconstructScan(const Scan& scan, const ReconstructionOptions& o, const std::vector<PoseGraphEdge>& extra) {
   const size_t n = scan.frames.size();
   if (n < 2) throw std::runtime_error(scan.root.string() + ": a reconstruction needs at least two frames (the scan has " +
@@ -50,6 +60,12 @@ Reconstruction reconstructScan(const Scan& scan, const ReconstructionOptions& o,
     e.pairwise = r;
     rec.edges.push_back(e);
   };
+  auto rejectPair = [&](size_t src, size_t tgt, const RegistrationResult& r, bool loop) {
+    ReconstructionEdge e;
+    e.edge.source = int(src), e.edge.target = int(tgt), e.edge.loop_closure = loop;
+    e.pairwise = r;
+    rec.rejected.push_back(e);
+  };
 
   // 2. Odometry along the frame order; the previous step is the guess for the next.
   std::vector<Eigen::Isometry3d> T(n, Eigen::Isometry3d::Identity());
@@ -61,6 +77,7 @@ Reconstruction reconstructScan(const Scan& scan, const ReconstructionOptions& o,
       step = r.T_target_source;
       T[i] = T[i - 1] * r.T_target_source;
     } else {
+      rejectPair(i, i - 1, r, false);
       T[i] = T[i - 1] * step.value_or(Eigen::Isometry3d::Identity());
       rec.warnings.push_back("odometry " + std::to_string(i) + " -> " + std::to_string(i - 1) + " " +
                              verdictName(r.verdict) + ": " + r.reason);
@@ -84,6 +101,7 @@ Reconstruction reconstructScan(const Scan& scan, const ReconstructionOptions& o,
     const auto [i, j] = candidates[c];
     const RegistrationResult r = registerViews(i, j, Eigen::Isometry3d(T[j].inverse() * T[i]));
     if (usable(r)) addEdge(i, j, r, true);
+    else rejectPair(i, j, r, true);
     progress("loop candidates", int(c) + 1, int(candidates.size()));  // tried; the summary counts those kept
   }
   for (const auto& e : extra) {
@@ -107,9 +125,14 @@ Reconstruction reconstructScan(const Scan& scan, const ReconstructionOptions& o,
   }
   const PoseGraphResult g = optimizePoseGraph(T, edges, go);
   rec.T_world_cam = g.T_world_cam;
-  rec.components = g.components;
+  rec.components = modelGroupFirst(g.components);
   rec.registered.assign(n, false);
-  for (int v : g.components[0]) rec.registered[size_t(v)] = true;
+  for (int v : rec.components[0]) rec.registered[size_t(v)] = true;
+  // The model's first view anchors the world when view 0 is not in it.
+  if (const int anchor = rec.components[0].front(); anchor != 0 && !scan.hasKnownPoses()) {
+    const Eigen::Isometry3d A = rec.T_world_cam[size_t(anchor)].inverse();
+    for (auto& P : rec.T_world_cam) P = A * P;
+  }
   for (size_t e = 0; e < rec.edges.size(); ++e) rec.edges[e].kept = g.edge_kept[e];
   for (size_t i = 0; i < n; ++i) rec.floor_views += g.floor_kept[i] && rec.registered[i];
   clock.lap("pose graph");
@@ -146,6 +169,7 @@ Reconstruction reconstructScan(const Scan& scan, const ReconstructionOptions& o,
     rec.cloud.transform(rec.frame.T_plant_world);
     rec.mesh.transform(rec.frame.T_plant_world);
   }
+  rec.diagnosis = diagnoseCapture(rec, o.mesh_min_views);
   return rec;
 }
 

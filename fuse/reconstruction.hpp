@@ -10,6 +10,7 @@
 
 #include "capture/scan.hpp"
 #include "capture/view_preprocessing.hpp"
+#include "fuse/capture_diagnosis.hpp"
 #include "fuse/multiview_refinement.hpp"
 #include "fuse/plant_frame.hpp"
 #include "fuse/pose_graph.hpp"
@@ -68,17 +69,22 @@ struct ReconstructionEdge {
 
 struct Reconstruction {
   // Per view. The world is the plant frame (z up, origin on the floor under the plant, x
-  // towards view 0; fuse/plant_frame.hpp) when the floor gave the up direction, else view 0's
+  // towards the model's first view; fuse/plant_frame.hpp) when the floor gave the up direction, else that view's
   // camera frame, or the frame of the known poses. `frame` says which, and how it was found.
   std::vector<Eigen::Isometry3d> T_world_cam;
-  PlantFrame frame;  // T_plant_world maps view 0's camera frame (the registration's world) into it
-  std::vector<bool> registered;                // in view 0's component of the pose graph
-  std::vector<ReconstructionEdge> edges;
+  PlantFrame frame;  // T_plant_world maps the model's first camera frame (the registration's world) into it
+  std::vector<bool> registered;                // in the model's group (components[0])
+  std::vector<ReconstructionEdge> edges;      // usable pairs: the pose graph's edges
+  std::vector<ReconstructionEdge> rejected;   // pairs tried whose verdict kept them out of the graph
+  // Groups of views the pose graph's kept edges connect; [0] made the model: the largest (of
+  // equal ones, the one with the lowest view). Its first view is the world's anchor.
   std::vector<std::vector<int>> components;
   int floor_views = 0;                         // registered views whose floor plane the pose graph used
   bool turntable = false;
   PointCloud cloud;
   TriangleMesh mesh;
+  SurfaceCoverage coverage;  // of the fused surface by the registered views
+  CaptureDiagnosis diagnosis;  // views left out and why, neighbours' separation, advice
   std::vector<StageTime> times;
   std::vector<std::string> warnings;
 };

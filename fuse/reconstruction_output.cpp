@@ -8,6 +8,44 @@
 #include "capture/trajectory.hpp"
 
 namespace plantrec {
+namespace {
+
+// Pairwise registrations: the pose graph's edges (`graph`: with `kept`) or the pairs rejected
+// before it.
+nlohmann::json edgesJson(const std::vector<ReconstructionEdge>& list, bool graph) {
+  auto edges = nlohmann::json::array();
+  for (const auto& e : list) {
+    nlohmann::json ej{{"source", e.edge.source},
+                      {"target", e.edge.target},
+                      {"loop_closure", e.edge.loop_closure},
+                      {"verdict", e.injected ? "injected" : verdictName(e.pairwise.verdict)}};
+    if (graph) ej["kept"] = e.kept, ej["injected"] = e.injected;
+    if (!e.injected) {
+      ej["cause"] = verdictReasonName(e.pairwise.cause);
+      ej["reason"] = e.pairwise.reason;
+      ej["rotation_deg"] = Eigen::AngleAxisd(e.pairwise.T_target_source.rotation()).angle() * 180 / M_PI;
+      ej["inlier_ratio"] = e.pairwise.inlier_ratio;
+      ej["inlier_rmse_mm"] = 1000 * e.pairwise.inlier_rmse;
+      ej["overlap"] = e.pairwise.overlap;
+      ej["free_space_violation"] = e.pairwise.free_space_violation;
+      ej["stability"] = e.pairwise.stability;
+      ej["seconds"] = e.pairwise.totalSeconds();
+    }
+    edges.push_back(ej);
+  }
+  return edges;
+}
+
+}  // namespace
+
+std::string frameDescription(UpSource up) {
+  switch (up) {
+    case UpSource::Floor: return "plant (z up from the floor, origin on the floor under the plant, x towards the model's first view)";
+    case UpSource::KnownPoses: return "the known poses' (poses.txt)";
+    case UpSource::None: break;
+  }
+  return "the model's first camera (x right, y down, z forward)";
+}
 
 nlohmann::json reconstructionReport(const Reconstruction& rec, const Scan& scan) {
   nlohmann::json j;
@@ -20,6 +58,7 @@ nlohmann::json reconstructionReport(const Reconstruction& rec, const Scan& scan)
   for (int r = 0; r < 4; ++r)
     for (int c = 0; c < 4; ++c) T.push_back(rec.frame.T_plant_world.matrix()(r, c));
   j["frame"] = {{"name", rec.frame.up == UpSource::Floor ? "plant" : rec.frame.up == UpSource::KnownPoses ? "known poses" : "first camera"},
+                {"description", frameDescription(rec.frame.up)},
                 {"up_from", upSourceName(rec.frame.up)},
                 {"units", "metres"},
                 {"T_frame_firstcam", T}};
@@ -28,26 +67,16 @@ nlohmann::json reconstructionReport(const Reconstruction& rec, const Scan& scan)
     if (!rec.registered[i]) unregistered.push_back(int(i));
   j["unregistered_views"] = unregistered;
   j["components"] = rec.components;
+  auto& dropped = j["dropped_views"] = nlohmann::json::array();
+  for (const auto& d : rec.diagnosis.dropped) dropped.push_back({{"view", d.view}, {"group", d.group}, {"reason", d.reason}});
+  j["coverage"] = {{"surface_seen_once_share", rec.coverage.seenOnceShare()}};
+  if (rec.diagnosis.neighbour_angle_deg)
+    j["neighbours"] = {{"angle_deg", *rec.diagnosis.neighbour_angle_deg}, {"overlap", rec.diagnosis.neighbour_overlap.value_or(0)}};
+  j["advice"] = rec.diagnosis.advice;
   auto& times = j["times"] = nlohmann::json::object();
   for (const auto& t : rec.times) times[t.stage] = t.seconds;
-  auto& edges = j["edges"] = nlohmann::json::array();
-  for (const auto& e : rec.edges) {
-    nlohmann::json ej{{"source", e.edge.source},
-                      {"target", e.edge.target},
-                      {"loop_closure", e.edge.loop_closure},
-                      {"kept", e.kept},
-                      {"injected", e.injected},
-                      {"verdict", e.injected ? "injected" : verdictName(e.pairwise.verdict)}};
-    if (!e.injected) {
-      ej["inlier_ratio"] = e.pairwise.inlier_ratio;
-      ej["inlier_rmse_mm"] = 1000 * e.pairwise.inlier_rmse;
-      ej["overlap"] = e.pairwise.overlap;
-      ej["free_space_violation"] = e.pairwise.free_space_violation;
-      ej["stability"] = e.pairwise.stability;
-      ej["seconds"] = e.pairwise.totalSeconds();
-    }
-    edges.push_back(ej);
-  }
+  j["edges"] = edgesJson(rec.edges, true);
+  j["rejected_pairs"] = edgesJson(rec.rejected, false);
   j["warnings"] = rec.warnings;
   j["cloud_points"] = rec.cloud.size();
   j["mesh_triangles"] = rec.mesh.triangles.size();
@@ -58,9 +87,10 @@ void writeReconstruction(const std::filesystem::path& out, const Reconstruction&
                          const nlohmann::json* evaluation, const nlohmann::json* provenance) {
   std::filesystem::create_directories(out);
   writeRedwoodLog(out / "trajectory.log", rec.T_world_cam);
-  if (!rec.cloud.empty()) writePlyCloud(out / "cloud.ply", rec.cloud);
+  const std::string frame = frameDescription(rec.frame.up);
+  if (!rec.cloud.empty()) writePlyCloud(out / "cloud.ply", rec.cloud, frame);
   if (!rec.mesh.triangles.empty()) {
-    writePlyMesh(out / "mesh.ply", rec.mesh);
+    writePlyMesh(out / "mesh.ply", rec.mesh, frame);
     SurfaceModel model;
     model.addPart("plant", rec.mesh, {});
     writeGlb(out / "mesh.glb", model);

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <filesystem>
+#include <string>
 #include <nlohmann/json_fwd.hpp>
 
 #include "fuse/reconstruction.hpp"
@@ -15,5 +16,8 @@ void writeReconstruction(const std::filesystem::path& out, const Reconstruction&
                          const nlohmann::json* evaluation, const nlohmann::json* provenance = nullptr);
 
 nlohmann::json reconstructionReport(const Reconstruction& rec, const Scan& scan);
+
+// The outputs' frame in words (PLY header comments, the summary).
+std::string frameDescription(UpSource up);
 
 }  // namespace plantrec

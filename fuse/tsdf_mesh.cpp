@@ -1,5 +1,6 @@
 // TsdfVolume::extractMesh: marching tetrahedra over both sides' TSDFs, then welding.
 #include <algorithm>
+#include <cmath>
 #include <unordered_map>
 #include <vector>
 
@@ -8,6 +9,22 @@
 namespace plantrec {
 
 using namespace detail;
+
+SurfaceCoverage TsdfVolume::surfaceCoverage() const {
+  const Impl& s = *impl_;
+  // t = sdf / truncation: within half a voxel of the surface.
+  const float near = float(0.5 * s.o.voxel / s.o.truncation);
+  SurfaceCoverage c;
+  for (const Eigen::Vector3i& b : s.order)
+    for (int i = 0; i < kVoxels; ++i) {
+      const Voxel* x = s.voxel(b * kB + voxelInBlock(i));
+      for (int side = 0; x && side < (s.o.two_sided ? 2 : 1); ++side) {
+        if (x->weight[side] == 0.f || x->views[side] == 0 || std::abs(x->tsdf[side]) > near) continue;
+        (x->views[side] == 1 ? c.seen_once : c.seen_more)++;
+      }
+    }
+  return c;
+}
 
 TriangleMesh TsdfVolume::extractMesh(int min_views) const {
   const Impl& s = *impl_;

@@ -21,6 +21,13 @@ struct TsdfOptions {
   bool two_sided = true;
 };
 
+// How many views saw the surface: voxels within half a voxel of a zero crossing, per side,
+// counted by the views that saw them near the surface.
+struct SurfaceCoverage {
+  size_t seen_once = 0, seen_more = 0;
+  double seenOnceShare() const { return seen_once + seen_more ? double(seen_once) / double(seen_once + seen_more) : 0.0; }
+};
+
 class TsdfVolume {
  public:
   // Throws std::invalid_argument for an impossible voxel, truncation or depth limit.
@@ -34,6 +41,7 @@ class TsdfVolume {
   // Zero crossings of both sides' TSDFs where every corner was seen near the surface (within
   // the truncation) by at least `min_views` frames.
   TriangleMesh extractMesh(int min_views = 1) const;
+  SurfaceCoverage surfaceCoverage() const;
   size_t blockCount() const;
 
  private:

@@ -30,7 +30,7 @@ PreparedScan prepareViews(const Scan& scan, const ReconstructionOptions& o, Reco
   // A fixed camera (turntable): what stays in place from frame to frame (pot, turntable, room)
   // goes; only what moves is registered and fused. (Detecting it from the images is not safe:
   // in an orbit at one height a centred, round pot also looks the same in every frame.)
-  ps.turntable = o.static_background.value_or(scan.rig == "turntable");
+  ps.turntable = o.static_background.value_or(scan.rig == Rig::Turntable);
   if (ps.turntable) {
     std::vector<Frame> frames;
     for (const auto& v : views) frames.push_back(v.frame);
@@ -148,6 +148,7 @@ void fuseViews(const Scan& scan, const std::vector<PreparedView>& views, const R
     if (o.progress) o.progress("fusion", int(i) + 1, int(n));
   }
   rec.mesh = volume.extractMesh(o.mesh_min_views);
+  rec.coverage = volume.surfaceCoverage();
   clock.lap("tsdf + mesh");
   // The views' normals face their own cameras; moved with the points they stay outward-facing.
   rec.cloud = removeStatisticalOutliers(voxelDownsample(merged, o.cloud_voxel), 20, 2.0);

@@ -8,10 +8,6 @@
 #include "register/voxel_hash_map.hpp"
 
 namespace plantrec {
-namespace {
-const char* const kLowInlierRatio = "low inlier ratio over the overlap";
-const char* const kNormalsPartlyDisagree = "surface orientations partly disagree";
-}  // namespace
 
 Eigen::Matrix<double, 6, 6> informationMatrix(const std::vector<Eigen::Vector3f>& q) {
   Eigen::Matrix<double, 6, 6> I = Eigen::Matrix<double, 6, 6>::Zero();
@@ -78,7 +74,7 @@ double FreeSpaceTest::violation(const std::vector<Eigen::Vector3f>& pts) const {
 
 bool uncertainOnlyThroughNoise(const RegistrationResult& r) {
   return r.verdict == Verdict::Uncertain &&
-         (r.reason == kLowInlierRatio || r.reason == kNormalsPartlyDisagree);
+         (r.cause == VerdictReason::LowInlierRatio || r.cause == VerdictReason::NormalsPartlyDisagree);
 }
 
 void assessAlignment(const PointCloud& source, const PointCloud& target, const QualityOptions& o, RegistrationResult& r,
@@ -86,11 +82,12 @@ void assessAlignment(const PointCloud& source, const PointCloud& target, const Q
   r.inliers = 0;
   r.inlier_ratio = r.overlap = r.inlier_rmse = r.normal_agreement = 0;
   r.information.setZero();
-  auto fail = [&](Verdict v, const std::string& why) {
+  auto fail = [&](Verdict v, VerdictReason cause, const std::string& why) {
     r.verdict = v;
+    r.cause = cause;
     r.reason = why;
   };
-  if (source.size() < o.min_inliers || target.size() < o.min_inliers) return fail(Verdict::Failed, "too few points to register");
+  if (source.size() < o.min_inliers || target.size() < o.min_inliers) return fail(Verdict::Failed, VerdictReason::TooFewPoints, "too few points to register");
   const VoxelHashMap map(target.points, o.overlap_distance);
   const Eigen::Isometry3f T = r.T_target_source.cast<float>();
   const Eigen::Matrix3f R = T.linear();
@@ -130,19 +127,20 @@ void assessAlignment(const PointCloud& source, const PointCloud& target, const Q
   // Degenerate geometry (a plane, a line) leaves directions of the pose unconstrained.
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> eig(r.information);
   const double lmin = eig.eigenvalues().minCoeff(), lmax = eig.eigenvalues().maxCoeff();
-  if (r.inliers < o.min_inliers) return fail(Verdict::Failed, "too few inliers (" + std::to_string(r.inliers) + ")");
-  if (r.overlap < o.min_overlap) return fail(Verdict::Failed, "the clouds barely overlap");
-  if (r.inlier_ratio < o.min_inlier_ratio) return fail(Verdict::Failed, "few points of the overlap coincide");
-  if (r.normal_agreement < o.min_normal_agreement) return fail(Verdict::Failed, "surface orientations disagree");
-  if (!(lmax > 0) || lmin < 1e-9 * lmax) return fail(Verdict::Failed, "degenerate geometry: the pose is not constrained");
+  if (r.inliers < o.min_inliers) return fail(Verdict::Failed, VerdictReason::TooFewInliers, "too few inliers (" + std::to_string(r.inliers) + ")");
+  if (r.overlap < o.min_overlap) return fail(Verdict::Failed, VerdictReason::BarelyOverlap, "the clouds barely overlap");
+  if (r.inlier_ratio < o.min_inlier_ratio) return fail(Verdict::Failed, VerdictReason::FewPointsCoincide, "few points of the overlap coincide");
+  if (r.normal_agreement < o.min_normal_agreement) return fail(Verdict::Failed, VerdictReason::NormalsDisagree, "surface orientations disagree");
+  if (!(lmax > 0) || lmin < 1e-9 * lmax) return fail(Verdict::Failed, VerdictReason::Degenerate, "degenerate geometry: the pose is not constrained");
   if (r.free_space_violation > o.max_free_space)
-    return fail(Verdict::Failed, "the target camera saw through the moved source (free-space violation)");
-  if (r.inlier_ratio < o.ok_inlier_ratio) return fail(Verdict::Uncertain, kLowInlierRatio);
-  if (r.overlap < o.ok_overlap) return fail(Verdict::Uncertain, "small overlap");
-  if (r.normal_agreement < o.ok_normal_agreement) return fail(Verdict::Uncertain, kNormalsPartlyDisagree);
-  if (lmin < 1e-4 * lmax) return fail(Verdict::Uncertain, "weakly constrained geometry");
-  if (r.free_space_violation > o.ok_free_space) return fail(Verdict::Uncertain, "some free-space violation");
+    return fail(Verdict::Failed, VerdictReason::SeenThrough, "the target camera saw through the moved source (free-space violation)");
+  if (r.inlier_ratio < o.ok_inlier_ratio) return fail(Verdict::Uncertain, VerdictReason::LowInlierRatio, "low inlier ratio over the overlap");
+  if (r.overlap < o.ok_overlap) return fail(Verdict::Uncertain, VerdictReason::SmallOverlap, "small overlap");
+  if (r.normal_agreement < o.ok_normal_agreement) return fail(Verdict::Uncertain, VerdictReason::NormalsPartlyDisagree, "surface orientations partly disagree");
+  if (lmin < 1e-4 * lmax) return fail(Verdict::Uncertain, VerdictReason::WeaklyConstrained, "weakly constrained geometry");
+  if (r.free_space_violation > o.ok_free_space) return fail(Verdict::Uncertain, VerdictReason::SomeFreeSpaceViolation, "some free-space violation");
   r.verdict = Verdict::Ok;
+  r.cause = VerdictReason::None;
   r.reason.clear();
 }
 

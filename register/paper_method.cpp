@@ -78,6 +78,7 @@ RegistrationResult registerPaper(const PointCloud& source, const PointCloud& tar
   const auto ks = narfKeypoints(*src), kt = narfKeypoints(*tgt);
   clock.lap("narf keypoints");
   if (ks->size() < 3 || kt->size() < 3) {
+    r.cause = VerdictReason::TooFewKeypoints;
     r.reason = "too few NARF keypoints (" + std::to_string(ks->size()) + ", " + std::to_string(kt->size()) + ")";
     return r;
   }

@@ -50,10 +50,12 @@ RegistrationResult registerPair(const PointCloud& source_in, const PointCloud& t
   r.method = registrationMethodName(o.method);
   const PointCloud source = source_in.finitePoints(), target = target_in.finitePoints();
   if (source.empty() || target.empty()) {
+    r.cause = VerdictReason::EmptyCloud;
     r.reason = source.empty() ? "the source cloud is empty" : "the target cloud is empty";
     return r;
   }
   if (o.initial_guess && !o.initial_guess->matrix().allFinite()) {
+    r.cause = VerdictReason::NonFiniteGuess;
     r.reason = "the initial guess is not finite";
     return r;
   }

@@ -11,6 +11,28 @@ const char* verdictName(Verdict v) {
   return "?";
 }
 
+const char* verdictReasonName(VerdictReason r) {
+  switch (r) {
+    case VerdictReason::None: return "none";
+    case VerdictReason::EmptyCloud: return "empty_cloud";
+    case VerdictReason::NonFiniteGuess: return "non_finite_guess";
+    case VerdictReason::TooFewKeypoints: return "too_few_keypoints";
+    case VerdictReason::TooFewPoints: return "too_few_points";
+    case VerdictReason::TooFewInliers: return "too_few_inliers";
+    case VerdictReason::BarelyOverlap: return "barely_overlap";
+    case VerdictReason::FewPointsCoincide: return "few_points_coincide";
+    case VerdictReason::NormalsDisagree: return "normals_disagree";
+    case VerdictReason::Degenerate: return "degenerate";
+    case VerdictReason::SeenThrough: return "seen_through";
+    case VerdictReason::LowInlierRatio: return "low_inlier_ratio";
+    case VerdictReason::SmallOverlap: return "small_overlap";
+    case VerdictReason::NormalsPartlyDisagree: return "normals_partly_disagree";
+    case VerdictReason::WeaklyConstrained: return "weakly_constrained";
+    case VerdictReason::SomeFreeSpaceViolation: return "some_free_space_violation";
+  }
+  return "?";
+}
+
 double RegistrationResult::totalSeconds() const {
   double s = 0;
   for (const auto& t : times) s += t.seconds;

@@ -11,6 +11,28 @@ namespace plantrec {
 enum class Verdict { Ok, Uncertain, Failed };
 const char* verdictName(Verdict v);
 
+// Why a verdict is not ok: callers decide on this, never on the text (`reason`, for people).
+enum class VerdictReason {
+  None,                   // ok
+  EmptyCloud,             // input
+  NonFiniteGuess,
+  TooFewKeypoints,        // the paper's method
+  TooFewPoints,           // failed
+  TooFewInliers,
+  BarelyOverlap,
+  FewPointsCoincide,
+  NormalsDisagree,
+  Degenerate,
+  SeenThrough,            // free-space violation
+  LowInlierRatio,         // uncertain
+  SmallOverlap,
+  NormalsPartlyDisagree,
+  WeaklyConstrained,
+  SomeFreeSpaceViolation,
+};
+// A short stable name (report.json): "low_inlier_ratio", ...
+const char* verdictReasonName(VerdictReason r);
+
 struct StageTime {
   std::string stage;
   double seconds = 0;
@@ -34,7 +56,8 @@ struct RegistrationResult {
   Eigen::Matrix<double, 6, 6> information = Eigen::Matrix<double, 6, 6>::Zero();  // (rotation, translation)
   int iterations = 0;        // refinement iterations, all scales
   Verdict verdict = Verdict::Failed;
-  std::string reason;        // why the verdict is not ok
+  VerdictReason cause = VerdictReason::None;  // why the verdict is not ok
+  std::string reason;        // the same in words, with figures where they help
   std::string method;
   std::vector<StageTime> times;
   double totalSeconds() const;

@@ -88,7 +88,7 @@ Scan simulateScan(const SurfaceModel& plant, const PlantTraits* traits, const Sc
   const int plant_first = sim_scene.plant_first, plant_end = sim_scene.plant_end;
 
   Scan meta = simulatedScanMetadata(m, o.registered_color);
-  meta.rig = turntable ? "turntable" : (o.orbit->jitter_position > 0 || o.orbit->jitter_aim_deg > 0 ? "handheld" : "orbit");
+  meta.rig = turntable ? Rig::Turntable : (o.orbit->jitter_position > 0 || o.orbit->jitter_aim_deg > 0 ? Rig::Handheld : Rig::Orbit);
   fs::create_directories(out);
   ScanWriter writer(out, meta, ".jpg");
   const fs::path gt = out / "groundtruth";
@@ -129,7 +129,7 @@ Scan simulateScan(const SurfaceModel& plant, const PlantTraits* traits, const Sc
   }
   writeRedwoodLog(gt / "trajectory.log", truth);
   writeGlb(gt / "mesh.glb", plant);
-  writePlyMesh(gt / "mesh.ply", plant.mesh);
+  writePlyMesh(gt / "mesh.ply", plant.mesh, "plant (z up, the soil's centre at the origin)");
   if (traits) writeTraitsJson(gt / "traits.json", *traits);
   return writer.finish();
 }

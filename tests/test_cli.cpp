@@ -207,3 +207,23 @@ TEST(Cli, TheReportRecordsTheRunAndEvaluateKeepsTheCeiling) {
   EXPECT_NE(after.find("\"ceiling_cloud\""), std::string::npos) << "evaluate dropped the ceiling";
   EXPECT_NE(after.find("\"command_line\""), std::string::npos);
 }
+
+TEST(Cli, ASparseScanIsToldWhatTheMeshMissesAndTheFilesSayTheirFrameAndUnits) {
+  // Four views 90 degrees apart register on a clean scan, but most of the plant is seen once:
+  // the summary says how much, and advises; the PLY headers carry units and frame.
+  test::TempDir dir("cli-sparse");
+  ASSERT_EQ(test::runPlantrec("simulate --views 4 --rings 0.8 -o '" + (dir / "s").string() + "'").exit_code, 0);
+  const auto r = test::runPlantrec("reconstruct '" + (dir / "s").string() + "' -o '" + (dir / "o").string() + "' --no-ceiling");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("of the surface seen by one view only"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("advice"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("neighbours     about 90 deg apart"), std::string::npos) << r.output;
+  const std::string report = readFileBytes(dir / "o" / "report.json");
+  for (const char* key : {"\"surface_seen_once_share\"", "\"dropped_views\"", "\"advice\"", "\"rejected_pairs\"", "\"cause\""})
+    EXPECT_NE(report.find(key), std::string::npos) << key;
+  for (const char* file : {"mesh.ply", "cloud.ply"}) {
+    const std::string ply = readFileBytes(dir / "o" / file).substr(0, 400);
+    EXPECT_NE(ply.find("comment units: metres"), std::string::npos) << file;
+    EXPECT_NE(ply.find("comment frame: plant"), std::string::npos) << file;
+  }
+}

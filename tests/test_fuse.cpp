@@ -320,7 +320,7 @@ TEST(Reconstruction, ATurntableScanKeepsThePotAndStalkThatLookStaticAboutTheAxis
   // under the pot does not.
   test::TempDir dir("fuse-turntable");
   const Scan scan = turntableScan(dir.path(), 23, 12);
-  ASSERT_EQ(scan.rig, "turntable");
+  ASSERT_EQ(scan.rig, Rig::Turntable);
   const auto truth = truthOf(scan);
   ReconstructionOptions without;
   without.restore_axis = false;
@@ -388,6 +388,49 @@ TEST(Reconstruction, AViewThatSharesNothingIsReportedUnregistered) {
   EXPECT_FALSE(rec.registered.back());
   EXPECT_GE(rec.components.size(), 2u);
   for (size_t i = 0; i + 1 < rec.registered.size(); ++i) EXPECT_TRUE(rec.registered[i]) << i;
+}
+
+TEST(Reconstruction, WhenTheFirstViewFailsTheLargestGroupMakesTheModelAndTheReportSaysWhy) {
+  // A stray frame (a box nothing else saw) as view 0, then the orbit scan: the eight views that
+  // agree make the model, anchored at their first; view 0 is left out with the pairs tried.
+  test::TempDir dir("fuse-stray-first");
+  fs::copy(orbitScan(), dir.path(), fs::copy_options::recursive);
+  Scan s = openScan(dir.path());
+  FrameFiles stray = s.frames.front();
+  stray.depth = dir / "depth/stray.png";
+  stray.color.clear();
+  cv::Mat box(424, 512, CV_16UC1, cv::Scalar(0));
+  box(cv::Rect(100, 100, 200, 150)).setTo(1500);
+  writeImageAtomic(stray.depth, box);
+  s.frames.insert(s.frames.begin(), stray);
+  for (auto& f : s.frames) f.color.clear();
+  const Reconstruction rec = reconstructScan(s, ReconstructionOptions{});
+  ASSERT_GE(rec.components.size(), 2u);
+  EXPECT_EQ(rec.components[0].size(), s.frames.size() - 1);
+  EXPECT_FALSE(rec.registered[0]);
+  EXPECT_EQ(rec.frame.up, UpSource::Floor);
+  ASSERT_EQ(rec.diagnosis.dropped.size(), 1u);
+  EXPECT_EQ(rec.diagnosis.dropped[0].view, 0);
+  EXPECT_FALSE(rec.diagnosis.dropped[0].reason.empty());
+  const auto ev = trajectoryError(rec.T_world_cam, truthOf(s), rec.registered);
+  EXPECT_LT(ev.max_rotation_deg, 0.5);
+  EXPECT_LT(ev.max_translation_mm, 3.0);
+}
+
+TEST(Reconstruction, CoverageCountsTheSurfaceOneViewSaw) {
+  // Eight views 45 degrees apart see most of the plant twice; two of them, 90 degrees apart,
+  // see most of it once — and the diagnosis advises more views.
+  Scan all = openScan(orbitScan());
+  const Reconstruction full = reconstructScan(all, ReconstructionOptions{});
+  Scan two = all;
+  two.frames = {all.frames[0], all.frames[2]};
+  const Reconstruction sparse = reconstructScan(two, ReconstructionOptions{});
+  EXPECT_LT(full.coverage.seenOnceShare(), 0.3);
+  EXPECT_GT(sparse.coverage.seenOnceShare(), full.coverage.seenOnceShare() + 0.2);
+  bool advised = false;
+  for (const auto& a : sparse.diagnosis.advice) advised |= a.find("seen by one view only") != std::string::npos;
+  EXPECT_TRUE(advised);
+  EXPECT_TRUE(full.diagnosis.advice.empty());
 }
 
 TEST(Reconstruction, RedwoodFramesComeOutNearTheirGroundTruth) {

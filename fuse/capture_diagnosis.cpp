@@ -1,0 +1,99 @@
+#include "fuse/capture_diagnosis.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "fuse/reconstruction.hpp"
+
+namespace plantrec {
+
+std::string viewList(const std::vector<int>& views) {
+  std::string s = "[";
+  for (size_t i = 0; i < views.size(); ++i) s += (i ? ", " : "") + std::to_string(views[i]);
+  return s + "]";
+}
+
+namespace {
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+}
+
+std::string pairText(const ReconstructionEdge& e) {
+  return std::to_string(e.edge.source) + " -> " + std::to_string(e.edge.target) + " " + verdictName(e.pairwise.verdict) +
+         (e.pairwise.reason.empty() ? "" : " (" + e.pairwise.reason + ")");
+}
+
+// Why the views of group g (not the model's) were left out: the pairs tried between them and
+// the model, rejected by their verdict or by the pose graph.
+std::string whyLeftOut(const Reconstruction& rec, int g) {
+  std::vector<bool> in_group(rec.registered.size(), false);
+  for (int v : rec.components[size_t(g)]) in_group[size_t(v)] = true;
+  auto across = [&](const ReconstructionEdge& e) {
+    const bool a = in_group[size_t(e.edge.source)], b = in_group[size_t(e.edge.target)];
+    return (a && rec.registered[size_t(e.edge.target)]) || (b && rec.registered[size_t(e.edge.source)]);
+  };
+  std::string why = "no kept pair with the model's views";
+  std::vector<std::string> tried;
+  for (const auto& e : rec.rejected)
+    if (across(e)) tried.push_back(pairText(e));
+  for (const auto& e : rec.edges)
+    if (across(e) && !e.kept) tried.push_back(std::to_string(e.edge.source) + " -> " + std::to_string(e.edge.target) +
+                                              " contradicted the other pairs (pose graph)");
+  if (tried.empty()) return why + "; none was tried (no view of the model looked the same way)";
+  why += ": ";
+  for (size_t i = 0; i < tried.size() && i < 2; ++i) why += (i ? "; " : "") + tried[i];
+  if (tried.size() > 2) why += "; " + std::to_string(tried.size() - 2) + " more";
+  return why;
+}
+
+// The registration between view i and i - 1, kept or rejected (odometry), if it was tried.
+const ReconstructionEdge* neighbourPair(const Reconstruction& rec, int i) {
+  for (const auto* list : {&rec.edges, &rec.rejected})
+    for (const auto& e : *list)
+      if (!e.edge.loop_closure && !e.injected && e.edge.source == i && e.edge.target == i - 1) return &e;
+  return nullptr;
+}
+
+}  // namespace
+
+CaptureDiagnosis diagnoseCapture(const Reconstruction& rec, int mesh_min_views, const CaptureAdviceOptions& o) {
+  CaptureDiagnosis d;
+  for (size_t g = 1; g < rec.components.size(); ++g) {
+    const std::string why = whyLeftOut(rec, int(g));
+    for (int v : rec.components[g]) d.dropped.push_back({v, int(g), why});
+  }
+  std::vector<double> angles, overlaps;
+  for (int i = 1; i < int(rec.registered.size()); ++i)
+    if (const ReconstructionEdge* e = neighbourPair(rec, i)) {
+      angles.push_back(Eigen::AngleAxisd(e->edge.T_target_source.rotation()).angle() * 180 / M_PI);
+      overlaps.push_back(e->pairwise.overlap);
+    }
+  if (!angles.empty()) d.neighbour_angle_deg = median(angles), d.neighbour_overlap = median(overlaps);
+  d.seen_once_share = rec.coverage.seenOnceShare();
+
+  char buf[400];
+  if (!d.dropped.empty() && d.neighbour_angle_deg && *d.neighbour_angle_deg > o.max_neighbour_angle_deg) {
+    std::snprintf(buf, sizeof buf,
+                  "neighbouring views are about %.0f deg apart: too far to register reliably; take at least "
+                  "%d views per ring, at most %.0f deg apart (README: Scanning a plant)",
+                  *d.neighbour_angle_deg,
+                  int(std::ceil(360.0 / o.max_neighbour_angle_deg)), o.max_neighbour_angle_deg);
+    d.advice.push_back(buf);
+  } else if (!d.dropped.empty()) {
+    d.advice.push_back("views failed although their neighbours are close: did the plant move, or is it far (> 1.5 m) or in "
+                       "daylight noise? Re-take those views, or add views between them (README: Scanning a plant)");
+  }
+  if (mesh_min_views > 1 && d.seen_once_share > o.max_seen_once_share) {
+    std::snprintf(buf, sizeof buf,
+                  "%.0f %% of the surface was seen by one view only, which the mesh leaves out (--mesh-min-views %d): take more "
+                  "views, or accept a noisier mesh with --mesh-min-views 1",
+                  100 * d.seen_once_share, mesh_min_views);
+    d.advice.push_back(buf);
+  }
+  return d;
+}
+
+}  // namespace plantrec
