@@ -49,12 +49,13 @@ struct PlaneRemovalResult {
   PointCloud remaining;
   std::optional<Eigen::Vector4f> plane;  // a x + b y + c z + d = 0, when one was removed
   size_t removed = 0;
-  double residual_sigma = 0;             // m: robust σ of the plane's inliers (the view's noise there)
+  double residual_sigma = 0;             // m: robust σ of the points within 5 cm of the plane (the view's noise there)
 };
 // Removes the dominant plane (floor, table) found by RANSAC (fixed seed) when it holds at least
 // `min_share` of the points: every point behind it (seen from the camera) and within a band in
-// front of it of max(distance, 3 σ) — σ the robust spread of its inliers, so that the speckled,
-// noisy floor of a daylight frame (σ 5–15 mm) goes as a whole, not as a cloud of outliers.
+// front of it of max(distance, 3 σ) — σ the robust spread of the points near it at that range
+// (0.25 m bins), so that the speckled floor of a daylight frame, noisier the farther it is
+// (σ 5–15 mm), goes as a whole, not as a cloud of outliers.
 PlaneRemovalResult removeDominantPlane(const PointCloud& cloud, double distance = 0.01,
                                        double min_share = 0.1, int iterations = 1000);
 

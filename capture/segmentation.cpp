@@ -17,9 +17,53 @@ namespace plantrec {
 namespace {
 constexpr double kMadToSigma = 1.4826;   // σ of a normal distribution from its median |deviation|
 constexpr double kPlaneBandSigmas = 3;   // the removed band in front of the plane, in σ
+// The plane's noise is measured per range bin (ToF noise grows with distance and grazing
+// incidence: a daylight floor is 5 mm noisy at 1.5 m, 10–15 mm at 2.5 m) from the points within
+// kSigmaWindow of it — wider than the RANSAC threshold, whose inliers would truncate the spread.
+constexpr double kSigmaWindow = 0.05;    // m
+constexpr double kRangeBin = 0.25;       // m
+constexpr size_t kMinBinPoints = 50;     // fewer: the bin takes the σ of all of them
 constexpr int kMinClusterPoints = 50;
 constexpr double kAimConeDeg = 10;       // a cluster the optical axis passes this near is aimed at
 constexpr double kFragmentShare = 0.1;   // aimed-at clusters under this share of the largest are fragments
+}  // namespace
+
+namespace {
+// Robust σ (1.4826 × median |r|, the MAD of a normal distribution) of the residuals near the
+// plane, overall and per range bin.
+struct PlaneNoise {
+  double overall = 0;
+  std::vector<double> per_bin;
+  double at(float range) const {
+    const size_t b = size_t(std::max(0.0, double(range) / kRangeBin));
+    return b < per_bin.size() && per_bin[b] > 0 ? per_bin[b] : overall;
+  }
+};
+
+double madSigma(std::vector<float>& r) {
+  std::nth_element(r.begin(), r.begin() + long(r.size() / 2), r.end());
+  return kMadToSigma * r[r.size() / 2];
+}
+
+PlaneNoise planeNoiseByRange(const PointCloud& cloud, const Eigen::Vector4f& plane) {
+  std::vector<float> all;
+  std::vector<std::vector<float>> bins;
+  for (const auto& p : cloud.points) {
+    const float r = std::abs(plane.head<3>().dot(p) + plane[3]);
+    if (r > kSigmaWindow) continue;
+    all.push_back(r);
+    const size_t b = size_t(double(p.norm()) / kRangeBin);
+    if (b >= bins.size()) bins.resize(b + 1);
+    bins[b].push_back(r);
+  }
+  PlaneNoise n;
+  if (all.empty()) return n;
+  n.overall = madSigma(all);
+  n.per_bin.assign(bins.size(), 0.0);
+  for (size_t b = 0; b < bins.size(); ++b)
+    if (bins[b].size() >= kMinBinPoints) n.per_bin[b] = madSigma(bins[b]);
+  return n;
+}
 }  // namespace
 
 PlaneRemovalResult removeDominantPlane(const PointCloud& cloud, double distance, double min_share,
@@ -42,16 +86,12 @@ PlaneRemovalResult removeDominantPlane(const PointCloud& cloud, double distance,
   Eigen::Vector4f plane(coeffs.values[0], coeffs.values[1], coeffs.values[2], coeffs.values[3]);
   plane /= plane.head<3>().norm();
   if (plane[3] < 0) plane = -plane;  // the camera (the origin) on the positive side
-  // Robust σ of the inliers' residuals: 1.4826 × median |r| (the MAD of a normal distribution).
-  std::vector<float> r;
-  r.reserve(inliers.indices.size());
-  for (int i : inliers.indices) r.push_back(std::abs(plane.head<3>().dot(finite.points[size_t(i)]) + plane[3]));
-  std::nth_element(r.begin(), r.begin() + r.size() / 2, r.end());
-  result.residual_sigma = kMadToSigma * r[r.size() / 2];
-  const double band = std::max(distance, kPlaneBandSigmas * result.residual_sigma);
+  const PlaneNoise noise = planeNoiseByRange(finite, plane);
+  result.residual_sigma = noise.overall;
   std::vector<size_t> keep;
   for (size_t i = 0; i < finite.size(); ++i)
-    if (plane.head<3>().dot(finite.points[i]) + plane[3] > band) keep.push_back(i);
+    if (plane.head<3>().dot(finite.points[i]) + plane[3] > std::max(distance, kPlaneBandSigmas * noise.at(finite.points[i].norm())))
+      keep.push_back(i);
   result.removed = finite.size() - keep.size();
   result.remaining = finite.select(keep);
   result.plane = plane;
@@ -170,17 +210,12 @@ PointCloud keepAimedCluster(const PointCloud& cloud, double tolerance, double me
     if (best == clusters.size() || cand[c].median_depth < cand[best].median_depth) best = c;
   }
   // ...and the pieces of it that thin stalks, speckle or occlusion tore off: clusters within
-  // kMergeGap of what is kept (box to box), transitively.
+  // merge_gap of its box. Not transitively: in daylight, chains of flying pixels and speckle
+  // lead from the plant to whatever stands behind it, piece by piece.
   std::vector<char> kept(clusters.size(), 0);
   kept[best] = 1;
-  for (bool grew = true; grew;) {
-    grew = false;
-    for (size_t c = 0; c < clusters.size(); ++c) {
-      if (kept[c]) continue;
-      for (size_t k = 0; k < clusters.size() && !kept[c]; ++k)
-        if (kept[k] && boxGap(cand[c].box, cand[k].box) <= float(merge_gap)) kept[c] = 1, grew = true;
-    }
-  }
+  for (size_t c = 0; c < clusters.size(); ++c)
+    if (boxGap(cand[c].box, cand[best].box) <= float(merge_gap)) kept[c] = 1;
   std::vector<size_t> keep;
   for (size_t c = 0; c < clusters.size(); ++c)
     if (kept[c]) keep.insert(keep.end(), clusters[c].begin(), clusters[c].end());

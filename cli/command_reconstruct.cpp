@@ -1,4 +1,5 @@
 // plantrec reconstruct SCAN -o OUT, and plantrec evaluate OUT --truth SCAN/groundtruth.
+#include <algorithm>
 #include <optional>
 #include <unistd.h>
 
@@ -68,12 +69,15 @@ void printReconstructionSummary(const std::string& folder, const Scan& scan, con
   std::printf("reconstruction of %s (%s%s)\n", folder.c_str(), layoutName(scan.layout), rec.turntable ? ", turntable" : "");
   std::printf("  views          %zu, registered %zu%s\n", scan.frames.size(), rec.components[0].size(),
               rec.components.size() > 1 ? (": the model is views " + viewList(rec.components[0])).c_str() : "");
-  for (size_t g = 1; g < rec.components.size(); ++g)
-    for (const auto& d : rec.diagnosis.dropped)
-      if (d.group == int(g)) {
-        std::printf("  left out       views %s: %s\n", viewList(rec.components[g]).c_str(), d.reason.c_str());
-        break;
-      }
+  // One line per reason: the groups that share it (single views, mostly) together.
+  std::vector<std::pair<std::string, std::vector<int>>> left_out;
+  for (const auto& d : rec.diagnosis.dropped) {
+    auto it = std::find_if(left_out.begin(), left_out.end(), [&](const auto& l) { return l.first == d.reason; });
+    if (it == left_out.end()) left_out.push_back({d.reason, {d.view}});
+    else it->second.push_back(d.view);
+  }
+  for (const auto& [reason, views] : left_out)
+    std::printf("  left out       views %s: %s\n", viewList(views).c_str(), reason.c_str());
   std::printf("  edges          %zu (%d loop closures): %d kept, %d rejected by the pose graph; %zu pairs rejected before it\n",
               rec.edges.size(), loops, kept, rejected, rec.rejected.size());
   for (const auto& e : rec.edges)

@@ -58,6 +58,7 @@ nlohmann::json resultJson(const RegistrationResult& r, const std::optional<PoseE
   j["inlier_rmse_mm"] = 1000 * r.inlier_rmse;
   j["normal_agreement"] = r.normal_agreement;
   j["stability"] = r.stability;
+  j["turn_sharpness"] = r.turn_sharpness ? nlohmann::json(*r.turn_sharpness) : nlohmann::json();
   j["free_space_violation"] = r.free_space_violation;
   j["inliers"] = r.inliers;
   j["iterations"] = r.iterations;
@@ -162,6 +163,7 @@ void runRegister(const RegisterArgs& a) {
     else if (a.static_background)
       std::printf("turntable     no axis found in the static points (no pot rim or disc edge seen)\n");
     if (r.free_space_violation >= 0) std::printf("free space    %.3f of the moved source seen through by the target camera\n", r.free_space_violation);
+    if (r.turn_sharpness) std::printf("turn          %.2f of the inliers lost under a 10 deg turn about the vertical\n", *r.turn_sharpness);
     std::printf("time          %.3f s (", r.totalSeconds());
     for (size_t i = 0; i < r.times.size(); ++i)
       std::printf("%s%s %.3f", i ? ", " : "", r.times[i].stage.c_str(), r.times[i].seconds);

@@ -29,6 +29,7 @@ nlohmann::json edgesJson(const std::vector<ReconstructionEdge>& list, bool graph
       ej["overlap"] = e.pairwise.overlap;
       ej["free_space_violation"] = e.pairwise.free_space_violation;
       ej["stability"] = e.pairwise.stability;
+      ej["turn_sharpness"] = e.pairwise.turn_sharpness ? nlohmann::json(*e.pairwise.turn_sharpness) : nlohmann::json();
       ej["seconds"] = e.pairwise.totalSeconds();
     }
     edges.push_back(ej);

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "capture/preprocess.hpp"
+#include "register/turn_constraint.hpp"
 
 namespace plantrec {
 
@@ -65,6 +66,7 @@ RegistrationResult registerPair(const PointCloud& source_in, const PointCloud& t
     case RegistrationMethod::GncIcp: r = detail::registerGncIcp(source, target, o); break;
   }
   r.method = registrationMethodName(o.method);
+  if (o.target_up) checkTurnConstraint(source, target, *o.target_up, o.quality, r);
   return r;
 }
 

@@ -29,6 +29,7 @@ const char* verdictReasonName(VerdictReason r) {
     case VerdictReason::NormalsPartlyDisagree: return "normals_partly_disagree";
     case VerdictReason::WeaklyConstrained: return "weakly_constrained";
     case VerdictReason::SomeFreeSpaceViolation: return "some_free_space_violation";
+    case VerdictReason::TurnUnconstrained: return "turn_unconstrained";
   }
   return "?";
 }

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <Eigen/Geometry>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -29,6 +30,7 @@ enum class VerdictReason {
   NormalsPartlyDisagree,
   WeaklyConstrained,
   SomeFreeSpaceViolation,
+  TurnUnconstrained,      // the turn about the vertical is free (register/turn_constraint.hpp)
 };
 // A short stable name (report.json): "low_inlier_ratio", ...
 const char* verdictReasonName(VerdictReason r);
@@ -52,6 +54,9 @@ struct RegistrationResult {
   // centroid c, L their RMS distance from it. Near 0: a motion the surfaces do not resist — a
   // round pot turned about its axis, a plane slid along itself. -1 without normals.
   double stability = -1;
+  // register/turn_constraint.hpp: the share of inliers a 10° turn about the vertical loses;
+  // empty when the up direction is unknown.
+  std::optional<double> turn_sharpness;
   size_t inliers = 0;
   Eigen::Matrix<double, 6, 6> information = Eigen::Matrix<double, 6, 6>::Zero();  // (rotation, translation)
   int iterations = 0;        // refinement iterations, all scales

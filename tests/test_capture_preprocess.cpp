@@ -102,6 +102,45 @@ TEST(PlaneRemoval, TheFloorGoesAndTheObjectOnItStays) {
   EXPECT_EQ(r.removed, 40000u);
 }
 
+TEST(PlaneRemoval, AFloorNoisierTheFartherItIsGoesWholeAtEveryRange) {
+  // A floor seen from a camera 0.8 m above it (y down), 1-4 m away, its noise growing from 3 to
+  // 15 mm with range, as a daylight floor's does: the removal band follows the noise at each
+  // range, so its far half does not survive as speckle (a single σ would be the near half's).
+  PointCloud c;
+  std::mt19937 rng(3);
+  std::normal_distribution<float> unit(0, 1);
+  for (int i = 0; i < 300; ++i)
+    for (int j = 0; j < 100; ++j) {
+      const float z = 1.0f + 3.0f * float(i) / 300, x = -1.0f + 0.02f * float(j);
+      const float sigma = 0.003f + 0.004f * (z - 1.0f);
+      c.points.emplace_back(x, 0.8f + sigma * unit(rng), z);
+    }
+  const auto r = removeDominantPlane(c, 0.01);
+  ASSERT_TRUE(r.plane.has_value());
+  size_t far_left = 0;
+  for (const auto& p : r.remaining.points) far_left += p.z() > 3.0f;
+  EXPECT_LT(double(far_left), 0.01 * 100 * 100) << far_left << " far floor points survived";
+}
+
+TEST(AimedCluster, PiecesNearThePlantJoinItButAChainOfSpeckleDoesNotLeadToTheWall) {
+  PointCloud c;
+  auto blob = [&](Eigen::Vector3f corner, Eigen::Vector3f size, int n) {
+    std::mt19937 rng{unsigned(n)};
+    std::uniform_real_distribution<float> u(0, 1);
+    for (int i = 0; i < n; ++i) c.points.push_back(corner + Eigen::Vector3f(u(rng) * size.x(), u(rng) * size.y(), u(rng) * size.z()));
+  };
+  blob({-0.1f, -0.2f, 1.0f}, {0.2f, 0.4f, 0.2f}, 12000);  // the plant, on the optical axis
+  blob({0.15f, -0.2f, 1.05f}, {0.03f, 0.03f, 0.03f}, 80);  // a leaf tip torn off, 5 cm away: joins
+  // Speckle clusters 12 cm apart from the plant's box to a wall 1 m behind it.
+  for (int k = 1; k <= 7; ++k) blob({-0.02f, 0.0f, 1.2f + 0.12f * float(k)}, {0.02f, 0.02f, 0.02f}, 60);
+  blob({-1.0f, -1.0f, 2.1f}, {2.0f, 2.0f, 0.02f}, 20000);  // the wall
+  const PointCloud kept = keepAimedCluster(c, 0.02, 0.15);
+  float deepest = 0;
+  for (const auto& p : kept.points) deepest = std::max(deepest, p.z());
+  EXPECT_LT(deepest, 1.5f) << "the chain led to the wall";
+  EXPECT_GE(kept.size(), 12080u);
+}
+
 TEST(CentralCluster, KeepsTheClusterAtTheCentreAndDropsTheClutter) {
   PointCloud c;
   auto blob = [&](Eigen::Vector3f centre, int n) {

@@ -14,6 +14,7 @@
 #include "register/point_to_plane_icp.hpp"
 #include "register/registration.hpp"
 #include "register/robust_pose.hpp"
+#include "register/turn_constraint.hpp"
 #include "register/voxel_hash_map.hpp"
 #include "sim/plant_generator.hpp"
 #include "sim/ray_scene.hpp"
@@ -155,6 +156,37 @@ TEST(Registration, AWrongAlignmentIsFlagged) {
   const PoseError e = poseError(r.T_target_source, truthOf(source, target));
   ASSERT_FALSE(e.within(kSuccessRotationDeg, kSuccessTranslationMm)) << "the test needs a failed alignment";
   EXPECT_NE(r.verdict, Verdict::Ok) << "a wrong alignment was called ok";
+}
+
+TEST(TurnConstraint, APotFitsTurnedAndIsFlaggedWhileAPlantWithLeavesIsNot) {
+  // A pot seen from the side (a cylinder about the vertical, y down) against itself: a turn
+  // about its axis keeps every inlier, so the alignment says nothing of the turn.
+  PointCloud pot;
+  for (int i = 0; i < 360; ++i)
+    for (int k = 0; k < 40; ++k) {
+      const double a = M_PI * i / 360.0;  // the camera's half
+      pot.points.emplace_back(float(0.1 * std::cos(a)), float(0.1 - 0.005 * k), float(1.0 - 0.1 * std::sin(a)));
+    }
+  const Eigen::Vector3d up(0, -1, 0);
+  const auto pot_sharpness = turnSharpness(pot, pot, Eigen::Isometry3d::Identity(), up, 0.006, 10);
+  ASSERT_TRUE(pot_sharpness.has_value());
+  EXPECT_LT(*pot_sharpness, 0.1);
+  RegistrationResult r;
+  r.verdict = Verdict::Ok;
+  checkTurnConstraint(pot, pot, up, QualityOptions{}, r);
+  EXPECT_EQ(r.verdict, Verdict::Uncertain);
+  EXPECT_EQ(r.cause, VerdictReason::TurnUnconstrained);
+  // A sugarcane pair 30 degrees apart registers with its turn well fixed.
+  const SimulatedPlant plant(11);
+  const SimView target = plant.view(0), source = plant.view(30);
+  const RegistrationResult p = registerPair(source.cloud, target.cloud, plant.options(source, target));
+  ASSERT_TRUE(p.turn_sharpness.has_value());
+  EXPECT_GT(*p.turn_sharpness, QualityOptions{}.min_turn_sharpness);
+  EXPECT_EQ(p.verdict, Verdict::Ok) << p.reason;
+  // Without an up direction the check is not made.
+  RegistrationOptions no_up = plant.options(source, target);
+  no_up.target_up.reset();
+  EXPECT_FALSE(registerPair(source.cloud, target.cloud, no_up).turn_sharpness.has_value());
 }
 
 TEST(Registration, PlainIcpRecoversASmallMotion) {

@@ -1,0 +1,87 @@
+#include "register/turn_constraint.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <vector>
+
+#include "register/voxel_hash_map.hpp"
+
+namespace plantrec {
+namespace {
+
+// Where the plant's axis is, is not known: seen from one side, a pot's points lie in front of
+// it by up to its radius. The axis is searched on a horizontal grid around the points' median,
+// and the freest one counts (is there a vertical about which the alignment turns freely?).
+constexpr double kAxisSearchHalfWidth = 0.12;  // m: a pot of 15 cm radius seen from one side
+constexpr double kAxisSearchStep = 0.06;       // m
+constexpr size_t kMaxCheckedPoints = 2000;     // the source is thinned to this many for the check
+
+double median(std::vector<double> v) {
+  std::nth_element(v.begin(), v.begin() + long(v.size() / 2), v.end());
+  return v[v.size() / 2];
+}
+
+// The candidate axes: verticals on a grid about the target points' horizontal median.
+std::vector<Eigen::Vector3d> candidateAxisPoints(const PointCloud& target, const Eigen::Vector3d& up) {
+  const Eigen::Vector3d a = up.unitOrthogonal(), b = up.cross(a);
+  std::vector<double> u, v;
+  u.reserve(target.size()), v.reserve(target.size());
+  for (const auto& p : target.points) u.push_back(a.dot(p.cast<double>())), v.push_back(b.dot(p.cast<double>()));
+  const Eigen::Vector3d centre = median(u) * a + median(v) * b;
+  const int steps = int(std::lround(kAxisSearchHalfWidth / kAxisSearchStep));
+  std::vector<Eigen::Vector3d> out;
+  for (int i = -steps; i <= steps; ++i)
+    for (int j = -steps; j <= steps; ++j) out.push_back(centre + kAxisSearchStep * (i * a + j * b));
+  return out;
+}
+
+PointCloud thinned(const PointCloud& c) {
+  if (c.size() <= kMaxCheckedPoints) return c;
+  std::vector<size_t> keep;
+  const double step = double(c.size()) / double(kMaxCheckedPoints);
+  for (size_t k = 0; k < kMaxCheckedPoints; ++k) keep.push_back(size_t(double(k) * step));
+  return c.select(keep);
+}
+
+size_t inliersAfterTurn(const PointCloud& source, const VoxelHashMap& map, const Eigen::Isometry3d& T,
+                        const Eigen::Vector3d& axis_point, const Eigen::Vector3d& up, double delta_rad) {
+  const Eigen::Isometry3d turn = Eigen::Translation3d(axis_point) * Eigen::AngleAxisd(delta_rad, up) * Eigen::Translation3d(-axis_point);
+  const Eigen::Isometry3f M = (turn * T).cast<float>();
+  size_t n = 0;
+  for (const auto& p : source.points) n += map.hasNeighbour(M * p);
+  return n;
+}
+
+}  // namespace
+
+std::optional<double> turnSharpness(const PointCloud& source, const PointCloud& target, const Eigen::Isometry3d& T, const Eigen::Vector3d& up_in,
+                     double inlier_distance, double delta_deg) {
+  if (source.empty() || target.empty() || !(up_in.norm() > 0)) return std::nullopt;
+  const Eigen::Vector3d up = up_in.normalized();
+  const VoxelHashMap map(target.points, inlier_distance);
+  const PointCloud src = thinned(source);
+  const size_t at = inliersAfterTurn(src, map, T, Eigen::Vector3d::Zero(), up, 0.0);
+  if (at < QualityOptions{}.min_inliers) return std::nullopt;
+  const double d = delta_deg * M_PI / 180;
+  size_t turned = 0;
+  for (const Eigen::Vector3d& c : candidateAxisPoints(target, up))
+    turned = std::max({turned, inliersAfterTurn(src, map, T, c, up, d), inliersAfterTurn(src, map, T, c, up, -d)});
+  return 1.0 - double(turned) / double(at);
+}
+
+void checkTurnConstraint(const PointCloud& source, const PointCloud& target, const Eigen::Vector3d& up, const QualityOptions& o,
+                         RegistrationResult& r) {
+  r.turn_sharpness = turnSharpness(source, target, r.T_target_source, up, o.inlier_distance, o.turn_probe_deg);
+  if (r.verdict == Verdict::Failed || !r.turn_sharpness || *r.turn_sharpness >= o.min_turn_sharpness) return;
+  char buf[200];
+  std::snprintf(buf, sizeof buf,
+                "the turn about the vertical axis is barely constrained (sharpness %.2f: the overlap is round about it, "
+                "a pot or a stem)",
+                *r.turn_sharpness);
+  r.verdict = Verdict::Uncertain;
+  r.cause = VerdictReason::TurnUnconstrained;
+  r.reason = buf;
+}
+
+}  // namespace plantrec
