@@ -1,5 +1,5 @@
 // plantrec_bench: the speed and accuracy targets of DESIGN.md, measured in one run and printed
-// as Markdown tables. `plantrec_bench [sim] [register] [fuse] [tsdf] [--seconds S] [--quick] [--threads N]`.
+// as Markdown tables. `plantrec_bench [sim] [register] [fuse] [capture] [tsdf] [--seconds S] [--quick] [--threads N]`.
 #include <omp.h>
 
 #include <CLI/CLI.hpp>
@@ -13,10 +13,10 @@ int main(int argc, char** argv) {
   plantrec::bench::BenchOptions opt;
   std::vector<std::string> sections;
   int threads = 0;
-  app.add_option("sections", sections, "which sections to run: sim, register, fuse, tsdf (default: all)");
+  app.add_option("sections", sections, "which sections to run: sim, register, fuse, capture, tsdf (default: all)");
   app.add_option("--seconds", opt.seconds, "time per measurement")->capture_default_str();
   app.add_flag("--quick", opt.quick, "smaller suites");
-  app.add_option("--filter", opt.filter, "fuse: only the scans whose name contains this text (e.g. 'noise'); register: 'table 2', 'suite' or 'bunny'");
+  app.add_option("--filter", opt.filter, "fuse, capture: only the scans whose name contains this text (e.g. 'noise', 'pepper, clutter'); register: 'table 2', 'suite' or 'bunny'");
   app.add_option("--methods", opt.methods, "register suite: the methods to run, comma-separated")->capture_default_str();
   app.add_option("--threads", threads, "thread cap (0 = all cores)");
   CLI11_PARSE(app, argc, argv);
@@ -28,6 +28,7 @@ int main(int argc, char** argv) {
     if (run("sim")) plantrec::bench::benchSimulator(opt);
     if (run("register")) plantrec::bench::benchRegistration(opt);
     if (run("fuse")) plantrec::bench::benchFusion(opt);
+    if (run("capture")) plantrec::bench::benchCapture(opt);
     if (run("tsdf")) plantrec::bench::benchTsdf(opt);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "plantrec_bench: error: %s\n", e.what());

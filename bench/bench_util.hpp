@@ -53,6 +53,7 @@ void benchSimulator(const BenchOptions& opt);
 void benchSimulatorRealism(const BenchOptions& opt);
 void benchRegistration(const BenchOptions& opt);
 void benchFusion(const BenchOptions& opt);
+void benchCapture(const BenchOptions& opt);
 void benchTsdf(const BenchOptions& opt);
 
 }  // namespace plantrec::bench

@@ -58,7 +58,7 @@ Scan openScan(const fs::path& folder, const ScanOpenOptions& options) {
   Scan scan;
   if (fs::exists(folder / "scan.json")) scan = detail::readNativeScan(folder);
   else if (fs::exists(folder / "depth.txt")) scan = detail::readTumScan(folder, options);
-  else if (fs::is_directory(folder / "depth")) scan = detail::readOpen3DScan(folder);
+  else if (fs::is_directory(folder / "depth")) scan = detail::readOpen3DScan(folder, options);
   else
     throw std::runtime_error(folder.string() +
                              ": not a scan folder (no scan.json, no depth.txt, no depth/ folder)");

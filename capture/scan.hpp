@@ -54,7 +54,8 @@ struct Scan {
 };
 
 struct ScanOpenOptions {
-  // TUM folders carry no intrinsics: give them here, or as camera_intrinsic.json beside rgb.txt.
+  // TUM folders carry no intrinsics: give them here, or as camera_intrinsic.json beside rgb.txt;
+  // an Open3D-layout folder without camera_intrinsic.json takes them from here too.
   std::optional<CameraIntrinsics> intrinsics;
   double tum_max_time_difference = 0.02;  // s, colour/depth/ground-truth association
 };

@@ -48,17 +48,19 @@ CameraIntrinsics detail::readOpen3DIntrinsics(const fs::path& file) {
   return K;
 }
 
-Scan detail::readOpen3DScan(const fs::path& folder) {
+Scan detail::readOpen3DScan(const fs::path& folder, const ScanOpenOptions& options) {
   Scan s;
   s.root = folder;
   s.layout = ScanLayout::Open3D;
   s.sensor = "unknown";  // the layout does not record it
   const fs::path intr = folder / "camera_intrinsic.json";
-  if (!fs::exists(intr))
+  if (fs::exists(intr)) s.depth_intrinsics = readOpen3DIntrinsics(intr);
+  else if (options.intrinsics) s.depth_intrinsics = *options.intrinsics;
+  else
     throw std::runtime_error(intr.string() + ": missing. A folder of depth/ (and color/) frames needs its camera: "
                              "`plantrec init-scan " + folder.string() + "` writes a scan.json with Kinect v2 defaults "
-                             "(docs/scan-format.md), or give Open3D's camera_intrinsic.json (width, height, intrinsic_matrix)");
-  s.depth_intrinsics = readOpen3DIntrinsics(intr);
+                             "(docs/scan-format.md), or give Open3D's camera_intrinsic.json (width, height, intrinsic_matrix), or "
+                             "--intrinsics fx,fy,cx,cy,width,height");
   s.color_intrinsics = s.depth_intrinsics;
   s.color_registered = true;
   // JPEGs too, so that an 8-bit depth frame is refused by name rather than overlooked.

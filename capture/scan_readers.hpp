@@ -10,7 +10,7 @@
 namespace plantrec::detail {
 
 Scan readNativeScan(const std::filesystem::path& folder);
-Scan readOpen3DScan(const std::filesystem::path& folder);
+Scan readOpen3DScan(const std::filesystem::path& folder, const ScanOpenOptions& options);
 Scan readTumScan(const std::filesystem::path& folder, const ScanOpenOptions& options);
 
 // The regular files in `dir` whose extension (any case) is one of `extensions` (".png", …),

@@ -26,6 +26,9 @@ constexpr size_t kMinBinPoints = 50;     // fewer: the bin takes the σ of all o
 constexpr int kMinClusterPoints = 50;
 constexpr double kAimConeDeg = 10;       // a cluster the optical axis passes this near is aimed at
 constexpr double kFragmentShare = 0.1;   // aimed-at clusters under this share of the largest are fragments
+// How far a plant's pieces reach from the aimed-at one (m, box to box): a metre-tall sugarcane
+// aimed at mid-height, its leaves 0.6 m out; a person 2 m away stays out.
+constexpr double kPlantReach = 0.8;
 }  // namespace
 
 namespace {
@@ -210,12 +213,18 @@ PointCloud keepAimedCluster(const PointCloud& cloud, double tolerance, double me
     if (best == clusters.size() || cand[c].median_depth < cand[best].median_depth) best = c;
   }
   // ...and the pieces of it that thin stalks, speckle or occlusion tore off: clusters within
-  // merge_gap of its box. Not transitively: in daylight, chains of flying pixels and speckle
-  // lead from the plant to whatever stands behind it, piece by piece.
+  // merge_gap of what is kept (box to box), transitively — but no farther than a plant reaches
+  // from the aimed-at cluster: in daylight, chains of speckle lead on to whatever stands behind.
   std::vector<char> kept(clusters.size(), 0);
   kept[best] = 1;
-  for (size_t c = 0; c < clusters.size(); ++c)
-    if (boxGap(cand[c].box, cand[best].box) <= float(merge_gap)) kept[c] = 1;
+  for (bool grew = true; grew;) {
+    grew = false;
+    for (size_t c = 0; c < clusters.size(); ++c) {
+      if (kept[c] || boxGap(cand[c].box, cand[best].box) > float(kPlantReach)) continue;
+      for (size_t k = 0; k < clusters.size() && !kept[c]; ++k)
+        if (kept[k] && boxGap(cand[c].box, cand[k].box) <= float(merge_gap)) kept[c] = 1, grew = true;
+    }
+  }
   std::vector<size_t> keep;
   for (size_t c = 0; c < clusters.size(); ++c)
     if (kept[c]) keep.insert(keep.end(), clusters[c].begin(), clusters[c].end());

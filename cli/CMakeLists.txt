@@ -2,3 +2,8 @@ add_executable(plantrec main.cpp common.cpp command_info.cpp command_cloud.cpp c
 target_compile_options(plantrec PRIVATE ${PLANTREC_WARNINGS})
 target_link_libraries(plantrec PRIVATE plantrec_capture plantrec_sim plantrec_register plantrec_fuse
                       plantrec_eval CLI11::CLI11 nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
+# `cmake --install build --prefix ~/.local` puts the command in ~/.local/bin; the sensor presets
+# and ready plants go to share/plantrec beside it.
+include(GNUInstallDirs)
+install(TARGETS plantrec RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/assets/ DESTINATION ${CMAKE_INSTALL_DATADIR}/plantrec)

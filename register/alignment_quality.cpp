@@ -72,14 +72,35 @@ double FreeSpaceTest::violation(const std::vector<Eigen::Vector3f>& pts) const {
   return seen ? double(violated) / double(seen) : -1.0;
 }
 
+namespace {
+const char* doubtText(VerdictReason d) {
+  switch (d) {
+    case VerdictReason::LowInlierRatio: return "low inlier ratio over the overlap";
+    case VerdictReason::SmallOverlap: return "small overlap";
+    case VerdictReason::NormalsPartlyDisagree: return "surface orientations partly disagree";
+    case VerdictReason::WeaklyConstrained: return "weakly constrained geometry";
+    case VerdictReason::SomeFreeSpaceViolation: return "some free-space violation";
+    default: return verdictReasonName(d);
+  }
+}
+std::string doubtText(const std::vector<VerdictReason>& doubts) {
+  std::string s;
+  for (VerdictReason d : doubts) s += (s.empty() ? "" : "; ") + std::string(doubtText(d));
+  return s;
+}
+}  // namespace
+
 bool uncertainOnlyThroughNoise(const RegistrationResult& r) {
-  return r.verdict == Verdict::Uncertain &&
-         (r.cause == VerdictReason::LowInlierRatio || r.cause == VerdictReason::NormalsPartlyDisagree);
+  if (r.verdict != Verdict::Uncertain) return false;
+  for (VerdictReason d : r.doubts)
+    if (d != VerdictReason::LowInlierRatio && d != VerdictReason::NormalsPartlyDisagree) return false;
+  return true;
 }
 
 void assessAlignment(const PointCloud& source, const PointCloud& target, const QualityOptions& o, RegistrationResult& r,
                      const TargetView* view, const FreeSpaceTest* free_space) {
   r.inliers = 0;
+  r.doubts.clear();
   r.inlier_ratio = r.overlap = r.inlier_rmse = r.normal_agreement = 0;
   r.information.setZero();
   auto fail = [&](Verdict v, VerdictReason cause, const std::string& why) {
@@ -134,11 +155,16 @@ void assessAlignment(const PointCloud& source, const PointCloud& target, const Q
   if (!(lmax > 0) || lmin < 1e-9 * lmax) return fail(Verdict::Failed, VerdictReason::Degenerate, "degenerate geometry: the pose is not constrained");
   if (r.free_space_violation > o.max_free_space)
     return fail(Verdict::Failed, VerdictReason::SeenThrough, "the target camera saw through the moved source (free-space violation)");
-  if (r.inlier_ratio < o.ok_inlier_ratio) return fail(Verdict::Uncertain, VerdictReason::LowInlierRatio, "low inlier ratio over the overlap");
-  if (r.overlap < o.ok_overlap) return fail(Verdict::Uncertain, VerdictReason::SmallOverlap, "small overlap");
-  if (r.normal_agreement < o.ok_normal_agreement) return fail(Verdict::Uncertain, VerdictReason::NormalsPartlyDisagree, "surface orientations partly disagree");
-  if (lmin < 1e-4 * lmax) return fail(Verdict::Uncertain, VerdictReason::WeaklyConstrained, "weakly constrained geometry");
-  if (r.free_space_violation > o.ok_free_space) return fail(Verdict::Uncertain, VerdictReason::SomeFreeSpaceViolation, "some free-space violation");
+  // Uncertain: every doubt counts (a low inlier ratio may hide a free-space violation).
+  auto doubt = [&](bool raised, VerdictReason why) {
+    if (raised) r.doubts.push_back(why);
+  };
+  doubt(r.inlier_ratio < o.ok_inlier_ratio, VerdictReason::LowInlierRatio);
+  doubt(r.overlap < o.ok_overlap, VerdictReason::SmallOverlap);
+  doubt(r.normal_agreement < o.ok_normal_agreement, VerdictReason::NormalsPartlyDisagree);
+  doubt(lmin < 1e-4 * lmax, VerdictReason::WeaklyConstrained);
+  doubt(r.free_space_violation > o.ok_free_space, VerdictReason::SomeFreeSpaceViolation);
+  if (!r.doubts.empty()) return fail(Verdict::Uncertain, r.doubts.front(), doubtText(r.doubts));
   r.verdict = Verdict::Ok;
   r.cause = VerdictReason::None;
   r.reason.clear();

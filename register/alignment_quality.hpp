@@ -60,9 +60,10 @@ class FreeSpaceTest {
   cv::Mat nearest_depth_;  // the nearest valid depth within 1 px (0: none): edges are uncertain by a pixel
 };
 
-// An `uncertain` verdict for reasons that sensor noise alone brings (fewer coinciding points,
-// noisier normals) while overlap, free space and geometry passed: such results are usually
-// right at twice the Kinect's noise, and callers (the pose graph) may use them.
+// An `uncertain` verdict whose every doubt is one that sensor noise alone brings (fewer
+// coinciding points, noisier normals) while overlap, free space, geometry and the turn passed:
+// such results are usually right at twice the Kinect's noise, and callers (the pose graph) may
+// use them.
 bool uncertainOnlyThroughNoise(const RegistrationResult& r);
 
 // Fills every figure of `result` but the transform, method and times, for the source (its

@@ -61,7 +61,8 @@ struct RegistrationResult {
   Eigen::Matrix<double, 6, 6> information = Eigen::Matrix<double, 6, 6>::Zero();  // (rotation, translation)
   int iterations = 0;        // refinement iterations, all scales
   Verdict verdict = Verdict::Failed;
-  VerdictReason cause = VerdictReason::None;  // why the verdict is not ok
+  VerdictReason cause = VerdictReason::None;  // why the verdict is not ok (the first reason found)
+  std::vector<VerdictReason> doubts;          // every reason an uncertain result has (cause among them)
   std::string reason;        // the same in words, with figures where they help
   std::string method;
   std::vector<StageTime> times;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <string>
 #include <vector>
 
 #include "register/voxel_hash_map.hpp"
@@ -79,9 +80,10 @@ void checkTurnConstraint(const PointCloud& source, const PointCloud& target, con
                 "the turn about the vertical axis is barely constrained (sharpness %.2f: the overlap is round about it, "
                 "a pot or a stem)",
                 *r.turn_sharpness);
+  if (r.verdict == Verdict::Ok) r.cause = VerdictReason::TurnUnconstrained, r.reason = buf;
+  else r.reason += std::string("; ") + buf;
   r.verdict = Verdict::Uncertain;
-  r.cause = VerdictReason::TurnUnconstrained;
-  r.reason = buf;
+  r.doubts.push_back(VerdictReason::TurnUnconstrained);
 }
 
 }  // namespace plantrec

@@ -157,7 +157,11 @@ TEST(Cli, NpyDepthFramesReadAsTheirPngTwins) {
   test::TempDir dir("cli-npy");
   ASSERT_EQ(test::runPlantrec("simulate --views 2 --rings 0.8 --registered-color -o '" + (dir / "sim").string() + "'").exit_code, 0);
   const fs::path bare = bareFolder(dir / "sim", dir / "bare", true);
-  auto r = test::runPlantrec("init-scan '" + bare.string() + "'");
+  // Without scan.json or camera_intrinsic.json, --intrinsics serves as the folder's camera.
+  auto r = test::runPlantrec("info '" + bare.string() + "' --intrinsics 366.7,366,254,206,512,424");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("fx 366.700"), std::string::npos) << r.output;
+  r = test::runPlantrec("init-scan '" + bare.string() + "'");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("registered to the depth image"), std::string::npos) << r.output;
   const Scan png = openScan(dir / "sim"), npy = openScan(bare);

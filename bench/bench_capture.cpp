@@ -1,0 +1,138 @@
+// Real-looking captures (the daylight preset, greenhouse and clutter scenes, a broadleaf plant
+// beside the grasses): how often neighbouring pairs 30/60/90 degrees apart come out right, how
+// often a wrong one is flagged, and whole reconstructions of 12 views 30 degrees apart and 4
+// views 90 degrees apart — with the views the report calls registered that are in fact off.
+#include <algorithm>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "bench/bench_util.hpp"
+#include "eval/pose_error.hpp"
+#include "eval/reconstruction_evaluation.hpp"
+#include "fuse/reconstruction.hpp"
+#include "fuse/view_preparation.hpp"
+#include "sim/plant_generator.hpp"
+#include "sim/scan_simulation.hpp"
+
+namespace plantrec::bench {
+namespace {
+
+// "Right": within the pair target.
+constexpr double kRightDeg = 1.0, kRightMm = 5.0;
+
+struct CaptureCase {
+  const char* species;
+  Surroundings scene;
+  const char* scene_name;
+  int views;  // one ring
+};
+
+ScanSimulationOptions captureOptions(const CaptureCase& c, uint64_t seed) {
+  ScanSimulationOptions so;
+  so.sensor.setAmbientPreset("daylight");
+  so.surroundings = c.scene;
+  so.seed = seed;
+  OrbitPlan p;
+  p.views_per_ring = c.views;
+  const bool small = std::string(c.species) == "pepper";  // 30 cm over its pot: closer, aimed lower
+  p.ring_heights = {0.85};
+  p.radius = small ? 1.1 : 1.3;
+  p.look_at = Eigen::Vector3d(0, 0, small ? 0.3 : 0.45);
+  so.orbit = p;
+  return so;
+}
+
+struct PairTally {
+  int pairs = 0, right_accepted = 0, wrong = 0, wrong_flagged = 0, right_flagged = 0;
+};
+
+// Every pair i -> i - step of a ring, registered as the reconstruction registers neighbours.
+void tallyPairs(const Scan& scan, int step, PairTally& t) {
+  ReconstructionOptions o;
+  Reconstruction scratch;
+  const detail::PreparedScan ps = detail::prepareViews(scan, o, scratch);
+  const int n = int(ps.views.size());
+  for (int i = 0; i < n; ++i) {
+    const auto& s = ps.views[size_t(i)];
+    const auto& g = ps.views[size_t((i - step + n) % n)];
+    RegistrationOptions ro = o.registration;
+    ro.source_up = s.up, ro.target_up = g.up;
+    ro.target_view = TargetView{scan.depth_intrinsics, g.raw_depth, scan.depth_scale};
+    const RegistrationResult r = registerPair(s.cloud, g.cloud, ro);
+    const Eigen::Isometry3d truth =
+        scan.frames[size_t((i - step + n) % n)].T_world_cam_truth->inverse() * *scan.frames[size_t(i)].T_world_cam_truth;
+    const PoseError e = poseError(r.T_target_source, truth);
+    const bool right = e.rotation_deg <= kRightDeg && e.translation_mm <= kRightMm;
+    const bool accepted = r.verdict == Verdict::Ok || uncertainOnlyThroughNoise(r);
+    ++t.pairs;
+    t.right_accepted += right && accepted;
+    t.right_flagged += right && !accepted;
+    t.wrong += !right;
+    t.wrong_flagged += !right && !accepted;
+  }
+}
+
+void printReconstruction(const CaptureCase& c, const GeneratedPlant& plant, const Scan& scan) {
+  ReconstructionOptions o;
+  Reconstruction rec;
+  const double seconds = timeOnce([&] { rec = reconstructScan(scan, o); });
+  std::vector<Eigen::Isometry3d> truth;
+  for (const auto& f : scan.frames) truth.push_back(*f.T_world_cam_truth);
+  const auto ev = evaluateReconstruction(rec.T_world_cam, truth, rec.registered, nullptr, &rec.cloud, plant.model.mesh);
+  const Reconstruction ceil = fuseWithPoses(scan, truth, o);
+  const auto cev = evaluateReconstruction(truth, truth, {}, nullptr, &ceil.cloud, plant.model.mesh);
+  int registered = 0, off = 0;
+  for (size_t i = 0; i < rec.registered.size(); ++i) {
+    if (!rec.registered[i]) continue;
+    ++registered;
+    if (i < ev.trajectory.per_view.size())
+      off += ev.trajectory.per_view[i].rotation_deg > kRightDeg || ev.trajectory.per_view[i].translation_mm > kRightMm;
+  }
+  const bool measured = registered >= 2;
+  char worst[64] = "-";
+  if (measured) std::snprintf(worst, sizeof worst, "%.2f deg, %.1f mm", ev.trajectory.max_rotation_deg, ev.trajectory.max_translation_mm);
+  std::printf("| %s, %s, %d views | %d/%zu | %s | %s | %.3f (%.3f) | %.1f s |\n", c.species, c.scene_name, c.views, registered,
+              scan.frames.size(), measured ? std::to_string(off).c_str() : "-", worst, ev.cloud->scores[0].f,
+              cev.cloud->scores[0].f, seconds);
+}
+
+}  // namespace
+
+void benchCapture(const BenchOptions& opt) {
+  std::vector<CaptureCase> cases;
+  for (const char* species : {"sugarcane", "maize", "pepper"})
+    for (auto [scene, name] : {std::pair{Surroundings::Greenhouse, "greenhouse"}, std::pair{Surroundings::Clutter, "clutter"}})
+      for (int views : {12, 4}) cases.push_back({species, scene, name, views});
+  if (opt.quick) cases.resize(2);
+  auto name = [](const CaptureCase& c) { return std::string(c.species) + ", " + c.scene_name + ", " + std::to_string(c.views) + " views"; };
+  cases.erase(std::remove_if(cases.begin(), cases.end(), [&](const CaptureCase& c) { return name(c).find(opt.filter) == std::string::npos; }),
+              cases.end());
+  const std::filesystem::path root = std::filesystem::temp_directory_path() / "plantrec-bench-capture";
+  std::printf("\n## Real-looking captures: daylight preset, one ring 0.85 m high (%d threads)\n\n", threads());
+  std::printf("| scan | views registered | registered views off > 1 deg / 5 mm | worst registered view | F@5mm cloud (ceiling) | time |\n");
+  std::printf("|---|---|---|---|---|---|\n");
+  PairTally tally[3];
+  for (const CaptureCase& c : cases) {
+    const GeneratedPlant plant = generatePlant(plantSpecies(c.species), opt.seed);
+    const std::filesystem::path dir = root / (std::string(c.species) + "-" + c.scene_name + "-" + std::to_string(c.views));
+    std::filesystem::remove_all(dir);
+    const Scan scan = simulateScan(plant.model, &plant.traits, captureOptions(c, opt.seed), dir);
+    printReconstruction(c, plant, scan);
+    if (c.views == 12)
+      for (int k = 0; k < 3; ++k) tallyPairs(scan, k + 1, tally[k]);
+    std::filesystem::remove_all(dir);
+  }
+  std::printf("\n| pairs (from the 12-view rings above) | pairs | right (<= 1 deg / 5 mm) and accepted | wrong | of them flagged | right but flagged |\n");
+  std::printf("|---|---|---|---|---|---|\n");
+  for (int k = 0; k < 3; ++k) {
+    const PairTally& t = tally[k];
+    if (t.pairs == 0) continue;
+    std::printf("| %d deg apart | %d | %.0f %% | %d | %s | %d |\n", 30 * (k + 1), t.pairs, 100.0 * t.right_accepted / t.pairs, t.wrong,
+                t.wrong ? (std::to_string(int(100.0 * t.wrong_flagged / t.wrong + 0.5)) + " %").c_str() : "-", t.right_flagged);
+  }
+  std::printf("targets: pairs 15-45 deg >= 99 %% right, 60-90 deg >= 90 %%, >= 99 %% of the wrong ones flagged; no registered view off "
+              "by more than 1 deg / 5 mm\n");
+}
+
+}  // namespace plantrec::bench
