@@ -22,8 +22,9 @@ namespace {
 struct ReconstructArgs {
   ScanArgument scan;
   std::string output, method = "gnc-icp";
-  double voxel = 0.01, fine_voxel = ReconstructionOptions{}.registration.fine_voxel, tsdf_voxel = 0.003,
-         truncation = 0.012, max_depth = 2.5;
+  // Defaults from the library: one source of truth.
+  double voxel = ReconstructionOptions{}.registration.voxel, fine_voxel = ReconstructionOptions{}.registration.fine_voxel,
+         tsdf_voxel = TsdfOptions{}.voxel, truncation = TsdfOptions{}.truncation, max_depth = ReconstructionOptions{}.max_depth;
   uint64_t seed = 1;
   int mesh_min_views = ReconstructionOptions{}.mesh_min_views;
   bool no_ceiling = false, no_isolate = false, static_background = false, keep_plane = false, no_axis_restore = false, no_floor = false;
@@ -113,7 +114,6 @@ void runReconstruct(const ReconstructArgs& a) {
   o.registration.seed = a.seed;
   o.tsdf.voxel = a.tsdf_voxel;
   o.tsdf.truncation = a.truncation;
-  o.tsdf.max_depth = a.max_depth;
   o.max_depth = a.max_depth;
   if (a.static_background) o.static_background = true;
   if (a.keep_plane) o.preprocessing.remove_plane = false;

@@ -21,7 +21,8 @@ struct RegisterArgs {
   std::vector<std::string> inputs;  // SCAN, or A.ply B.ply
   std::vector<int> pair;
   std::string method = "gnc-icp", init, output, intrinsics;
-  double voxel = 0.01, fine_voxel = 0.004, max_depth = 2.5;
+  double voxel = RegistrationOptions{}.voxel, fine_voxel = RegistrationOptions{}.fine_voxel,
+         max_depth = ReconstructionOptions{}.max_depth;  // defaults from the library
   bool json = false, keep_plane = false, central_cluster = false, isolate_plant = false, static_background = false;
   uint64_t seed = 1;
 };

@@ -33,7 +33,9 @@ struct ReconstructionOptions {
   }
   RegistrationOptions registration;        // method, voxels, seed
   ViewPreprocessingOptions preprocessing;  // defaults: sensor range up to max_depth, floor removed
-  double max_depth = 2.5;                  // m
+  // m: the one depth limit of a reconstruction — preprocessing and fusion both take it
+  // (preprocessing.max_depth and tsdf.max_depth are set from it).
+  double max_depth = 2.5;
   TsdfOptions tsdf;
   // Voxels seen near the surface by fewer views give no surface: the noise sheets around leaves
   // seen once go. Mesh F@5mm (bench fuse), min views 1 / 2 / 3: sugarcane 2x12 orbit

@@ -123,7 +123,9 @@ void restoreAxisPixels(const Scan& scan, PreparedScan& ps, const std::vector<Eig
 void fuseViews(const Scan& scan, const std::vector<PreparedView>& views, const ReconstructionOptions& o, Reconstruction& rec,
                StageClock& clock) {
   const size_t n = views.size();
-  TsdfVolume volume(o.tsdf);
+  TsdfOptions tsdf = o.tsdf;
+  tsdf.max_depth = o.max_depth;  // the reconstruction's one depth limit (ReconstructionOptions::max_depth)
+  TsdfVolume volume(tsdf);
   PointCloud merged;
   for (size_t i = 0; i < n; ++i) {
     if (!rec.registered[i] || views[i].cloud.empty()) continue;

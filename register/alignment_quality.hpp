@@ -25,11 +25,11 @@ struct QualityOptions {
   double ok_free_space = 0.12, max_free_space = 0.25;
   // The turn-about-the-vertical check (register/turn_constraint.hpp), where the up is known.
   // Measured at the true poses of simulated neighbouring views 30–90° apart (8–12-view rings;
-  // indoor, 2x noise, greenhouse daylight): sugarcane and maize pairs lose 0.29–0.68 of their
-  // inliers under a 10° turn about the freest vertical; pot-dominated peppers −0.01–0.09 — and
+  // indoor, 2x noise, greenhouse daylight): sugarcane and maize pairs lose 0.32–0.78 of their
+  // inliers under a 10° turn about the freest vertical; pot-dominated peppers −0.01–0.12 — and
   // register 0.4–17° off, with every other figure as good as at the truth.
   double turn_probe_deg = 10;
-  double min_turn_sharpness = 0.15;
+  double min_turn_sharpness = 0.2;
 };
 
 // The target's own depth image, for the free-space test (the target cloud is in this camera's

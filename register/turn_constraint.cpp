@@ -16,7 +16,9 @@ namespace {
 // and the freest one counts (is there a vertical about which the alignment turns freely?).
 constexpr double kAxisSearchHalfWidth = 0.12;  // m: a pot of 15 cm radius seen from one side
 constexpr double kAxisSearchStep = 0.06;       // m
-constexpr size_t kMaxCheckedPoints = 2000;     // the source is thinned to this many for the check
+// The source thinned to this many points for the check: the share of inliers a turn loses is
+// then known to about ±2 %, far finer than the gap between free (< 0.12) and fixed (> 0.32) turns.
+constexpr size_t kMaxCheckedPoints = 1000;
 
 double median(std::vector<double> v) {
   std::nth_element(v.begin(), v.begin() + long(v.size() / 2), v.end());
@@ -34,6 +36,8 @@ std::vector<Eigen::Vector3d> candidateAxisPoints(const PointCloud& target, const
   std::vector<Eigen::Vector3d> out;
   for (int i = -steps; i <= steps; ++i)
     for (int j = -steps; j <= steps; ++j) out.push_back(centre + kAxisSearchStep * (i * a + j * b));
+  // Nearest the median first: a free turn is found there soonest.
+  std::stable_sort(out.begin(), out.end(), [&](const auto& p, const auto& q) { return (p - centre).norm() < (q - centre).norm(); });
   return out;
 }
 
@@ -57,7 +61,7 @@ size_t inliersAfterTurn(const PointCloud& source, const VoxelHashMap& map, const
 }  // namespace
 
 std::optional<double> turnSharpness(const PointCloud& source, const PointCloud& target, const Eigen::Isometry3d& T, const Eigen::Vector3d& up_in,
-                     double inlier_distance, double delta_deg) {
+                     double inlier_distance, double delta_deg, double stop_below) {
   if (source.empty() || target.empty() || !(up_in.norm() > 0)) return std::nullopt;
   const Eigen::Vector3d up = up_in.normalized();
   const VoxelHashMap map(target.points, inlier_distance);
@@ -65,15 +69,22 @@ std::optional<double> turnSharpness(const PointCloud& source, const PointCloud& 
   const size_t at = inliersAfterTurn(src, map, T, Eigen::Vector3d::Zero(), up, 0.0);
   if (at < QualityOptions{}.min_inliers) return std::nullopt;
   const double d = delta_deg * M_PI / 180;
+  // The freest vertical by the turn one way (a surface of revolution turns freely both ways),
+  // then the other way about it.
   size_t turned = 0;
-  for (const Eigen::Vector3d& c : candidateAxisPoints(target, up))
-    turned = std::max({turned, inliersAfterTurn(src, map, T, c, up, d), inliersAfterTurn(src, map, T, c, up, -d)});
+  Eigen::Vector3d freest = Eigen::Vector3d::Zero();
+  for (const Eigen::Vector3d& c : candidateAxisPoints(target, up)) {
+    const size_t n = inliersAfterTurn(src, map, T, c, up, d);
+    if (n > turned) turned = n, freest = c;
+    if (1.0 - double(turned) / double(at) < stop_below) break;  // free enough: the rest cannot change the verdict
+  }
+  turned = std::max(turned, inliersAfterTurn(src, map, T, freest, up, -d));
   return 1.0 - double(turned) / double(at);
 }
 
 void checkTurnConstraint(const PointCloud& source, const PointCloud& target, const Eigen::Vector3d& up, const QualityOptions& o,
                          RegistrationResult& r) {
-  r.turn_sharpness = turnSharpness(source, target, r.T_target_source, up, o.inlier_distance, o.turn_probe_deg);
+  r.turn_sharpness = turnSharpness(source, target, r.T_target_source, up, o.inlier_distance, o.turn_probe_deg, o.min_turn_sharpness);
   if (r.verdict == Verdict::Failed || !r.turn_sharpness || *r.turn_sharpness >= o.min_turn_sharpness) return;
   char buf[200];
   std::snprintf(buf, sizeof buf,

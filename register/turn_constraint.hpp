@@ -19,9 +19,11 @@ namespace plantrec {
 // the freest of a grid of them, ±12 cm about the target points' horizontal median. Near 1: a turn
 // of δ loses most inliers; near 0: there is a vertical about which the alignment turns freely;
 // below 0: a turn gains inliers (the pose is not even at the nearest optimum).
-// Empty when fewer than QualityOptions::min_inliers coincide at δ = 0.
+// Empty when fewer than QualityOptions::min_inliers coincide at δ = 0. The search stops at the
+// first vertical that brings it below `stop_below` (the value returned is then that one's).
 std::optional<double> turnSharpness(const PointCloud& source, const PointCloud& target, const Eigen::Isometry3d& T_target_source,
-                     const Eigen::Vector3d& up_in_target, double inlier_distance, double delta_deg);
+                     const Eigen::Vector3d& up_in_target, double inlier_distance, double delta_deg,
+                     double stop_below = -1e9);
 
 // Sets r.turn_sharpness; a result that is not failed becomes uncertain (TurnUnconstrained)
 // when it is below options.min_turn_sharpness.

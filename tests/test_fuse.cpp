@@ -433,6 +433,27 @@ TEST(Reconstruction, CoverageCountsTheSurfaceOneViewSaw) {
   EXPECT_TRUE(full.diagnosis.advice.empty());
 }
 
+TEST(Reconstruction, OneDepthLimitGovernsPreprocessingAndFusion) {
+  // A plant 3.4 m from the cameras: beyond the default 2.5 m nothing is fused; with max_depth
+  // 4.2 both preprocessing and the TSDF take it (the TSDF kept its own 2.5 m once).
+  test::TempDir dir("fuse-far");
+  const auto plant = generatePlant(plantSpecies("sugarcane"), 4);
+  ScanSimulationOptions so;
+  OrbitPlan p;
+  p.views_per_ring = 3;
+  p.ring_heights = {0.8};
+  p.radius = 3.4;
+  so.orbit = p;
+  simulateScan(plant.model, &plant.traits, so, dir.path());
+  const Scan scan = openScan(dir.path());
+  ReconstructionOptions o;
+  o.max_depth = 4.2;
+  o.mesh_min_views = 1;  // three views 120 degrees apart see most of it once
+  const Reconstruction far = fuseWithPoses(scan, truthOf(scan), o);
+  EXPECT_GT(far.mesh.triangles.size(), 1000u);
+  EXPECT_GT(far.cloud.size(), 1000u);
+}
+
 TEST(Reconstruction, RedwoodFramesComeOutNearTheirGroundTruth) {
   const fs::path data = test::sharedData() / "redwood-livingroom";
   if (!fs::exists(data)) GTEST_SKIP() << "shared data absent";
