@@ -70,15 +70,20 @@ Reconstruction reconstructScan(const Scan& scan, const ReconstructionOptions& o,
   // 2. Odometry along the frame order; the previous step is the guess for the next.
   std::vector<Eigen::Isometry3d> T(n, Eigen::Isometry3d::Identity());
   std::optional<Eigen::Isometry3d> step;
+  // Views placed by one chain of estimates (a measured or a guessed step); a failure with no
+  // step to guess from starts a new chain, whose poses say nothing about the old one's.
+  std::vector<size_t> chain(n, 0);
   for (size_t i = 1; i < n; ++i) {
     const RegistrationResult r = registerViews(i, i - 1, step);
     if (usable(r)) {
       addEdge(i, i - 1, r, false);
+      chain[i] = chain[i - 1];
       step = r.T_target_source;
       T[i] = T[i - 1] * r.T_target_source;
     } else {
       rejectPair(i, i - 1, r, false);
       T[i] = T[i - 1] * step.value_or(Eigen::Isometry3d::Identity());
+      chain[i] = step ? chain[i - 1] : i;
       rec.warnings.push_back("odometry " + std::to_string(i) + " -> " + std::to_string(i - 1) + " " +
                              verdictName(r.verdict) + ": " + r.reason);
     }
@@ -86,11 +91,13 @@ Reconstruction reconstructScan(const Scan& scan, const ReconstructionOptions& o,
   }
   clock.lap("odometry");
 
-  // 3. Loop closures between views that look the same way (from the current estimate).
+  // 3. Loop closures between views of one chain that look the same way (from the current
+  // estimate; across chains the poses do not say which way a view looks).
   std::vector<std::pair<size_t, size_t>> candidates;
   for (size_t i = 0; i < n; ++i) {
     std::vector<std::pair<double, size_t>> near;
     for (size_t j = 0; j + 1 < i; ++j) {
+      if (chain[j] != chain[i]) continue;
       const double a = opticalAxisAngleDeg(T[i], T[j]);
       if (a < o.loop_closure_max_angle_deg) near.emplace_back(a, j);
     }
