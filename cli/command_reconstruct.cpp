@@ -92,7 +92,7 @@ void printReconstructionSummary(const std::string& folder, const Scan& scan, con
               rec.frame.up == UpSource::None ? ": no floor to find up by" : "");
   std::printf("  time           %.2f s:", reconstruction_s);
   for (const auto& t : rec.times) std::printf(" %s %.2f;", t.stage.c_str(), t.seconds);
-  std::printf(" then %s%.2f s", ev ? (ev->ceiling_cloud ? "evaluation, ceiling + writing " : "evaluation + writing ") : "writing ",
+  std::printf(" then %s%.2f s", ev ? "evaluation + writing " : "writing ",
               total_s - reconstruction_s);
   std::printf("\n  model          %zu cloud points, %zu mesh triangles; %.0f %% of the surface seen by one view only\n",
               rec.cloud.size(), rec.mesh.triangles.size(), 100 * rec.coverage.seenOnceShare());
@@ -132,24 +132,24 @@ void runReconstruct(const ReconstructArgs& a) {
     last = stage;
     std::fprintf(stderr, "\r  %-14s %d/%d", stage.c_str(), done, total);
   };
+  // With ground truth, the ceiling (the same fusion on the true poses) comes with the run.
+  std::vector<Eigen::Isometry3d> truth;
+  if (scan.hasTruthPoses())
+    for (const auto& f : scan.frames) truth.push_back(*f.T_world_cam_truth);
+  const std::optional<TriangleMesh> gt_mesh = truth.empty() ? std::nullopt : truthMesh(scan.groundtruth_dir);
+  const bool with_ceiling = gt_mesh && !a.no_ceiling;
   const auto start = std::chrono::steady_clock::now();
-  const Reconstruction rec = reconstructScan(scan, o);
+  const Reconstruction rec = reconstructScan(scan, o, {}, with_ceiling ? &truth : nullptr);
   const double reconstruction_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (terminal) std::fprintf(stderr, "\n");
   std::optional<ReconstructionEvaluation> ev;
-  if (scan.hasTruthPoses()) {
-    std::vector<Eigen::Isometry3d> truth;
-    for (const auto& f : scan.frames) truth.push_back(*f.T_world_cam_truth);
-    const std::optional<TriangleMesh> gt_mesh = truthMesh(scan.groundtruth_dir);
+  if (!truth.empty()) {
     const TriangleMesh none;
     const TriangleMesh& gt = gt_mesh ? *gt_mesh : none;  // not read without a surface
     ev = evaluateReconstruction(rec.T_world_cam, truth, rec.registered, gt_mesh ? &rec.mesh : nullptr,
                                 gt_mesh ? &rec.cloud : nullptr, gt);
-    if (gt_mesh && !a.no_ceiling) {
-      ReconstructionOptions quiet = o;
-      quiet.progress = nullptr;
-      const Reconstruction ceiling = fuseWithPoses(scan, truth, quiet);
-      const auto c = evaluateReconstruction(truth, truth, {}, &ceiling.mesh, &ceiling.cloud, gt);
+    if (rec.ceiling) {
+      const auto c = evaluateReconstruction(truth, truth, {}, &rec.ceiling->mesh, &rec.ceiling->cloud, gt);
       ev->ceiling_mesh = c.mesh;
       ev->ceiling_cloud = c.cloud;
     }

@@ -20,12 +20,31 @@ std::vector<std::vector<int>> modelGroupFirst(std::vector<std::vector<int>> grou
   std::stable_sort(groups.begin(), groups.end(), [](const auto& a, const auto& b) { return a.size() > b.size(); });
   return groups;
 }
+
+// The prepared views fused on given poses, every view registered (fuseWithPoses' work). A
+// turntable's axis pixels, already restored for the estimate, are restored again about the
+// given poses' axis.
+CeilingModel fuseCeiling(const Scan& scan, PreparedScan& ps, const std::vector<Eigen::Isometry3d>& T_world_cam,
+                         const ReconstructionOptions& o) {
+  Reconstruction c;
+  StageClock clock(c.times);
+  c.T_world_cam = T_world_cam;
+  c.registered.assign(T_world_cam.size(), true);
+  ReconstructionOptions quiet = o;
+  quiet.progress = nullptr;
+  if (ps.turntable && o.restore_axis) detail::restoreAxisPixels(scan, ps, c.T_world_cam, c.registered, quiet, c);
+  detail::fuseViews(scan, ps.views, quiet, c, clock);
+  return {std::move(c.cloud), std::move(c.mesh)};
+}
 }  // namespace
 
-Reconstruction reconstructScan(const Scan& scan, const ReconstructionOptions& o, const std::vector<PoseGraphEdge>& extra) {
+Reconstruction reconstructScan(const Scan& scan, const ReconstructionOptions& o, const std::vector<PoseGraphEdge>& extra,
+                               const std::vector<Eigen::Isometry3d>* ceiling_poses) {
   const size_t n = scan.frames.size();
   if (n < 2) throw std::runtime_error(scan.root.string() + ": a reconstruction needs at least two frames (the scan has " +
                                       std::to_string(n) + ")");
+  if (ceiling_poses && ceiling_poses->size() != n)
+    throw std::invalid_argument(scan.root.string() + ": the ceiling needs one pose per frame");
   Reconstruction rec;
   StageClock clock(rec.times);
   auto progress = [&](const std::string& s, int d, int t) {
@@ -164,6 +183,10 @@ Reconstruction reconstructScan(const Scan& scan, const ReconstructionOptions& o,
     clock.lap("turntable axis");
   }
   detail::fuseViews(scan, views, o, rec, clock);
+  if (ceiling_poses) {
+    rec.ceiling = fuseCeiling(scan, ps, *ceiling_poses, o);
+    clock.lap("ceiling (true poses)");
+  }
 
   // 7. Every output in the plant frame (z up), when the floor tells where up is.
   if (scan.hasKnownPoses()) {

@@ -69,6 +69,12 @@ struct ReconstructionEdge {
   bool injected = false;             // added by a caller (tests), not measured
 };
 
+// The same fusion on given poses (the ground truth): what the sensor and the views allow.
+struct CeilingModel {
+  PointCloud cloud;
+  TriangleMesh mesh;  // in the frame of the given poses
+};
+
 struct Reconstruction {
   // Per view. The world is the plant frame (z up, origin on the floor under the plant, x
   // towards the model's first view; fuse/plant_frame.hpp) when the floor gave the up direction, else that view's
@@ -87,15 +93,19 @@ struct Reconstruction {
   TriangleMesh mesh;
   SurfaceCoverage coverage;  // of the fused surface by the registered views
   CaptureDiagnosis diagnosis;  // views left out and why, neighbours' separation, advice
+  std::optional<CeilingModel> ceiling;  // when reconstructScan was given ceiling poses
   std::vector<StageTime> times;
   std::vector<std::string> warnings;
 };
 
 // Throws std::runtime_error with the scan's name for a scan that cannot be reconstructed (one
 // frame, no depth in any frame). `extra_edges` are added to the measured ones (for tests that
-// inject a wrong edge).
+// inject a wrong edge). With `ceiling_poses` (one per frame, e.g. the truth) the views, once
+// preprocessed, are fused on them too (Reconstruction::ceiling): as fuseWithPoses, without
+// preprocessing them again.
 Reconstruction reconstructScan(const Scan& scan, const ReconstructionOptions& options,
-                               const std::vector<PoseGraphEdge>& extra_edges = {});
+                               const std::vector<PoseGraphEdge>& extra_edges = {},
+                               const std::vector<Eigen::Isometry3d>* ceiling_poses = nullptr);
 
 // The same preprocessing and fusion with given poses (e.g. the ground truth: the ceiling that
 // the sensor allows); no registration.
