@@ -271,9 +271,9 @@ TEST(TsdfVolume, APlaneSeenByTheCameraIsMeshedWhereItIs) {
 
 TEST(Reconstruction, ASimulatedOrbitScanComesOutWithEveryViewWithinHalfADegreeAnd3Millimetres) {
   const Scan scan = openScan(orbitScan());
-  const Reconstruction rec = reconstructScan(scan, ReconstructionOptions{});
-  for (bool r : rec.registered) EXPECT_TRUE(r);
   const auto truth = truthOf(scan);
+  const Reconstruction rec = reconstructScan(scan, ReconstructionOptions{}, {}, &truth);
+  for (bool r : rec.registered) EXPECT_TRUE(r);
   const auto ev = evaluateReconstruction(rec.T_world_cam, truth, rec.registered, &rec.mesh, &rec.cloud,
                                          loadSurfaceModel(orbitScan() / "groundtruth/mesh.glb").mesh);
   EXPECT_LT(ev.trajectory.max_rotation_deg, 0.5);
@@ -281,9 +281,13 @@ TEST(Reconstruction, ASimulatedOrbitScanComesOutWithEveryViewWithinHalfADegreeAn
   EXPECT_EQ(rec.floor_views, 8) << "the simulated floor, seen by every view, holds them in the pose graph";
   ASSERT_TRUE(ev.cloud);
   EXPECT_GT(ev.cloud->scores[0].f, 0.85) << "F-score of the fused cloud at 5 mm";
-  // And against the same fusion on the true poses, the ceiling.
+  // And against the same fusion on the true poses, the ceiling — made from the reconstruction's
+  // own prepared views, it is what fuseWithPoses makes from scratch.
   const Reconstruction ceiling = fuseWithPoses(scan, truth, ReconstructionOptions{});
-  const auto cev = evaluateReconstruction(truth, truth, {}, nullptr, &ceiling.cloud,
+  ASSERT_TRUE(rec.ceiling.has_value());
+  EXPECT_EQ(rec.ceiling->cloud.size(), ceiling.cloud.size());
+  EXPECT_EQ(rec.ceiling->mesh.triangles.size(), ceiling.mesh.triangles.size());
+  const auto cev = evaluateReconstruction(truth, truth, {}, nullptr, &rec.ceiling->cloud,
                                           loadSurfaceModel(orbitScan() / "groundtruth/mesh.glb").mesh);
   EXPECT_GT(ev.cloud->scores[0].f, 0.97 * cev.cloud->scores[0].f);
 }
