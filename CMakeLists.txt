@@ -22,6 +22,7 @@ find_package(PCL 1.10 REQUIRED COMPONENTS common kdtree search filters features
              keypoints registration sample_consensus segmentation io)
 find_package(embree 3 REQUIRED)
 find_package(Ceres REQUIRED)
+find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel FiltersCore)  # mesh decimation (fuse/)
 find_package(TinyGLTF REQUIRED)  # Debian ships the implementation as libtinygltf.so
 
 # Warnings for our code only; third-party headers come in as SYSTEM includes.

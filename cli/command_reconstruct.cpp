@@ -1,5 +1,6 @@
 // plantrec reconstruct SCAN -o OUT, and plantrec evaluate OUT --truth SCAN/groundtruth.
 #include <algorithm>
+#include <cstdlib>
 #include <optional>
 #include <unistd.h>
 
@@ -27,6 +28,7 @@ struct ReconstructArgs {
          tsdf_voxel = TsdfOptions{}.voxel, truncation = TsdfOptions{}.truncation, max_depth = ReconstructionOptions{}.max_depth;
   uint64_t seed = 1;
   int mesh_min_views = ReconstructionOptions{}.mesh_min_views;
+  double decimate = ReconstructionOptions{}.mesh_decimation_cell;
   bool no_ceiling = false, no_isolate = false, static_background = false, keep_plane = false, no_axis_restore = false, no_floor = false;
 };
 
@@ -119,6 +121,7 @@ void runReconstruct(const ReconstructArgs& a) {
   if (a.keep_plane) o.preprocessing.remove_plane = false;
   if (a.no_isolate) o.preprocessing.isolate_plant = false;
   o.mesh_min_views = a.mesh_min_views;
+  o.mesh_decimation_cell = a.decimate;
   o.restore_axis = !a.no_axis_restore;
   o.floor_constraints = !a.no_floor;
   std::string last;
@@ -160,7 +163,7 @@ void runReconstruct(const ReconstructArgs& a) {
       {"version", kVersion},
       {"command_line", commandLine()},
       {"options", {{"method", a.method}, {"voxel_m", a.voxel}, {"fine_voxel_m", a.fine_voxel}, {"tsdf_voxel_m", a.tsdf_voxel},
-                   {"truncation_m", a.truncation}, {"max_depth_m", a.max_depth}, {"mesh_min_views", a.mesh_min_views},
+                   {"truncation_m", a.truncation}, {"max_depth_m", a.max_depth}, {"mesh_min_views", a.mesh_min_views}, {"mesh_decimation_cell_m", a.decimate},
                    {"seed", a.seed}, {"isolate_plant", !a.no_isolate}, {"remove_plane", !a.keep_plane},
                    {"floor_constraints", !a.no_floor}, {"ceiling", !a.no_ceiling}}}};
   writeReconstruction(out_folder.path(), rec, scan, ev ? &evj : nullptr, &provenance);
@@ -243,6 +246,14 @@ void addReconstructCommand(CLI::App& app) {
   cmd->add_option("--mesh-min-views", a.mesh_min_views, "mesh only where at least this many views saw the surface")
       ->capture_default_str()
       ->check(CLI::Range(1, 255));
+  cmd->add_option("--decimate", a.decimate, "fewer mesh triangles: merge vertices within cells of this size, m (0.004 keeps about 15 %; 0 = all)")
+      ->capture_default_str()
+      ->check(CLI::Validator(
+          [](const std::string& s) {
+            const double v = std::strtod(s.c_str(), nullptr);
+            return v == 0 || (v >= 0.004 && v <= 0.05) ? std::string() : "must be 0 (off) or a cell of 0.004-0.05 m, not " + s;
+          },
+          "0 or 0.004-0.05"));
   cmd->add_flag("--no-axis-restore", a.no_axis_restore,
                 "turntable: do not bring back the static pixels about the turntable axis (pot, stalk base) for fusion");
   cmd->add_flag("--no-floor", a.no_floor,

@@ -42,6 +42,10 @@ struct ReconstructionOptions {
   // 0.74 / 0.90 / 0.93, 8 views at 45° – / 0.95 / 0.83; a count, unlike a weight sum, does not
   // depend on the camera distance.
   int mesh_min_views = 2;
+  // Mesh decimation (fuse/mesh_decimation.hpp): vertices within cells of this size merge; 0 keeps
+  // every triangle. The demo's 24-view mesh: 1.06 M triangles; 4 mm cells keep 15 % of them
+  // (mesh F@5mm 0.90 -> 0.86, +2.4 s).
+  double mesh_decimation_cell = 0;  // m
   double cloud_voxel = 0.002;              // fused cloud grid, m
   double loop_closure_max_angle_deg = 50;  // between the optical axes
   int loop_closures_per_view = 3;

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "capture/depth_to_cloud.hpp"
+#include "fuse/mesh_decimation.hpp"
 #include "capture/pixel_rays.hpp"
 #include "capture/preprocess.hpp"
 #include "capture/turntable_axis.hpp"
@@ -151,6 +152,7 @@ void fuseViews(const Scan& scan, const std::vector<PreparedView>& views, const R
   }
   rec.mesh = volume.extractMesh(o.mesh_min_views);
   rec.coverage = volume.surfaceCoverage();
+  if (o.mesh_decimation_cell > 0) rec.mesh = decimateMesh(rec.mesh, o.mesh_decimation_cell);
   clock.lap("tsdf + mesh");
   // The views' normals face their own cameras; moved with the points they stay outward-facing.
   rec.cloud = removeStatisticalOutliers(voxelDownsample(merged, o.cloud_voxel), 20, 2.0);

@@ -6,6 +6,7 @@
 #include "capture/surface_model.hpp"
 #include "eval/reconstruction_evaluation.hpp"
 #include "eval/pose_error.hpp"
+#include "fuse/mesh_decimation.hpp"
 #include "fuse/multiview_refinement.hpp"
 #include "fuse/pose_graph.hpp"
 #include "fuse/reconstruction.hpp"
@@ -267,6 +268,34 @@ TEST(TsdfVolume, APlaneSeenByTheCameraIsMeshedWhereItIs) {
   double worst = 0;
   for (const auto& p : m.vertices) worst = std::max(worst, std::abs(double(p.z()) - 1.0));
   EXPECT_LT(worst, 0.004);
+}
+
+TEST(MeshDecimation, AFineSphereKeepsItsShapeAndColoursWithFewerTriangles) {
+  // A 10 cm sphere of ~80 k triangles, red above its equator, blue below; 1 cm cells.
+  TriangleMesh m;
+  const int rings = 200, sectors = 200;
+  for (int i = 0; i <= rings; ++i)
+    for (int j = 0; j < sectors; ++j) {
+      const double th = M_PI * i / rings, ph = 2 * M_PI * j / sectors;
+      m.vertices.emplace_back(float(0.1 * std::sin(th) * std::cos(ph)), float(0.1 * std::sin(th) * std::sin(ph)), float(0.1 * std::cos(th)));
+      m.colors.push_back(std::cos(th) > 0 ? Rgb{255, 0, 0} : Rgb{0, 0, 255});
+    }
+  for (int i = 0; i < rings; ++i)
+    for (int j = 0; j < sectors; ++j) {
+      const int a = i * sectors + j, b = i * sectors + (j + 1) % sectors;
+      m.triangles.emplace_back(a, a + sectors, b);
+      m.triangles.emplace_back(b, a + sectors, b + sectors);
+    }
+  const TriangleMesh d = decimateMesh(m, 0.01);
+  ASSERT_GT(d.triangles.size(), 100u);
+  EXPECT_LT(d.triangles.size(), m.triangles.size() / 10);
+  ASSERT_EQ(d.colors.size(), d.vertices.size());
+  for (size_t i = 0; i < d.vertices.size(); ++i) {
+    EXPECT_NEAR(d.vertices[i].norm(), 0.1f, 0.004f);
+    if (std::abs(d.vertices[i].z()) > 0.01f) EXPECT_EQ(d.colors[i].r, d.vertices[i].z() > 0 ? 255 : 0);
+  }
+  EXPECT_THROW(decimateMesh(m, 0.0001), std::invalid_argument);  // 2000 cells per side
+  EXPECT_THROW(decimateMesh(m, std::nan("")), std::invalid_argument);
 }
 
 TEST(Reconstruction, ASimulatedOrbitScanComesOutWithEveryViewWithinHalfADegreeAnd3Millimetres) {

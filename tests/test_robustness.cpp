@@ -63,6 +63,8 @@ TEST(Robustness, InvalidFlagValuesAreRefusedNamingTheFlag) {
   expectRefused("reconstruct " + q(f.scan) + " -o " + q(f.dir / "r") + " --tsdf-voxel 0", "--tsdf-voxel");
   expectRefused("reconstruct " + q(f.scan) + " -o " + q(f.dir / "r") + " --truncation nan", "--truncation");
   expectRefused("reconstruct " + q(f.scan) + " -o " + q(f.dir / "r") + " --truncation 0.003", "twice --tsdf-voxel");
+  for (const char* v : {"nan", "-1", "0.001", "1"})
+    expectRefused("reconstruct " + q(f.scan) + " -o " + q(f.dir / "r") + " --decimate " + v, "--decimate");
   for (const char* v : {"nan", "-1", "inf", "1e-9"})
     expectRefused("cloud " + q(f.scan) + " --voxel " + v + " -o " + q(f.dir / "c.ply"), "--voxel");
   expectRefused("--threads 100000 info " + q(f.scan), "--threads");
