@@ -2,7 +2,7 @@
 // 2000, "Out-of-core simplification of large polygonal models"), as VTK's
 // vtkQuadricClustering implements it: the vertices in each cell of a grid become one, placed
 // where it best fits their triangles' planes. A 24-view plant's TSDF mesh has ~10⁶ triangles
-// (30 MB of glTF); at 4 mm cells a fifth of them keep its shape to within the cell.
+// (34 MB of glTF); 4 mm cells keep 15 % of them (bench figures in mesh_decimation.hpp below).
 #pragma once
 
 #include "capture/triangle_mesh.hpp"
