@@ -45,6 +45,16 @@ nlohmann::json detail::readJsonFile(const fs::path& file) {
   }
 }
 
+namespace {
+constexpr const char* kKeysHint = " (docs/scan-format.md lists the keys; `plantrec init-scan DIR` writes a complete scan.json)";
+
+const json& required(const json& j, const char* key, const char* what) {
+  if (!j.is_object() || !j.contains(key))
+    throw std::invalid_argument(std::string("missing \"") + key + "\", " + what + kKeysHint);
+  return j.at(key);
+}
+}  // namespace
+
 Scan detail::readNativeScan(const fs::path& folder) {
   const fs::path file = folder / "scan.json";
   const json j = readJsonFile(file);
@@ -57,7 +67,7 @@ Scan detail::readNativeScan(const fs::path& folder) {
     s.sensor = j.value("sensor", std::string("unknown"));
     s.mirrored = j.value("mirrored", false);
     s.rig = rigFromName(j.value("rig", std::string("unknown")));
-    const json& d = j.at("depth");
+    const json& d = required(j, "depth", "the depth camera (fx, fy, cx, cy, width, height, scale)");
     updateIntrinsicsFromJson(d, s.depth_intrinsics);
     s.depth_scale = d.value("scale", 1000.0);
     s.min_depth = d.value("min_depth", 0.0);
@@ -81,16 +91,16 @@ Scan detail::readNativeScan(const fs::path& folder) {
       for (int i = 0; i < 16; ++i) M(i / 4, i % 4) = v[i];
       s.T_depth_color = rigidFromMatrix(M, "T_depth_color");
     }
-    for (const json& fj : j.at("frames")) {
+    for (const json& fj : required(j, "frames", "the list of frames (index, depth, color)")) {
       FrameFiles f;
-      f.index = fj.at("index").get<int>();
+      f.index = required(fj, "index", "in a frame").get<int>();
       f.timestamp = fj.value("timestamp", 0.0);
-      f.depth = folder / fj.at("depth").get<std::string>();
+      f.depth = folder / required(fj, "depth", "in a frame: the depth image's path").get<std::string>();
       if (fj.contains("color")) f.color = folder / fj.at("color").get<std::string>();
       s.frames.push_back(f);
     }
   } catch (const json::exception& e) {
-    throw std::runtime_error(file.string() + ": " + e.what());
+    throw std::runtime_error(file.string() + ": " + e.what() + kKeysHint);
   } catch (const std::invalid_argument& e) {
     throw std::runtime_error(file.string() + ": " + e.what());
   }

@@ -268,6 +268,13 @@ TEST(ScanBadInput, MalformedJsonNamesTheFile) {
   std::ofstream(native / "scan.json") << R"({"format": "plantrec-scan", "depth": {"width": 512}})";
   const std::string n = errorOf([&] { openScan(native.path()); });
   EXPECT_NE(n.find("scan.json"), std::string::npos) << n;
+  // A minimal scan.json: what is missing, by name, and the command that writes a whole one.
+  std::ofstream(native / "scan.json")
+      << R"({"format": "plantrec-scan", "depth": {"fx": 366, "fy": 366, "cx": 256, "cy": 212, "width": 512, "height": 424}})";
+  const std::string m = errorOf([&] { openScan(native.path()); });
+  EXPECT_NE(m.find("missing \"frames\""), std::string::npos) << m;
+  EXPECT_NE(m.find("plantrec init-scan"), std::string::npos) << m;
+  EXPECT_EQ(m.find("json.exception"), std::string::npos) << m;
 }
 
 TEST(ScanBadInput, TrajectoryWithTheWrongNumberOfPosesOrANonRigidMatrix) {
