@@ -50,8 +50,8 @@ void printEvaluation(const ReconstructionEvaluation& e) {
   if (!e.mesh && !e.cloud) std::printf("  model          no ground-truth surface (mesh.ply or mesh.glb): trajectory only\n");
   if (e.mesh) printModel("mesh", *e.mesh);
   if (e.cloud) printModel("cloud", *e.cloud);
-  if (e.ceiling_mesh) printModel("mesh, true poses", *e.ceiling_mesh);
-  if (e.ceiling_cloud) printModel("cloud, true poses", *e.ceiling_cloud);
+  if (e.ceiling_mesh) printModel("ceiling mesh", *e.ceiling_mesh);  // the same fusion on the true poses
+  if (e.ceiling_cloud) printModel("ceiling cloud", *e.ceiling_cloud);
 }
 
 // The ground-truth surface in `dir`, if it has one: a trajectory alone (Redwood, TUM) is
