@@ -1,6 +1,9 @@
 // cli/: the plantrec command as a user runs it.
 #include <gtest/gtest.h>
 
+#include <set>
+#include <sstream>
+
 #include "capture/atomic_file.hpp"
 #include "capture/image_io.hpp"
 #include "capture/ply_io.hpp"
@@ -230,4 +233,24 @@ TEST(Cli, ASparseScanIsToldWhatTheMeshMissesAndTheFilesSayTheirFrameAndUnits) {
     EXPECT_NE(ply.find("comment units: metres"), std::string::npos) << file;
     EXPECT_NE(ply.find("comment frame: plant"), std::string::npos) << file;
   }
+}
+
+TEST(Cli, AFailedReconstructionListsExactlyTheFilesItWrote) {
+  // A potted pepper, 4 views 90 degrees apart in a daylight greenhouse: its views are left out
+  // (the pot's turn is free), so there is no mesh — and the summary must not claim one.
+  test::TempDir dir("cli-failed");
+  ASSERT_EQ(test::runPlantrec("simulate --species pepper --scene greenhouse --ambient daylight --views 4 --rings 0.85 "
+                              "--radius 1.1 --look-at 0.3 -o '" + (dir / "s").string() + "'").exit_code, 0);
+  const auto r = test::runPlantrec("reconstruct '" + (dir / "s").string() + "' -o '" + (dir / "o").string() + "' --no-ceiling");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("left out"), std::string::npos) << r.output;
+  const std::string key = "wrote " + (dir / "o").string() + "/{";
+  const size_t at = r.output.find(key);
+  ASSERT_NE(at, std::string::npos) << r.output;
+  const size_t end = r.output.find('}', at);
+  std::set<std::string> listed, on_disk;
+  std::stringstream list(r.output.substr(at + key.size(), end - at - key.size()));
+  for (std::string name; std::getline(list, name, ',');) listed.insert(name.substr(name.find_first_not_of(' ')));
+  for (const auto& e : fs::directory_iterator(dir / "o")) on_disk.insert(e.path().filename().string());
+  EXPECT_EQ(listed, on_disk);
 }
