@@ -7,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "capture/median.hpp"
 #include "capture/atomic_file.hpp"
 
 namespace plantrec {
@@ -48,11 +49,6 @@ double windowNoise(const std::vector<double>& mm, int width, int u0, int v0, int
   return std::sqrt(ssr / count) * std::sqrt(count / (count - 3));  // std · √(49/46)
 }
 
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
 
 }  // namespace
 

@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "fuse/reconstruction.hpp"
+#include "capture/median.hpp"
 
 namespace plantrec {
 
@@ -15,11 +16,6 @@ std::string viewList(const std::vector<int>& views) {
 }
 
 namespace {
-
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
-}
 
 std::string pairText(const ReconstructionEdge& e) {
   return std::to_string(e.edge.source) + " -> " + std::to_string(e.edge.target) + " " + verdictName(e.pairwise.verdict) +
@@ -72,7 +68,7 @@ CaptureDiagnosis diagnoseCapture(const Reconstruction& rec, int mesh_min_views, 
       overlaps.push_back(e->pairwise.overlap);
     }
   if (!angles.empty()) d.neighbour_angle_deg = median(angles), d.neighbour_overlap = median(overlaps);
-  d.seen_once_share = rec.coverage.seenOnceShare();
+  const double seen_once = rec.coverage.seenOnceShare();
 
   char buf[400];
   if (!d.dropped.empty() && d.neighbour_angle_deg && *d.neighbour_angle_deg > o.max_neighbour_angle_deg) {
@@ -86,11 +82,11 @@ CaptureDiagnosis diagnoseCapture(const Reconstruction& rec, int mesh_min_views, 
     d.advice.push_back("views failed although their neighbours are close: did the plant move, or is it far (> 1.5 m) or in "
                        "daylight noise? Re-take those views, or add views between them (README: Scanning a plant)");
   }
-  if (mesh_min_views > 1 && d.seen_once_share > o.max_seen_once_share) {
+  if (mesh_min_views > 1 && seen_once > o.max_seen_once_share) {
     std::snprintf(buf, sizeof buf,
                   "%.0f %% of the surface was seen by one view only, which the mesh leaves out (--mesh-min-views %d): take more "
                   "views, or accept a noisier mesh with --mesh-min-views 1",
-                  100 * d.seen_once_share, mesh_min_views);
+                  100 * seen_once, mesh_min_views);
     d.advice.push_back(buf);
   }
   return d;

@@ -22,7 +22,6 @@ struct CaptureDiagnosis {
   // Between neighbouring views in frame order: the rotation of their registration (kept or
   // rejected; a rejected one is the best guess there was). Medians; empty without pairs.
   std::optional<double> neighbour_angle_deg, neighbour_overlap;
-  double seen_once_share = 0;  // of the fused surface (Reconstruction::coverage)
   std::vector<std::string> advice;
 };
 

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "capture/median.hpp"
+
 namespace plantrec {
 namespace {
 
@@ -22,10 +24,6 @@ WorldPlane toWorld(const Eigen::Isometry3d& T_world_cam, const Eigen::Vector4d& 
   return {n, plane[3] / plane.head<3>().norm() - n.dot(T_world_cam.translation())};
 }
 
-double median(std::vector<double> v) {
-  std::nth_element(v.begin(), v.begin() + long(v.size() / 2), v.end());
-  return v[v.size() / 2];
-}
 
 }  // namespace
 
@@ -68,7 +66,7 @@ PlantFrame plantFrameFromFloor(const std::vector<Eigen::Isometry3d>& T, const st
     u.clear(), v.clear();
     for (const auto& p : fused.points) u.push_back(a.dot(p.cast<double>())), v.push_back(b.dot(p.cast<double>()));
   }
-  const Eigen::Vector3d centre = median(u) * a + median(v) * b;
+  const Eigen::Vector3d centre = upperMedian(u) * a + upperMedian(v) * b;
   const Eigen::Vector3d origin = centre - (up.dot(centre) + d) * up;  // on the floor (n·x + d = 0)
   // x towards the model's first camera, in the floor plane; y = z × x.
   const size_t first = size_t(std::find(registered.begin(), registered.end(), true) - registered.begin());

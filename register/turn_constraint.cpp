@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "register/voxel_hash_map.hpp"
+#include "capture/median.hpp"
 
 namespace plantrec {
 namespace {
@@ -20,18 +21,13 @@ constexpr double kAxisSearchStep = 0.06;       // m
 // then known to about ±2 %, far finer than the gap between free (< 0.12) and fixed (> 0.32) turns.
 constexpr size_t kMaxCheckedPoints = 1000;
 
-double median(std::vector<double> v) {
-  std::nth_element(v.begin(), v.begin() + long(v.size() / 2), v.end());
-  return v[v.size() / 2];
-}
-
 // The candidate axes: verticals on a grid about the target points' horizontal median.
 std::vector<Eigen::Vector3d> candidateAxisPoints(const PointCloud& target, const Eigen::Vector3d& up) {
   const Eigen::Vector3d a = up.unitOrthogonal(), b = up.cross(a);
   std::vector<double> u, v;
   u.reserve(target.size()), v.reserve(target.size());
   for (const auto& p : target.points) u.push_back(a.dot(p.cast<double>())), v.push_back(b.dot(p.cast<double>()));
-  const Eigen::Vector3d centre = median(u) * a + median(v) * b;
+  const Eigen::Vector3d centre = upperMedian(u) * a + upperMedian(v) * b;
   const int steps = int(std::lround(kAxisSearchHalfWidth / kAxisSearchStep));
   std::vector<Eigen::Vector3d> out;
   for (int i = -steps; i <= steps; ++i)

@@ -1,0 +1,22 @@
+// Medians of a sample (taken by value: the copy is reordered).
+#pragma once
+
+#include <algorithm>
+#include <vector>
+
+namespace plantrec {
+
+// The middle value; for an even count the mean of the two middle ones. Empty: undefined.
+inline double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+// The value at index n/2 of the sorted sample (the upper one of an even count), in linear time.
+inline double upperMedian(std::vector<double> v) {
+  std::nth_element(v.begin(), v.begin() + long(v.size() / 2), v.end());
+  return v[v.size() / 2];
+}
+
+}  // namespace plantrec
