@@ -59,6 +59,11 @@ struct PlaneRemovalResult {
 PlaneRemovalResult removeDominantPlane(const PointCloud& cloud, double distance = 0.01,
                                        double min_share = 0.1, int iterations = 1000);
 
+// Clusters as connected components of occupied voxels of edge `tolerance`/2 (26-neighbourhood,
+// union-find): points up to `tolerance`/2 apart always join, points more than √3·`tolerance`
+// apart never do. Each a sorted list of indices; clusters under `min_points` are left out.
+std::vector<std::vector<size_t>> voxelClusters(const PointCloud& cloud, double tolerance, int min_points);
+
 // The object the camera is aimed at: of the Euclidean clusters (gap `tolerance`, 50 points or
 // more) that the optical axis passes within 10° of, the nearest (median depth) that is not a
 // fragment (a tenth of the largest of them): the plant before a person or pole behind it. With

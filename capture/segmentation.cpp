@@ -123,9 +123,19 @@ std::vector<std::vector<size_t>> euclideanClusters(const PointCloud& cloud, doub
   return out;
 }
 
-// Clusters as connected components of occupied voxels of edge `tolerance`/2 (26-neighbourhood,
-// union-find): points up to `tolerance`/2 apart always join, points more than √3·`tolerance`
-// apart never do. Measured beside PCL's EuclideanClusterExtraction (kd-tree radius search) on
+// The gap between two boxes (0 where they overlap).
+float boxGap(const Eigen::AlignedBox3f& a, const Eigen::AlignedBox3f& b) {
+  const Eigen::Vector3f d = (a.min() - b.max()).cwiseMax(b.min() - a.max()).cwiseMax(0.0f);
+  return d.norm();
+}
+
+float medianOf(std::vector<float> v) {
+  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+  return v[v.size() / 2];
+}
+}  // namespace
+
+// (preprocess.hpp) Measured beside PCL's EuclideanClusterExtraction (kd-tree radius search) on
 // 24 preprocessed sugarcane views: the reconstruction's preprocessing 4.2 s with PCL's, 1.x s with
 // this (1.7 s without isolation) — PCL's radius queries over dense leaves were the cost.
 std::vector<std::vector<size_t>> voxelClusters(const PointCloud& cloud, double tolerance, int min_points) {
@@ -165,18 +175,6 @@ std::vector<std::vector<size_t>> voxelClusters(const PointCloud& cloud, double t
     if (int(c.size()) >= min_points) out.push_back(std::move(c));
   return out;
 }
-
-// The gap between two boxes (0 where they overlap).
-float boxGap(const Eigen::AlignedBox3f& a, const Eigen::AlignedBox3f& b) {
-  const Eigen::Vector3f d = (a.min() - b.max()).cwiseMax(b.min() - a.max()).cwiseMax(0.0f);
-  return d.norm();
-}
-
-float medianOf(std::vector<float> v) {
-  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-  return v[v.size() / 2];
-}
-}  // namespace
 
 PointCloud keepAimedCluster(const PointCloud& cloud, double tolerance, double merge_gap) {
   const PointCloud finite = cloud.finitePoints();

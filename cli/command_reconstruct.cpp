@@ -90,6 +90,11 @@ void printReconstructionSummary(const std::string& folder, const Scan& scan, con
                 *rec.diagnosis.neighbour_angle_deg, 100 * rec.diagnosis.neighbour_overlap.value_or(0));
   std::printf("  floor          %s\n", rec.floor_views > 0 ? ("one plane for " + std::to_string(rec.floor_views) + " views in the pose graph").c_str()
                                                             : "not used (turntable, no floor seen, or --no-floor)");
+  if (rec.isolation.applied)
+    std::printf("  plant          %d of %d objects above the floor kept (%.0f %% of the registered views' points), reaching "
+                "%.2f m from the views' focus\n",
+                rec.isolation.objects_kept, rec.isolation.objects,
+                100.0 * double(rec.isolation.points_kept) / double(std::max<size_t>(1, rec.isolation.points_in)), rec.isolation.reach_m);
   std::printf("  frame          %s%s\n", frameDescription(rec.frame.up).c_str(),
               rec.frame.up == UpSource::None ? ": no floor to find up by" : "");
   std::printf("  time           %.2f s:", reconstruction_s);

@@ -36,23 +36,34 @@ const char* upSourceName(UpSource s) {
   return "?";
 }
 
-PlantFrame plantFrameFromFloor(const std::vector<Eigen::Isometry3d>& T, const std::vector<bool>& registered,
-                               const std::vector<std::optional<Eigen::Vector4d>>& floors, const PointCloud& fused) {
-  PlantFrame f;
+std::optional<FloorInWorld> floorFromViews(const std::vector<Eigen::Isometry3d>& T, const std::vector<bool>& registered,
+                                          const std::vector<std::optional<Eigen::Vector4d>>& floors) {
   std::vector<WorldPlane> planes;
   for (size_t i = 0; i < T.size() && i < floors.size(); ++i)
     if (registered[i] && floors[i]) planes.push_back(toWorld(T[i], *floors[i]));
-  if (planes.empty() || fused.empty()) return f;
-  Eigen::Vector3d up = Eigen::Vector3d::Zero();
-  for (const auto& p : planes) up += p.n;
-  up.normalize();
-  double d = 0;
+  if (planes.empty()) return std::nullopt;
+  FloorInWorld f;
+  f.up = Eigen::Vector3d::Zero();
+  for (const auto& p : planes) f.up += p.n;
+  f.up.normalize();
+  f.d = 0;
   for (const auto& p : planes) {
-    if (std::acos(std::clamp(p.n.dot(up), -1.0, 1.0)) > kFloorAgreementDeg * M_PI / 180) continue;
-    d += p.d, ++f.floor_views;
+    if (std::acos(std::clamp(p.n.dot(f.up), -1.0, 1.0)) > kFloorAgreementDeg * M_PI / 180) continue;
+    f.d += p.d, ++f.views;
   }
-  if (f.floor_views == 0) return f;
-  d /= f.floor_views;
+  if (f.views == 0) return std::nullopt;
+  f.d /= f.views;
+  return f;
+}
+
+PlantFrame plantFrameFromFloor(const std::vector<Eigen::Isometry3d>& T, const std::vector<bool>& registered,
+                               const std::vector<std::optional<Eigen::Vector4d>>& floors, const PointCloud& fused) {
+  PlantFrame f;
+  const auto floor = floorFromViews(T, registered, floors);
+  if (!floor || fused.empty()) return f;
+  f.floor_views = floor->views;
+  const Eigen::Vector3d up = floor->up;
+  const double d = floor->d;
   // The plant's place on the floor: the median, in a floor basis (a, b), of the fused points in
   // the lowest kBaseBand above the floor (the pot or the stem's foot; all points if too few):
   // leaves that reach out to one side do not move it.

@@ -25,13 +25,22 @@ struct PlantFrame {
   int floor_views = 0;  // registered views whose floor plane went into the up direction
 };
 
-// z: the mean of the registered views' floor normals in the world (each view's plane n·x + d = 0
-// in its camera frame, n towards the camera; a turntable's floor, perpendicular to its axis, is
-// the same plane in the turning plant's world from every view); the origin: the floor point under the median
-// horizontal position of the fused cloud's lowest 10 cm (the pot or the stem's foot: the soil
-// reference is the floor, not yet the pot rim); x: towards the first camera's centre, in the floor plane. Views
-// whose floor normal is more than `kFloorAgreementDeg` off the mean do not count (a table or a
-// wall taken for the floor).
+// The floor in the world, up·x + d = 0 (unit up): the mean normal of the registered views' floor
+// planes (each n·x + d = 0 in its camera frame, n towards the camera; a turntable's floor,
+// perpendicular to its axis, is the same plane in the turning plant's world from every view),
+// the offset averaged over the views whose normal agrees with it within 5° (a
+// table or a wall taken for the floor does not count). Empty when no view saw a floor.
+struct FloorInWorld {
+  Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
+  double d = 0;
+  int views = 0;  // those averaged
+};
+std::optional<FloorInWorld> floorFromViews(const std::vector<Eigen::Isometry3d>& T_world_cam, const std::vector<bool>& registered,
+                                          const std::vector<std::optional<Eigen::Vector4d>>& floors);
+
+// z: floorFromViews' up; the origin: the floor point under the median horizontal position of the
+// fused cloud's lowest 10 cm (the pot or the stem's foot: the soil reference is the floor, not yet
+// the pot rim); x: towards the first camera's centre, in the floor plane.
 PlantFrame plantFrameFromFloor(const std::vector<Eigen::Isometry3d>& T_world_cam, const std::vector<bool>& registered,
                                const std::vector<std::optional<Eigen::Vector4d>>& floors, const PointCloud& fused);
 

@@ -33,7 +33,7 @@ CeilingModel fuseCeiling(const Scan& scan, PreparedScan& ps, const std::vector<E
   ReconstructionOptions quiet = o;
   quiet.progress = nullptr;
   if (ps.turntable && o.restore_axis) detail::restoreAxisPixels(scan, ps, c.T_world_cam, c.registered, quiet, c);
-  detail::fuseViews(scan, ps.views, quiet, c, clock);
+  detail::fuseViews(scan, detail::isolatedViews(scan, ps.views, c.T_world_cam, c.registered, quiet), quiet, c, clock);
   return {std::move(c.cloud), std::move(c.mesh)};
 }
 }  // namespace
@@ -182,7 +182,10 @@ Reconstruction reconstructScan(const Scan& scan, const ReconstructionOptions& o,
     detail::restoreAxisPixels(scan, ps, rec.T_world_cam, rec.registered, o, rec);
     clock.lap("turntable axis");
   }
-  detail::fuseViews(scan, views, o, rec, clock);
+  const std::vector<PreparedView> plant = detail::isolatedViews(scan, views, rec.T_world_cam, rec.registered, o, &rec.isolation);
+  rec.isolation.keep.clear();
+  clock.lap("plant isolation");
+  detail::fuseViews(scan, plant, o, rec, clock);
   if (ceiling_poses) {
     rec.ceiling = fuseCeiling(scan, ps, *ceiling_poses, o);
     clock.lap("ceiling (true poses)");
@@ -195,7 +198,7 @@ Reconstruction reconstructScan(const Scan& scan, const ReconstructionOptions& o,
     std::vector<std::optional<Eigen::Vector4d>> floors;
     for (const auto& v : views) floors.push_back(v.floor);
     rec.frame = plantFrameFromFloor(rec.T_world_cam, rec.registered, floors, rec.cloud);
-    for (auto& T : rec.T_world_cam) T = rec.frame.T_plant_world * T;
+    for (auto& P : rec.T_world_cam) P = rec.frame.T_plant_world * P;
     rec.cloud.transform(rec.frame.T_plant_world);
     rec.mesh.transform(rec.frame.T_plant_world);
   }
@@ -215,7 +218,8 @@ Reconstruction fuseWithPoses(const Scan& scan, const std::vector<Eigen::Isometry
   rec.T_world_cam = T_world_cam;
   rec.registered.assign(T_world_cam.size(), true);
   if (ps.turntable && o.restore_axis) detail::restoreAxisPixels(scan, ps, rec.T_world_cam, rec.registered, o, rec);
-  detail::fuseViews(scan, ps.views, o, rec, clock);
+  detail::fuseViews(scan, detail::isolatedViews(scan, ps.views, rec.T_world_cam, rec.registered, o, &rec.isolation), o, rec, clock);
+  rec.isolation.keep.clear();
   return rec;
 }
 

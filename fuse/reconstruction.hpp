@@ -13,6 +13,7 @@
 #include "fuse/capture_diagnosis.hpp"
 #include "fuse/multiview_refinement.hpp"
 #include "fuse/plant_frame.hpp"
+#include "fuse/plant_isolation.hpp"
 #include "fuse/pose_graph.hpp"
 #include "fuse/tsdf_volume.hpp"
 #include "register/registration.hpp"
@@ -63,6 +64,9 @@ struct ReconstructionOptions {
   // axis (pot, stalk base) come back for the fusion.
   bool restore_axis = true;
   double axis_radius = 0.15;  // m
+  // Once registered, the plant isolated again in the world (with preprocessing.isolate_plant and a
+  // floor): what the views kept of the room goes before fusion. Its gap is preprocessing's.
+  PlantIsolationOptions isolation;
   std::function<void(const std::string& stage, int done, int total)> progress;
 };
 
@@ -95,6 +99,7 @@ struct Reconstruction {
   bool turntable = false;
   PointCloud cloud;
   TriangleMesh mesh;
+  PlantIsolationResult isolation;  // what the world-space isolation kept (per-view masks cleared)
   SurfaceCoverage coverage;  // of the fused surface by the registered views
   CaptureDiagnosis diagnosis;  // views left out and why, neighbours' separation, advice
   std::optional<CeilingModel> ceiling;  // when reconstructScan was given ceiling poses

@@ -71,6 +71,13 @@ nlohmann::json reconstructionReport(const Reconstruction& rec, const Scan& scan)
   auto& dropped = j["dropped_views"] = nlohmann::json::array();
   for (const auto& d : rec.diagnosis.dropped) dropped.push_back({{"view", d.view}, {"group", d.group}, {"reason", d.reason}});
   j["coverage"] = {{"surface_seen_once_share", rec.coverage.seenOnceShare()}};
+  const PlantIsolationResult& iso = rec.isolation;
+  j["isolation"] = {{"applied", iso.applied},
+                    {"points_in", iso.points_in},
+                    {"points_kept", iso.points_kept},
+                    {"objects", iso.objects},
+                    {"objects_kept", iso.objects_kept},
+                    {"reach_m", iso.reach_m}};
   if (rec.diagnosis.neighbour_angle_deg)
     j["neighbours"] = {{"angle_deg", *rec.diagnosis.neighbour_angle_deg}, {"overlap", rec.diagnosis.neighbour_overlap.value_or(0)}};
   j["advice"] = rec.diagnosis.advice;

@@ -6,6 +6,7 @@
 
 #include "capture/depth_to_cloud.hpp"
 #include "fuse/mesh_decimation.hpp"
+#include "fuse/plant_frame.hpp"
 #include "capture/pixel_rays.hpp"
 #include "capture/preprocess.hpp"
 #include "capture/turntable_axis.hpp"
@@ -119,6 +120,32 @@ void restoreAxisPixels(const Scan& scan, PreparedScan& ps, const std::vector<Eig
   }
   rec.warnings.push_back("turntable axis found (camera circle radius " + std::to_string(radius) + " m): " +
                          std::to_string(restored) + " static pixels near it restored for fusion");
+}
+
+std::vector<PreparedView> isolatedViews(const Scan& scan, const std::vector<PreparedView>& views,
+                                        const std::vector<Eigen::Isometry3d>& T, const std::vector<bool>& registered,
+                                        const ReconstructionOptions& o, PlantIsolationResult* summary) {
+  std::vector<PreparedView> out = views;
+  std::vector<std::optional<Eigen::Vector4d>> floors;
+  std::vector<const PointCloud*> clouds;
+  for (const auto& v : views) floors.push_back(v.floor), clouds.push_back(&v.cloud);
+  const auto floor = floorFromViews(T, registered, floors);
+  if (!o.preprocessing.isolate_plant || !floor) return out;
+  PlantIsolationOptions io = o.isolation;
+  io.gap = o.preprocessing.isolation_gap;
+  const PlantIsolationResult r = isolatePlantInWorld(clouds, T, registered, floor->up, floor->d, io);
+  if (summary) *summary = r;
+  if (!r.applied) return out;
+  for (size_t i = 0; i < out.size(); ++i) {
+    if (!registered[i] || out[i].cloud.empty()) continue;
+    std::vector<size_t> kept;
+    for (size_t k = 0; k < r.keep[i].size(); ++k)
+      if (r.keep[i][k]) kept.push_back(k);
+    if (kept.size() == out[i].cloud.size()) continue;
+    out[i].cloud = out[i].cloud.select(kept);
+    out[i].frame.depth = keptDepth(out[i].frame, out[i].cloud, scan.depth_intrinsics);
+  }
+  return out;
 }
 
 void fuseViews(const Scan& scan, const std::vector<PreparedView>& views, const ReconstructionOptions& o, Reconstruction& rec,

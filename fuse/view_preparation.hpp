@@ -9,6 +9,7 @@
 
 #include "capture/frame.hpp"
 #include "capture/point_cloud.hpp"
+#include "fuse/plant_isolation.hpp"
 #include "fuse/reconstruction.hpp"
 #include "register/stage_clock.hpp"
 
@@ -37,6 +38,14 @@ PreparedScan prepareViews(const Scan& scan, const ReconstructionOptions& o, Reco
 // static pixels within `axis_radius` of it and above the turntable's top come back for the fusion.
 void restoreAxisPixels(const Scan& scan, PreparedScan& ps, const std::vector<Eigen::Isometry3d>& T_world_cam,
                        const std::vector<bool>& registered, const ReconstructionOptions& o, Reconstruction& rec);
+
+// The registered views with only what the world-space isolation (fuse/plant_isolation.hpp) keeps
+// of their clouds and masked depth, when the floor is known and preprocessing isolated the plant
+// (ReconstructionOptions::preprocessing.isolate_plant); else the views as they are. Images are
+// shared with `views`, not copied. `summary` (optional) receives what was kept.
+std::vector<PreparedView> isolatedViews(const Scan& scan, const std::vector<PreparedView>& views,
+                                        const std::vector<Eigen::Isometry3d>& T_world_cam, const std::vector<bool>& registered,
+                                        const ReconstructionOptions& o, PlantIsolationResult* summary = nullptr);
 
 // TSDF mesh and merged cloud of the registered views.
 void fuseViews(const Scan& scan, const std::vector<PreparedView>& views, const ReconstructionOptions& o, Reconstruction& rec,

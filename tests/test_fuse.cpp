@@ -8,11 +8,13 @@
 #include "eval/pose_error.hpp"
 #include "fuse/mesh_decimation.hpp"
 #include "fuse/multiview_refinement.hpp"
+#include "fuse/plant_isolation.hpp"
 #include "fuse/pose_graph.hpp"
 #include "fuse/reconstruction.hpp"
 #include "fuse/tsdf_volume.hpp"
 #include "sim/plant_generator.hpp"
 #include "sim/scan_simulation.hpp"
+#include "sim/view_planner.hpp"
 #include "test_support.hpp"
 
 using namespace plantrec;
@@ -255,6 +257,94 @@ TEST(PoseGraph, TwoViewsOfAFloorAreNotEnoughToUseIt) {
   EXPECT_FALSE(r.floor_world);
 }
 
+// A world of labelled objects on the floor z = 0, seen by a ring of cameras aimed at the plant.
+struct IsolationWorld {
+  enum Part { Pot, Stem, FloatingLeaf, UnderPot, Box, Person, FloorRemnant };
+  PointCloud points;
+  std::vector<Part> part;
+  void add(const PointCloud& c, Part p) {
+    points.points.insert(points.points.end(), c.points.begin(), c.points.end());
+    part.insert(part.end(), c.size(), p);
+  }
+};
+
+IsolationWorld isolationWorld() {
+  IsolationWorld w;
+  w.add(test::boxSurface({0.1f, 0.1f, 0.1f}, 0.01f, {0, 0, 0.1f}), IsolationWorld::Pot);  // bottom face on the floor
+  w.add(test::boxSurface({0.005f, 0.005f, 0.2f}, 0.005f, {0, 0, 0.4f}), IsolationWorld::Stem);
+  // A leaf cut off by a dropout: 15 cm from the stem, in the air.
+  w.add(test::boxSurface({0.1f, 0.02f, 0.005f}, 0.005f, {0.25f, 0, 0.45f}), IsolationWorld::FloatingLeaf);
+  w.add(test::boxSurface({0.1f, 0.1f, 0.15f}, 0.01f, {0.6f, 0, 0.15f}), IsolationWorld::Box);  // 30 cm beside the pot
+  w.add(test::boxSurface({0.2f, 0.15f, 0.9f}, 0.02f, {1.5f, 1.0f, 0.9f}), IsolationWorld::Person);
+  PointCloud floor;
+  for (float x = -0.05f; x <= 0.05f; x += 0.01f) floor.points.emplace_back(x, 0.02f, 0.01f);  // remnant under the pot
+  w.add(floor, IsolationWorld::UnderPot);
+  floor.points.clear();
+  for (float x = 0.3f; x <= 0.5f; x += 0.01f) floor.points.emplace_back(x, 0.3f, 0.01f);  // remnant between the objects
+  w.add(floor, IsolationWorld::FloorRemnant);
+  return w;
+}
+
+TEST(PlantIsolation, KeepsThePlantWithWhatFloatsNearItAndDropsWhatStandsApartOnTheFloor) {
+  const IsolationWorld w = isolationWorld();
+  std::vector<Eigen::Isometry3d> T;
+  std::vector<PointCloud> clouds;
+  for (int k = 0; k < 6; ++k) {
+    const double a = 2 * M_PI * k / 6;
+    T.push_back(lookAt({1.2 * std::cos(a), 1.2 * std::sin(a), 0.8}, {0, 0, 0.3}));
+    PointCloud c = w.points;
+    c.transform(T.back().inverse());
+    clouds.push_back(c);
+  }
+  std::vector<const PointCloud*> ptrs;
+  for (const auto& c : clouds) ptrs.push_back(&c);
+  std::vector<bool> registered(6, true);
+  registered[5] = false;
+  const PlantIsolationResult r = isolatePlantInWorld(ptrs, T, registered, Eigen::Vector3d::UnitZ(), 0.0);
+  ASSERT_TRUE(r.applied);
+  EXPECT_LT((r.focus - Eigen::Vector3d(0, 0, 0.3)).norm(), 1e-6);
+  EXPECT_EQ(r.objects_kept, 2);  // the potted plant, the leaf
+  for (size_t v = 0; v < 6; ++v)
+    for (size_t i = 0; i < w.points.size(); ++i) {
+      const bool plant = w.part[i] <= IsolationWorld::UnderPot;
+      ASSERT_EQ(bool(r.keep[v][i]), plant && registered[v]) << "view " << v << ", point " << i << " of part " << int(w.part[i]);
+    }
+  // Cameras that all look one way meet nowhere: nothing is dropped.
+  const std::vector<Eigen::Isometry3d> parallel(6, T[0]);
+  const PlantIsolationResult none = isolatePlantInWorld(ptrs, parallel, registered, Eigen::Vector3d::UnitZ(), 0.0);
+  EXPECT_FALSE(none.applied);
+  EXPECT_EQ(none.points_kept, none.points_in);
+}
+
+TEST(Reconstruction, AClutteredScanFusedOnItsTruePosesHoldsThePlantNotTheBoxesBesideIt) {
+  // Boxes stand 0.45-0.9 m from the pot (sim/surroundings.cpp); a view's own isolation merges some
+  // of them with the plant (measured: 6,000 of a view's 14,000 points more than 0.5 m from the
+  // axis); the world-space isolation must take them out of the model.
+  test::TempDir dir("fuse-clutter");
+  const auto plant = generatePlant(plantSpecies("pepper"), 1);
+  ScanSimulationOptions o;
+  o.sensor.setAmbientPreset("daylight");
+  o.surroundings = Surroundings::Clutter;
+  OrbitPlan p;
+  p.views_per_ring = 6;
+  p.ring_heights = {0.85};
+  p.radius = 1.1;
+  p.look_at = Eigen::Vector3d(0, 0, 0.3);
+  o.orbit = p;
+  const Scan scan = simulateScan(plant.model, &plant.traits, o, dir.path() / "scan");
+  std::vector<Eigen::Isometry3d> truth;
+  for (const auto& f : scan.frames) truth.push_back(*f.T_world_cam_truth);
+  const Reconstruction rec = fuseWithPoses(scan, truth, ReconstructionOptions{});
+  ASSERT_TRUE(rec.isolation.applied);
+  Eigen::AlignedBox3f plant_box;
+  for (const auto& v : plant.model.mesh.vertices) plant_box.extend(v);
+  plant_box.min() -= Eigen::Vector3f::Constant(0.03f), plant_box.max() += Eigen::Vector3f::Constant(0.03f);
+  size_t outside = 0;
+  for (const auto& q : rec.cloud.points) outside += !plant_box.contains(q);
+  EXPECT_LT(double(outside), 0.01 * double(rec.cloud.size())) << outside << " of " << rec.cloud.size() << " points away from the plant";
+  EXPECT_GT(rec.cloud.size(), 5000u);
+}
+
 TEST(TsdfVolume, APlaneSeenByTheCameraIsMeshedWhereItIs) {
   CameraIntrinsics K;
   K.width = 160, K.height = 120, K.fx = K.fy = 150, K.cx = 79.5, K.cy = 59.5;
@@ -292,7 +382,9 @@ TEST(MeshDecimation, AFineSphereKeepsItsShapeAndColoursWithFewerTriangles) {
   ASSERT_EQ(d.colors.size(), d.vertices.size());
   for (size_t i = 0; i < d.vertices.size(); ++i) {
     EXPECT_NEAR(d.vertices[i].norm(), 0.1f, 0.004f);
-    if (std::abs(d.vertices[i].z()) > 0.01f) EXPECT_EQ(d.colors[i].r, d.vertices[i].z() > 0 ? 255 : 0);
+    if (std::abs(d.vertices[i].z()) > 0.01f) {
+      EXPECT_EQ(d.colors[i].r, d.vertices[i].z() > 0 ? 255 : 0);
+    }
   }
   EXPECT_THROW(decimateMesh(m, 0.0001), std::invalid_argument);  // 2000 cells per side
   EXPECT_THROW(decimateMesh(m, std::nan("")), std::invalid_argument);
