@@ -19,4 +19,11 @@ inline double upperMedian(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
+// The value at index (n−1)/2 of the sorted sample (the lower one of an even count): at least
+// half of the values are at or above it.
+inline double lowerMedian(std::vector<double> v) {
+  std::nth_element(v.begin(), v.begin() + long((v.size() - 1) / 2), v.end());
+  return v[(v.size() - 1) / 2];
+}
+
 }  // namespace plantrec

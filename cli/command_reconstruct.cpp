@@ -84,7 +84,13 @@ void printReconstructionSummary(const std::string& folder, const Scan& scan, con
   std::printf("  edges          %zu (%d loop closures): %d kept, %d rejected by the pose graph; %zu pairs rejected before it\n",
               rec.edges.size(), loops, kept, rejected, rec.rejected.size());
   for (const auto& e : rec.edges)
-    if (!e.kept) std::printf("    rejected     %d -> %d%s\n", e.edge.source, e.edge.target, e.injected ? " (injected)" : "");
+    if (!e.kept) {
+      const auto with = std::find_if(rec.disagreeing.begin(), rec.disagreeing.end(), [&](const ViewDisagreement& d) {
+        return d.view == e.edge.source || d.view == e.edge.target;
+      });
+      std::printf("    rejected     %d -> %d%s%s\n", e.edge.source, e.edge.target, e.injected ? " (injected)" : "",
+                  with == rec.disagreeing.end() ? "" : (" (with view " + std::to_string(with->view) + ", left out)").c_str());
+    }
   if (rec.diagnosis.neighbour_angle_deg)
     std::printf("  neighbours     about %.0f deg apart, %.0f %% overlap (median of the pairs in frame order)\n",
                 *rec.diagnosis.neighbour_angle_deg, 100 * rec.diagnosis.neighbour_overlap.value_or(0));

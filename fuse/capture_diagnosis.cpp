@@ -53,13 +53,27 @@ const ReconstructionEdge* neighbourPair(const Reconstruction& rec, int i) {
   return nullptr;
 }
 
+// A view the pose graph placed where the views overlapping it saw through it.
+std::string disagreementText(const ViewDisagreement& x) {
+  char buf[300];
+  std::snprintf(buf, sizeof buf,
+                "placed by the pose graph where %s overlapping it saw through it (%.0f %% of the points; a pair that "
+                "fit but was wrong placed it)",
+                x.neighbours == 1 ? "the one view" : (std::string("the ") + std::to_string(x.neighbours) + " views").c_str(),
+                100 * x.free_space);
+  return buf;
+}
+
 }  // namespace
 
 CaptureDiagnosis diagnoseCapture(const Reconstruction& rec, int mesh_min_views, const CaptureAdviceOptions& o) {
   CaptureDiagnosis d;
   for (size_t g = 1; g < rec.components.size(); ++g) {
     const std::string why = whyLeftOut(rec, int(g));
-    for (int v : rec.components[g]) d.dropped.push_back({v, int(g), why});
+    for (int v : rec.components[g]) {
+      const auto it = std::find_if(rec.disagreeing.begin(), rec.disagreeing.end(), [&](const ViewDisagreement& x) { return x.view == v; });
+      d.dropped.push_back({v, int(g), it == rec.disagreeing.end() ? why : disagreementText(*it)});
+    }
   }
   std::vector<double> angles, overlaps;
   for (int i = 1; i < int(rec.registered.size()); ++i)

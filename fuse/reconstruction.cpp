@@ -36,6 +36,56 @@ CeilingModel fuseCeiling(const Scan& scan, PreparedScan& ps, const std::vector<E
   detail::fuseViews(scan, detail::isolatedViews(scan, ps.views, c.T_world_cam, c.registered, quiet), quiet, c, clock);
   return {std::move(c.cloud), std::move(c.mesh)};
 }
+
+// Rounds of the view check: a view left out changes the graph's solution, which is checked again.
+constexpr int kViewCheckRounds = 2;
+
+// The pose graph over the edges between views not `left_out` (their floors left out too); the
+// results per edge of `all`, a left-out view's edges not kept.
+PoseGraphResult solveWithout(const std::vector<Eigen::Isometry3d>& T, const std::vector<ReconstructionEdge>& all,
+                             const std::vector<bool>& left_out, PoseGraphOptions go) {
+  std::vector<PoseGraphEdge> edges;
+  std::vector<size_t> index;
+  for (size_t e = 0; e < all.size(); ++e)
+    if (!left_out[size_t(all[e].edge.source)] && !left_out[size_t(all[e].edge.target)]) edges.push_back(all[e].edge), index.push_back(e);
+  for (size_t i = 0; i < go.floor_planes.size() && i < left_out.size(); ++i)
+    if (left_out[i]) go.floor_planes[i].reset();
+  const PoseGraphResult g = optimizePoseGraph(T, edges, go);
+  PoseGraphResult out = g;
+  out.edge_kept.assign(all.size(), false);
+  out.edge_rotation_error_deg.assign(all.size(), 0.0);
+  out.edge_translation_error_m.assign(all.size(), 0.0);
+  for (size_t k = 0; k < index.size(); ++k) {
+    out.edge_kept[index[k]] = g.edge_kept[k];
+    out.edge_rotation_error_deg[index[k]] = g.edge_rotation_error_deg[k];
+    out.edge_translation_error_m[index[k]] = g.edge_translation_error_m[k];
+  }
+  return out;
+}
+
+// The pose graph, then the views its solution places where their overlapping neighbours saw
+// through them left out, and the graph solved again without them.
+PoseGraphResult solveAndCheckViews(const std::vector<Eigen::Isometry3d>& T, const PreparedScan& ps, const Scan& scan,
+                                   const PoseGraphOptions& go, const ReconstructionOptions& o, Reconstruction& rec) {
+  const size_t n = T.size();
+  std::vector<bool> left_out(n, false);
+  PoseGraphResult g = solveWithout(T, rec.edges, left_out, go);
+  if (!o.check_view_consistency) return g;
+  std::vector<const PointCloud*> clouds;
+  std::vector<TargetView> depth;
+  for (const auto& v : ps.views) clouds.push_back(&v.cloud), depth.push_back(TargetView{scan.depth_intrinsics, v.raw_depth, scan.depth_scale});
+  for (int round = 0; round < kViewCheckRounds; ++round) {
+    std::vector<bool> in_model(n, false);
+    const std::vector<std::vector<int>> groups = modelGroupFirst(g.components);
+    for (int v : groups[0]) in_model[size_t(v)] = true;
+    const std::vector<ViewDisagreement> bad = disagreeingViews(clouds, depth, g.T_world_cam, in_model, o.view_consistency);
+    if (bad.empty()) break;
+    for (const auto& b : bad) left_out[size_t(b.view)] = true, rec.disagreeing.push_back(b);
+    g = solveWithout(T, rec.edges, left_out, go);
+  }
+  return g;
+}
+
 }  // namespace
 
 Reconstruction reconstructScan(const Scan& scan, const ReconstructionOptions& o, const std::vector<PoseGraphEdge>& extra,
@@ -138,9 +188,7 @@ Reconstruction reconstructScan(const Scan& scan, const ReconstructionOptions& o,
   }
   clock.lap("loop closures");
 
-  // 4. The pose graph.
-  std::vector<PoseGraphEdge> edges;
-  for (const auto& e : rec.edges) edges.push_back(e.edge);
+  // 4. The pose graph, and the views it places against their neighbours' depth.
   PoseGraphOptions go;
   // A turntable's camera does not move against its floor: no floor in its pose graph.
   if (o.floor_constraints && !ps.turntable)
@@ -149,7 +197,7 @@ Reconstruction reconstructScan(const Scan& scan, const ReconstructionOptions& o,
     for (const auto& f : scan.frames) go.priors.push_back(f.T_world_cam_known);
     for (size_t i = 0; i < n; ++i) T[i] = *scan.frames[i].T_world_cam_known;
   }
-  const PoseGraphResult g = optimizePoseGraph(T, edges, go);
+  const PoseGraphResult g = solveAndCheckViews(T, ps, scan, go, o, rec);
   rec.T_world_cam = g.T_world_cam;
   rec.components = modelGroupFirst(g.components);
   rec.registered.assign(n, false);

@@ -16,6 +16,7 @@
 #include "fuse/plant_isolation.hpp"
 #include "fuse/pose_graph.hpp"
 #include "fuse/tsdf_volume.hpp"
+#include "fuse/view_consistency.hpp"
 #include "register/registration.hpp"
 
 namespace plantrec {
@@ -55,6 +56,10 @@ struct ReconstructionOptions {
   // Bench fuse, 2x noise: F@5mm 0.922 -> 0.941 (ceiling 0.947). Orbit scans; a turntable's
   // camera does not move against its floor.
   bool floor_constraints = true;
+  // After the pose graph, each view against the overlapping others (fuse/view_consistency.hpp):
+  // a view they contradict is left out and the graph solved again without its edges.
+  bool check_view_consistency = true;
+  ViewConsistencyOptions view_consistency;
   // After the pose graph, each view onto the overlapping others (multiview_refinement.hpp).
   MultiviewRefinementOptions refinement;
   // A fixed camera before a turntable (scan.json "rig": "turntable", or set here): what stays
@@ -99,6 +104,7 @@ struct Reconstruction {
   bool turntable = false;
   PointCloud cloud;
   TriangleMesh mesh;
+  std::vector<ViewDisagreement> disagreeing;  // views left out after the pose graph, in the order they went
   PlantIsolationResult isolation;  // what the world-space isolation kept (per-view masks cleared)
   SurfaceCoverage coverage;  // of the fused surface by the registered views
   CaptureDiagnosis diagnosis;  // views left out and why, neighbours' separation, advice

@@ -71,6 +71,9 @@ nlohmann::json reconstructionReport(const Reconstruction& rec, const Scan& scan)
   auto& dropped = j["dropped_views"] = nlohmann::json::array();
   for (const auto& d : rec.diagnosis.dropped) dropped.push_back({{"view", d.view}, {"group", d.group}, {"reason", d.reason}});
   j["coverage"] = {{"surface_seen_once_share", rec.coverage.seenOnceShare()}};
+  auto& disagreeing = j["left_out_after_pose_graph"] = nlohmann::json::array();
+  for (const auto& d : rec.disagreeing)
+    disagreeing.push_back({{"view", d.view}, {"free_space_violation", d.free_space}, {"neighbours", d.neighbours}});
   const PlantIsolationResult& iso = rec.isolation;
   j["isolation"] = {{"applied", iso.applied},
                     {"points_in", iso.points_in},

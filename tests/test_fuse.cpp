@@ -12,6 +12,8 @@
 #include "fuse/pose_graph.hpp"
 #include "fuse/reconstruction.hpp"
 #include "fuse/tsdf_volume.hpp"
+#include "fuse/view_consistency.hpp"
+#include "capture/view_preprocessing.hpp"
 #include "sim/plant_generator.hpp"
 #include "sim/scan_simulation.hpp"
 #include "sim/view_planner.hpp"
@@ -343,6 +345,34 @@ TEST(Reconstruction, AClutteredScanFusedOnItsTruePosesHoldsThePlantNotTheBoxesBe
   for (const auto& q : rec.cloud.points) outside += !plant_box.contains(q);
   EXPECT_LT(double(outside), 0.01 * double(rec.cloud.size())) << outside << " of " << rec.cloud.size() << " points away from the plant";
   EXPECT_GT(rec.cloud.size(), 5000u);
+}
+
+TEST(ViewConsistency, AViewTurnedAFewDegreesAboutThePlantIsTheOneLeftOut) {
+  // The slide case: a pair that fits but is wrong places a view turned about the plant's axis.
+  // The views next to it saw through its points there; at the true poses no view is contradicted.
+  const Scan scan = openScan(orbitScan());
+  ViewPreprocessingOptions p;
+  p.remove_plane = true, p.isolate_plant = true, p.voxel_size = 0.004, p.max_depth = 2.5;
+  std::vector<PointCloud> clouds;
+  std::vector<TargetView> depth;
+  std::vector<Eigen::Isometry3d> T;
+  for (size_t i = 0; i < scan.frames.size(); ++i) {
+    const Frame f = loadFrame(scan, i);
+    clouds.push_back(preprocessView(f, scan, p));
+    depth.push_back(TargetView{scan.depth_intrinsics, f.depth, scan.depth_scale});
+    T.push_back(*scan.frames[i].T_world_cam_truth);
+  }
+  std::vector<const PointCloud*> ptrs;
+  for (const auto& c : clouds) ptrs.push_back(&c);
+  const std::vector<bool> all(T.size(), true);
+  EXPECT_TRUE(disagreeingViews(ptrs, depth, T, all).empty());
+  std::vector<Eigen::Isometry3d> slid = T;
+  slid[3] = Eigen::AngleAxisd(4 * M_PI / 180, Eigen::Vector3d::UnitZ()) * slid[3];  // about the plant's axis (z through the origin)
+  const auto bad = disagreeingViews(ptrs, depth, slid, all);
+  ASSERT_EQ(bad.size(), 1u);
+  EXPECT_EQ(bad[0].view, 3);
+  EXPECT_EQ(bad[0].neighbours, 2);
+  EXPECT_GT(bad[0].free_space, ViewConsistencyOptions{}.max_free_space);
 }
 
 TEST(TsdfVolume, APlaneSeenByTheCameraIsMeshedWhereItIs) {
