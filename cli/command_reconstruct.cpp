@@ -13,6 +13,7 @@
 #include "capture/surface_model.hpp"
 #include "capture/trajectory.hpp"
 #include "cli/commands.hpp"
+#include "traits/traits_output.hpp"
 #include "eval/reconstruction_evaluation.hpp"
 #include "fuse/reconstruction.hpp"
 #include "fuse/reconstruction_output.hpp"
@@ -178,13 +179,35 @@ void runReconstruct(const ReconstructArgs& a) {
                    {"seed", a.seed}, {"isolate_plant", !a.no_isolate}, {"remove_plane", !a.keep_plane},
                    {"floor_constraints", !a.no_floor}, {"ceiling", !a.no_ceiling}}}};
   writeReconstruction(out_folder.path(), rec, scan, ev ? &evj : nullptr, &provenance);
+  // The traits, where the model stands upright on its floor (the plant frame).
+  std::optional<PlantMeasurement> traits;
+  std::string no_traits;
+  if (rec.frame.up == UpSource::None) {
+    no_traits = "no floor to find up by: the traits need the plant frame";
+  } else {
+    try {
+      traits = measurePlant(rec.cloud);
+      writeTraitsJson(out_folder.path() / "traits.json", *traits, "cloud.ply");
+      writeOrgansPly(out_folder.path() / "organs.ply", rec.cloud, traits->organs);
+    } catch (const std::invalid_argument& e) {
+      no_traits = e.what();
+    }
+  }
   out_folder.commit();
   const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
   printReconstructionSummary(a.scan.folder, scan, rec, reconstruction_s, total, ev ? &*ev : nullptr);
+  if (traits) {
+    printTraits(*traits);
+    const std::filesystem::path truth_traits = scan.groundtruth_dir / "traits.json";
+    if (!scan.groundtruth_dir.empty() && std::filesystem::exists(truth_traits)) printTraitErrors(*traits, readTraitsJson(truth_traits));
+  } else {
+    std::printf("traits           not measured: %s\n", no_traits.c_str());
+  }
   std::string files = "trajectory.log";
   if (!rec.cloud.empty()) files += ", cloud.ply";
   if (!rec.mesh.triangles.empty()) files += ", mesh.ply, mesh.glb";
+  if (traits) files += ", traits.json, organs.ply";
   std::printf("wrote %s/{%s, report.json}\n", a.output.c_str(), files.c_str());
 }
 

@@ -6,6 +6,8 @@
 #include <vector>
 
 #include "capture/scan.hpp"
+#include "sim/plant_traits.hpp"
+#include "traits/plant_measurement.hpp"
 
 namespace plantrec::cli {
 
@@ -17,6 +19,12 @@ void addRegisterCommand(CLI::App& app);
 void addReconstructCommand(CLI::App& app);
 void addStatsCommand(CLI::App& app);
 void addInitScanCommand(CLI::App& app);
+void addTraitsCommand(CLI::App& app);
+
+// The measured traits, for people.
+void printTraits(const PlantMeasurement& measured);
+// The measured traits against a simulated plant's (plantrec traits --truth, reconstruct).
+void printTraitErrors(const PlantMeasurement& measured, const PlantTraits& truth);
 
 // The command line of this run (set by main), for the reports that record it.
 const std::vector<std::string>& commandLine();

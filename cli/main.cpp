@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
   plantrec::cli::addReconstructCommand(app);
   plantrec::cli::addStatsCommand(app);
   plantrec::cli::addInitScanCommand(app);
+  plantrec::cli::addTraitsCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -37,7 +37,7 @@ CeilingModel fuseCeiling(const Scan& scan, PreparedScan& ps, const std::vector<E
   return {std::move(c.cloud), std::move(c.mesh)};
 }
 
-// Rounds of the view check: a view left out changes the graph's solution, which is checked again.
+// Rounds of the view check: a view left out changes the solution, which is checked again.
 constexpr int kViewCheckRounds = 2;
 
 // The pose graph over the edges between views not `left_out` (their floors left out too); the
@@ -63,27 +63,55 @@ PoseGraphResult solveWithout(const std::vector<Eigen::Isometry3d>& T, const std:
   return out;
 }
 
-// The pose graph, then the views its solution places where their overlapping neighbours saw
-// through them left out, and the graph solved again without them.
-PoseGraphResult solveAndCheckViews(const std::vector<Eigen::Isometry3d>& T, const PreparedScan& ps, const Scan& scan,
-                                   const PoseGraphOptions& go, const ReconstructionOptions& o, Reconstruction& rec) {
-  const size_t n = T.size();
-  std::vector<bool> left_out(n, false);
-  PoseGraphResult g = solveWithout(T, rec.edges, left_out, go);
-  if (!o.check_view_consistency) return g;
+// The multiview refinement of the model's views (fuse/multiview_refinement.hpp).
+void refineViews(const PreparedScan& ps, const Scan& scan, const ReconstructionOptions& o, Reconstruction& rec) {
+  MultiviewRefinementOptions mo = o.refinement;
+  mo.fix_first = !scan.hasKnownPoses();
+  std::vector<const PointCloud*> clouds;
+  for (const auto& v : ps.views) clouds.push_back(&v.cloud);
+  const MultiviewRefinementResult m = refineViewsAgainstModel(clouds, rec.T_world_cam, rec.registered, mo);
+  rec.T_world_cam = m.T_world_cam;
+  if (m.corrections_rejected > 0)
+    rec.warnings.push_back("multiview refinement: " + std::to_string(m.corrections_rejected) +
+                           " corrections larger than a refinement were not applied");
+}
+
+// The graph's solution as the reconstruction's poses, groups and kept edges; the world anchored
+// at the model's first view when view 0 is not in it.
+void takeSolution(const PoseGraphResult& g, const Scan& scan, Reconstruction& rec) {
+  const size_t n = g.T_world_cam.size();
+  rec.T_world_cam = g.T_world_cam;
+  rec.components = modelGroupFirst(g.components);
+  rec.registered.assign(n, false);
+  for (int v : rec.components[0]) rec.registered[size_t(v)] = true;
+  if (const int anchor = rec.components[0].front(); anchor != 0 && !scan.hasKnownPoses()) {
+    const Eigen::Isometry3d A = rec.T_world_cam[size_t(anchor)].inverse();
+    for (auto& P : rec.T_world_cam) P = A * P;
+  }
+  for (size_t e = 0; e < rec.edges.size(); ++e) rec.edges[e].kept = g.edge_kept[e];
+  rec.floor_views = 0;
+  for (size_t i = 0; i < n; ++i) rec.floor_views += g.floor_kept[i] && rec.registered[i];
+}
+
+// The views placed: the pose graph, the multiview refinement, then each view against its
+// overlapping neighbours' depth (fuse/view_consistency.hpp); a view they contradict is left out
+// and the graph solved again without its edges.
+void placeViews(const std::vector<Eigen::Isometry3d>& T, const PreparedScan& ps, const Scan& scan, const PoseGraphOptions& go,
+                const ReconstructionOptions& o, Reconstruction& rec, StageClock& clock) {
+  std::vector<bool> left_out(T.size(), false);
   std::vector<const PointCloud*> clouds;
   std::vector<TargetView> depth;
   for (const auto& v : ps.views) clouds.push_back(&v.cloud), depth.push_back(TargetView{scan.depth_intrinsics, v.raw_depth, scan.depth_scale});
-  for (int round = 0; round < kViewCheckRounds; ++round) {
-    std::vector<bool> in_model(n, false);
-    const std::vector<std::vector<int>> groups = modelGroupFirst(g.components);
-    for (int v : groups[0]) in_model[size_t(v)] = true;
-    const std::vector<ViewDisagreement> bad = disagreeingViews(clouds, depth, g.T_world_cam, in_model, o.view_consistency);
-    if (bad.empty()) break;
+  for (int round = 0;; ++round) {
+    takeSolution(solveWithout(T, rec.edges, left_out, go), scan, rec);
+    clock.lap("pose graph");
+    if (o.refinement.rounds > 0) refineViews(ps, scan, o, rec), clock.lap("multiview refinement");
+    if (!o.check_view_consistency || round == kViewCheckRounds) return;
+    const std::vector<ViewDisagreement> bad = disagreeingViews(clouds, depth, rec.T_world_cam, rec.registered, o.view_consistency);
+    clock.lap("view check");
+    if (bad.empty()) return;
     for (const auto& b : bad) left_out[size_t(b.view)] = true, rec.disagreeing.push_back(b);
-    g = solveWithout(T, rec.edges, left_out, go);
   }
-  return g;
 }
 
 }  // namespace
@@ -188,7 +216,7 @@ Reconstruction reconstructScan(const Scan& scan, const ReconstructionOptions& o,
   }
   clock.lap("loop closures");
 
-  // 4. The pose graph, and the views it places against their neighbours' depth.
+  // 4. The pose graph, the multiview refinement, and the views checked against their neighbours.
   PoseGraphOptions go;
   // A turntable's camera does not move against its floor: no floor in its pose graph.
   if (o.floor_constraints && !ps.turntable)
@@ -197,33 +225,7 @@ Reconstruction reconstructScan(const Scan& scan, const ReconstructionOptions& o,
     for (const auto& f : scan.frames) go.priors.push_back(f.T_world_cam_known);
     for (size_t i = 0; i < n; ++i) T[i] = *scan.frames[i].T_world_cam_known;
   }
-  const PoseGraphResult g = solveAndCheckViews(T, ps, scan, go, o, rec);
-  rec.T_world_cam = g.T_world_cam;
-  rec.components = modelGroupFirst(g.components);
-  rec.registered.assign(n, false);
-  for (int v : rec.components[0]) rec.registered[size_t(v)] = true;
-  // The model's first view anchors the world when view 0 is not in it.
-  if (const int anchor = rec.components[0].front(); anchor != 0 && !scan.hasKnownPoses()) {
-    const Eigen::Isometry3d A = rec.T_world_cam[size_t(anchor)].inverse();
-    for (auto& P : rec.T_world_cam) P = A * P;
-  }
-  for (size_t e = 0; e < rec.edges.size(); ++e) rec.edges[e].kept = g.edge_kept[e];
-  for (size_t i = 0; i < n; ++i) rec.floor_views += g.floor_kept[i] && rec.registered[i];
-  clock.lap("pose graph");
-
-  // 5. Each view again onto the overlapping others, placed with the graph's poses.
-  if (o.refinement.rounds > 0) {
-    MultiviewRefinementOptions mo = o.refinement;
-    mo.fix_first = !scan.hasKnownPoses();
-    std::vector<const PointCloud*> clouds;
-    for (const auto& v : views) clouds.push_back(&v.cloud);
-    const MultiviewRefinementResult m = refineViewsAgainstModel(clouds, rec.T_world_cam, rec.registered, mo);
-    rec.T_world_cam = m.T_world_cam;
-    if (m.corrections_rejected > 0)
-      rec.warnings.push_back("multiview refinement: " + std::to_string(m.corrections_rejected) +
-                             " corrections larger than a refinement were not applied");
-    clock.lap("multiview refinement");
-  }
+  placeViews(T, ps, scan, go, o, rec, clock);
 
   // 6. Fusion of the registered views (turntable: with what is round about the axis).
   if (ps.turntable && o.restore_axis) {

@@ -17,12 +17,13 @@ struct ViewConsistencyOptions {
   // Views whose optical axes are closer than this overlap (as loop-closure candidates,
   // ReconstructionOptions::loop_closure_max_angle_deg).
   double max_axis_angle_deg = 50;
-  // A pair of views placed by the graph contradicts itself when either's points, moved into the
-  // other's camera, are seen through at more than this share — QualityOptions::ok_free_space, the
-  // share above which a pairwise result is not ok. Measured at the true poses of simulated
-  // daylight rings (pepper, sugarcane, maize; pairs 30–50° apart): 0.01–0.06. A pepper view
-  // placed 3.4° / 65 mm off by a pot-dominated pair: 0.20 and 0.22 with its two neighbours.
-  double max_free_space = QualityOptions{}.ok_free_space;
+  // A pair of views placed by the graph (and refined) contradicts itself when either's points,
+  // moved into the other's camera, are seen through at more than this share. Measured on
+  // simulated daylight rings (pepper, sugarcane, maize; pairs 30–50° apart) at refined poses
+  // within 0.3° / 5 mm of the truth: 0.01–0.124 (thin sugarcane leaves in daylight noise the
+  // most; QualityOptions::ok_free_space, 0.12, would leave such views out); a pepper view placed
+  // 3.4° / 65 mm off by a pot-dominated pair: 0.20 and 0.22 with its two neighbours.
+  double max_free_space = 0.15;
   double free_space_margin = QualityOptions{}.free_space_margin;  // m
   size_t sample_points = 2000;  // of each view, evenly spread over its cloud
 };

@@ -12,11 +12,18 @@ namespace plantrec {
 class StageClock {
  public:
   explicit StageClock(std::vector<StageTime>& times) : times_(times), start_(std::chrono::steady_clock::now()) {}
-  // Records the time since the previous lap (or construction) as `stage`.
+  // Records the time since the previous lap (or construction) as `stage`; a stage timed again
+  // (a loop's rounds) adds to its entry.
   void lap(const std::string& stage) {
     const auto now = std::chrono::steady_clock::now();
-    times_.push_back({stage, std::chrono::duration<double>(now - start_).count()});
+    const double seconds = std::chrono::duration<double>(now - start_).count();
     start_ = now;
+    for (auto& t : times_)
+      if (t.stage == stage) {
+        t.seconds += seconds;
+        return;
+      }
+    times_.push_back({stage, seconds});
   }
 
  private:
