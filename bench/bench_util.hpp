@@ -55,5 +55,6 @@ void benchRegistration(const BenchOptions& opt);
 void benchFusion(const BenchOptions& opt);
 void benchCapture(const BenchOptions& opt);
 void benchTsdf(const BenchOptions& opt);
+void benchTraits(const BenchOptions& opt);
 
 }  // namespace plantrec::bench

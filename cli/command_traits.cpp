@@ -1,5 +1,6 @@
 // plantrec traits MODEL: the plant's traits (traits.json) and organs (organs.ply) from a
-// reconstruction folder or a PLY/glTF/OBJ cloud or mesh in the plant frame (z up, metres).
+// reconstruction folder (its mesh, else its cloud) or a PLY/glTF/OBJ cloud or mesh in the plant
+// frame (z up, metres).
 #include <cstdio>
 #include <iostream>
 
@@ -18,9 +19,13 @@ struct TraitsArgs {
 
 // The model to measure: a reconstruction folder's cloud.ply, a mesh (sampled), or a cloud.
 PointCloud modelPoints(const std::filesystem::path& in) {
-  if (std::filesystem::is_directory(in)) {
+  if (std::filesystem::is_directory(in)) {  // as reconstruct measures: the mesh, else the cloud
+    if (std::filesystem::exists(in / "mesh.ply")) {
+      const TriangleMesh mesh = readPlyMesh(in / "mesh.ply");
+      if (!mesh.triangles.empty()) return surfaceSamples(mesh);
+    }
     if (!std::filesystem::exists(in / "cloud.ply"))
-      throw std::runtime_error(in.string() + ": no cloud.ply (a folder written by plantrec reconstruct, or give a PLY file)");
+      throw std::runtime_error(in.string() + ": no mesh.ply or cloud.ply (a folder written by plantrec reconstruct, or give a PLY file)");
     return readPlyCloud(in / "cloud.ply");
   }
   if (!std::filesystem::exists(in)) throw std::runtime_error(in.string() + ": no such file or folder");

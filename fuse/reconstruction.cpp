@@ -106,7 +106,10 @@ void placeViews(const std::vector<Eigen::Isometry3d>& T, const PreparedScan& ps,
     takeSolution(solveWithout(T, rec.edges, left_out, go), scan, rec);
     clock.lap("pose graph");
     if (o.refinement.rounds > 0) refineViews(ps, scan, o, rec), clock.lap("multiview refinement");
-    if (!o.check_view_consistency || round == kViewCheckRounds) return;
+    // Not for a turntable: measured on the bench's 24-step clutter scan, two views within 0.09° /
+    // 1.4 mm of the truth were seen through at 16–17 % (the depth images hold the static
+    // background, which does not turn with the plant) — a check there needs the moving pixels.
+    if (!o.check_view_consistency || ps.turntable || round == kViewCheckRounds) return;
     const std::vector<ViewDisagreement> bad = disagreeingViews(clouds, depth, rec.T_world_cam, rec.registered, o.view_consistency);
     clock.lap("view check");
     if (bad.empty()) return;

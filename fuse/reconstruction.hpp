@@ -57,7 +57,8 @@ struct ReconstructionOptions {
   // camera does not move against its floor.
   bool floor_constraints = true;
   // After the pose graph, each view against the overlapping others (fuse/view_consistency.hpp):
-  // a view they contradict is left out and the graph solved again without its edges.
+  // a view they contradict is left out and the graph solved again without its edges. Orbit scans
+  // only (reconstruction.cpp says why not a turntable).
   bool check_view_consistency = true;
   ViewConsistencyOptions view_consistency;
   // After the pose graph, each view onto the overlapping others (multiview_refinement.hpp).

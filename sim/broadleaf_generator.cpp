@@ -89,7 +89,7 @@ void addLeaf(const PlantSpecies& sp, const Node& node, double azimuth, int index
   const int sections = std::max(8, int(std::lround(24 * detail)));
   const int across = 2 * std::max(3, int(std::lround(4 * detail)));
   model.addPart(std::string("leaf_") + name, makeBlade(L, sections, across), {sp.leaf_color, sp.leaf_ir});
-  traits.leaves.push_back({L.length, L.width, bladeArea(L), node.position.z()});
+  traits.leaves.push_back({L.length, L.width, bladeArea(L), node.position.z(), azimuthDeg(azimuth), L.elevation0 / kDeg});
 }
 
 }  // namespace

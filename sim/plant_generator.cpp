@@ -158,7 +158,7 @@ GeneratedPlant generatePlant(const PlantSpecies& sp, uint64_t seed, double detai
     const int sections = std::max(10, int(std::lround(60 * detail)));
     const int across = 2 * std::max(2, int(std::lround(3 * detail)));
     out.model.addPart(std::string("leaf_") + name, makeBlade(L, sections, across), {sp.leaf_color, sp.leaf_ir});
-    tr.leaves.push_back({L.length, L.width, bladeArea(L), L.base.z()});
+    tr.leaves.push_back({L.length, L.width, bladeArea(L), L.base.z(), azimuthDeg(L.azimuth), L.elevation0 / kDeg});
   }
 
   addPot(sp, detail, out.model);

@@ -112,4 +112,9 @@ double bladeArea(const LeafShape& L) {
   return ribbonArea(s, w);
 }
 
+double azimuthDeg(double radians) {
+  const double d = std::fmod(radians * 180 / M_PI, 360.0);
+  return d < 0 ? d + 360 : d;
+}
+
 }  // namespace plantrec

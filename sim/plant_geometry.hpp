@@ -38,6 +38,9 @@ TriangleMesh makeBlade(const LeafShape& leaf, int sections, int across_segments)
 // One side's area, ∫ width ds along the midrib.
 double bladeArea(const LeafShape& leaf);
 
+// An angle in radians as degrees in [0, 360).
+double azimuthDeg(double radians);
+
 // Integrated area of a width profile sampled at arc lengths s (trapezoid rule).
 double ribbonArea(const std::vector<double>& s, const std::vector<double>& width);
 

@@ -25,7 +25,12 @@ void writeTraitsJson(const std::filesystem::path& path, const PlantTraits& t) {
   j["total_leaf_area"] = t.totalLeafArea();
   auto& leaves = j["leaves"] = nlohmann::json::array();
   for (const auto& l : t.leaves)
-    leaves.push_back({{"length", l.length}, {"width", l.width}, {"area", l.area}, {"insertion_height", l.insertion_height}});
+    leaves.push_back({{"length", l.length},
+                      {"width", l.width},
+                      {"area", l.area},
+                      {"insertion_height", l.insertion_height},
+                      {"azimuth_deg", l.azimuth_deg},
+                      {"inclination_deg", l.inclination_deg}});
   writeFileAtomic(path, j.dump(2) + "\n");
 }
 
@@ -40,7 +45,7 @@ PlantTraits readTraitsJson(const std::filesystem::path& path) {
     t.internode_length = j.at("internode_length").get<std::vector<double>>();
     for (const auto& l : j.at("leaves"))
       t.leaves.push_back({l.at("length").get<double>(), l.at("width").get<double>(), l.at("area").get<double>(),
-                          l.value("insertion_height", 0.0)});
+                          l.value("insertion_height", 0.0), l.value("azimuth_deg", 0.0), l.value("inclination_deg", 0.0)});
   } catch (const nlohmann::json::exception& e) {
     throw std::runtime_error(path.string() + ": " + e.what());
   }

@@ -12,6 +12,8 @@ struct LeafTraits {
   double width = 0;   // widest, across the (unfolded) blade, m
   double area = 0;    // one side of the blade, m²
   double insertion_height = 0;  // m above the soil
+  double azimuth_deg = 0;       // the direction it leaves the stem in, counter-clockwise from x, [0, 360)
+  double inclination_deg = 0;   // of the blade's first part above the horizontal
 };
 
 struct PlantTraits {

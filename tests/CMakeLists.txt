@@ -27,5 +27,6 @@ plantrec_add_test(test_sim SOURCES test_sim_sensor.cpp test_sim_daylight.cpp tes
 plantrec_add_test(test_register SOURCES test_register.cpp
                   DEPS plantrec_register plantrec_sim plantrec_eval OpenMP::OpenMP_CXX)
 plantrec_add_test(test_fuse SOURCES test_fuse.cpp DEPS plantrec_fuse plantrec_eval plantrec_sim)
+plantrec_add_test(test_traits SOURCES test_traits.cpp DEPS plantrec_traits plantrec_eval plantrec_sim)
 plantrec_add_test(test_cli SOURCES test_cli.cpp test_robustness.cpp DEPS plantrec_capture)
 target_compile_definitions(test_cli PRIVATE PLANTREC_BINARY_FOR_TESTS="$<TARGET_FILE:plantrec>")

@@ -1,0 +1,148 @@
+// traits/: the soil reference, organs and traits of constructed plants with known answers, of a
+// generated plant from its own mesh, and bad input.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "eval/trait_error.hpp"
+#include "sim/plant_generator.hpp"
+#include "traits/plant_measurement.hpp"
+
+using namespace plantrec;
+
+namespace {
+
+constexpr double kSpacing = 0.002;  // m between samples, as a fused cloud's grid
+
+void addPoint(PointCloud& c, const Eigen::Vector3d& p, const Eigen::Vector3d& n) {
+  c.points.push_back(p.cast<float>());
+  c.normals.push_back(n.normalized().cast<float>());
+}
+
+// A pot: a wall of radius r from z = 0 to `rim`, soil at `soil` inside it.
+void addPot(PointCloud& c, double r, double rim, double soil) {
+  for (double z = 0; z <= rim; z += kSpacing)
+    for (double a = 0; a < 2 * M_PI; a += kSpacing / r) addPoint(c, {r * std::cos(a), r * std::sin(a), z}, {std::cos(a), std::sin(a), 0});
+  for (double x = -r; x <= r; x += kSpacing)
+    for (double y = -r; y <= r; y += kSpacing)
+      if (std::hypot(x, y) < r) addPoint(c, {x, y, soil}, {0, 0, 1});
+}
+
+void addStem(PointCloud& c, double radius, double z0, double z1) {
+  for (double z = z0; z <= z1; z += kSpacing)
+    for (double a = 0; a < 2 * M_PI; a += kSpacing / radius)
+      addPoint(c, {radius * std::cos(a), radius * std::sin(a), z}, {std::cos(a), std::sin(a), 0});
+}
+
+struct FlatLeaf {
+  double height, azimuth_deg, inclination_deg, length, width;
+  double area() const { return M_PI / 4 * length * width; }  // an ellipse
+};
+
+// A flat elliptical blade from the stem's surface, rising at its inclination towards its azimuth.
+void addLeaf(PointCloud& c, const FlatLeaf& l, double stem_radius) {
+  const double phi = l.azimuth_deg * M_PI / 180, alpha = l.inclination_deg * M_PI / 180;
+  const Eigen::Vector3d d(std::cos(alpha) * std::cos(phi), std::cos(alpha) * std::sin(phi), std::sin(alpha));
+  const Eigen::Vector3d e(-std::sin(phi), std::cos(phi), 0), n = d.cross(e);
+  const Eigen::Vector3d base = Eigen::Vector3d(stem_radius * std::cos(phi), stem_radius * std::sin(phi), l.height);
+  for (double u = 0; u <= l.length; u += kSpacing) {
+    const double half = 0.5 * l.width * std::sqrt(std::max(0.0, 1 - std::pow((u - l.length / 2) / (l.length / 2), 2)));
+    for (double v = -half; v <= half; v += kSpacing) addPoint(c, base + u * d + v * e, n);
+  }
+}
+
+const std::vector<FlatLeaf> kLeaves = {{0.30, 20, 30, 0.30, 0.05}, {0.45, 200, 45, 0.25, 0.04}, {0.60, 110, 15, 0.35, 0.06}};
+constexpr double kStemRadius = 0.012, kSoil = 0.20, kRim = 0.22, kPotRadius = 0.12, kStemTop = 0.70;
+
+PointCloud constructedPlant() {
+  PointCloud c;
+  addPot(c, kPotRadius, kRim, kSoil);
+  addStem(c, kStemRadius, kSoil, kStemTop);
+  for (const auto& l : kLeaves) addLeaf(c, l, kStemRadius);
+  return c;
+}
+
+}  // namespace
+
+TEST(Traits, AConstructedPottedPlantMeasuresAsBuilt) {
+  const PointCloud c = constructedPlant();
+  const PlantMeasurement m = measurePlant(c);
+  EXPECT_EQ(m.reference.kind, SoilReferenceKind::PotSoil);
+  EXPECT_NEAR(m.reference.z, kSoil, 0.003);
+  ASSERT_TRUE(m.reference.pot_radius.has_value());
+  EXPECT_NEAR(*m.reference.pot_radius, kPotRadius, 0.005);
+  EXPECT_NEAR(m.height_m, kStemTop - kSoil, 0.005);
+  ASSERT_TRUE(m.stem_diameter_m.has_value());
+  EXPECT_NEAR(*m.stem_diameter_m, 2 * kStemRadius, 0.001);
+  ASSERT_EQ(m.leaves.size(), kLeaves.size());
+  double area = 0;
+  for (const auto& truth : kLeaves) {
+    area += truth.area();
+    // The measured leaf at this insertion height.
+    const auto it = std::min_element(m.leaves.begin(), m.leaves.end(), [&](const LeafMeasurement& a, const LeafMeasurement& b) {
+      return std::abs(a.insertion_height - (truth.height - kSoil)) < std::abs(b.insertion_height - (truth.height - kSoil));
+    });
+    SCOPED_TRACE("leaf at " + std::to_string(truth.height));
+    EXPECT_NEAR(it->insertion_height, truth.height - kSoil, 0.02);
+    EXPECT_NEAR(it->length, truth.length, 0.05 * truth.length);
+    EXPECT_NEAR(it->max_width, truth.width, 0.1 * truth.width);
+    EXPECT_NEAR(it->area, truth.area(), 0.1 * truth.area());
+    EXPECT_NEAR(it->inclination_deg, truth.inclination_deg, 5);
+    EXPECT_NEAR(std::remainder(it->azimuth_deg - truth.azimuth_deg, 360.0), 0, 5);
+  }
+  EXPECT_NEAR(m.leaf_area_m2, area, 0.1 * area);
+  // Top view: the leaves' shadows (cos of their inclination) and the stem's disc.
+  double projected = M_PI * kStemRadius * kStemRadius;
+  for (const auto& l : kLeaves) projected += l.area() * std::cos(l.inclination_deg * M_PI / 180);
+  EXPECT_NEAR(m.projected_area_m2, projected, 0.15 * projected);
+  EXPECT_GT(m.convex_hull_volume_m3, 0.0);
+  EXPECT_NEAR(m.bounding_box_m.z(), m.height_m, 1e-9);
+}
+
+TEST(Traits, WithoutAPotHeightsAreFromTheFloor) {
+  PointCloud c;
+  for (double x = -0.3; x <= 0.3; x += 0.004)
+    for (double y = -0.3; y <= 0.3; y += 0.004) addPoint(c, {x, y, 0}, {0, 0, 1});  // floor remnant
+  addStem(c, kStemRadius, 0, 0.5);
+  const PlantMeasurement m = measurePlant(c);
+  EXPECT_EQ(m.reference.kind, SoilReferenceKind::Floor);
+  EXPECT_NEAR(m.height_m, 0.5, 0.005);
+  ASSERT_TRUE(m.stem_diameter_m.has_value());
+  EXPECT_NEAR(*m.stem_diameter_m, 2 * kStemRadius, 0.001);
+  EXPECT_EQ(m.leaves.size(), 0u);
+}
+
+TEST(Traits, ACircleFitGivesTheDiameterOfAnArc) {
+  std::vector<Eigen::Vector2d> arc;
+  for (double a = 0; a < M_PI / 2; a += 0.05) arc.emplace_back(0.3 + 0.015 * std::cos(a), -0.1 + 0.015 * std::sin(a));
+  ASSERT_TRUE(circleDiameter(arc).has_value());
+  EXPECT_NEAR(*circleDiameter(arc), 0.03, 1e-6);
+  EXPECT_FALSE(circleDiameter({{0, 0}, {1, 1}}).has_value());
+  EXPECT_FALSE(circleDiameter({{0, 0}, {1, 1}, {2, 2}}).has_value());  // collinear
+}
+
+TEST(Traits, AGeneratedSugarcaneFromItsOwnMeshIsWithinTheTargets) {
+  const GeneratedPlant plant = generatePlant(plantSpecies("sugarcane"), 2);
+  const PlantMeasurement m = measurePlant(surfaceSamples(plant.model.mesh));
+  const TraitError e = compareTraits(m, plant.traits);
+  EXPECT_EQ(m.reference.kind, SoilReferenceKind::PotSoil);
+  EXPECT_LT(std::abs(e.height_error), 0.01);
+  ASSERT_TRUE(e.stem_diameter_error.has_value());
+  EXPECT_LT(std::abs(*e.stem_diameter_error), 0.002);
+  EXPECT_EQ(e.leaf_count, e.true_leaf_count);
+  int within = 0;
+  for (const auto& l : e.leaves) within += std::abs(l.length_error) < 0.05 * plant.traits.leaves[size_t(l.truth)].length;
+  EXPECT_GE(within, e.true_leaf_count - 2) << "leaves within 5 % of their length";
+}
+
+TEST(Traits, BadModelsAreRefusedWithAReason) {
+  EXPECT_THROW(measurePlant(PointCloud{}), std::invalid_argument);
+  PointCloud pot;
+  addPot(pot, kPotRadius, kRim, kSoil);
+  try {
+    measurePlant(pot);
+    ADD_FAILURE() << "a pot without a plant was measured";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("no plant"), std::string::npos) << e.what();
+  }
+}
