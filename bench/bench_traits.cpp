@@ -46,7 +46,7 @@ Fit fitOf(const std::vector<Sample>& s) {
 
 // One column of the table: a source of models (truth mesh, clean, 2x noise).
 struct Column {
-  std::vector<Sample> height, stem_diameter, leaf_length_rel, leaf_area_total, leaf_width_rel;
+  std::vector<Sample> height, stem_diameter, leaf_length_rel, leaf_area_total, leaf_area_rel, leaf_width_rel;
   int plants = 0, count_exact = 0, failures = 0;
   double leaves_matched = 0, leaves_true = 0;
   void add(const PlantMeasurement& m, const PlantTraits& t) {
@@ -56,6 +56,7 @@ struct Column {
     if (e.stem_diameter_error) stem_diameter.push_back({*m.stem_diameter_m, *m.stem_diameter_m - *e.stem_diameter_error});
     count_exact += e.leaf_count == e.true_leaf_count;
     leaf_area_total.push_back({m.leaf_area_m2, t.totalLeafArea()});
+    leaf_area_rel.push_back({m.leaf_area_m2 / t.totalLeafArea() - 1, 0});
     leaves_true += double(t.leaves.size());
     leaves_matched += double(e.leaves.size());
     for (const auto& l : e.leaves) {
@@ -83,6 +84,11 @@ PointCloud reconstructedModel(const GeneratedPlant& plant, Capture capture, uint
   if (capture == Capture::TwiceTheNoise) so.sensor.noise_scale = 2.0;
   if (capture == Capture::DaylightGreenhouse) so.sensor.setAmbientPreset("daylight"), so.surroundings = Surroundings::Greenhouse;
   so.seed = seed;
+  OrbitPlan p;  // as the demo: two rings of 12 views, 1.4 m out
+  p.views_per_ring = 12;
+  p.ring_heights = {0.6, 1.2};
+  p.radius = 1.4;
+  so.orbit = p;
   std::filesystem::remove_all(dir);
   const Scan scan = simulateScan(plant.model, &plant.traits, so, dir);
   const Reconstruction rec = reconstructScan(scan, ReconstructionOptions{});
@@ -133,7 +139,10 @@ void benchTraits(const BenchOptions& opt) {
     });
     row("leaf length (matched)", "5 %", [](const Column& c) { return cell(fitOf(c.leaf_length_rel), 100, "%", false); });
     row("leaf width (matched)", "-", [](const Column& c) { return cell(fitOf(c.leaf_width_rel), 100, "%", false); });
-    row("leaf area, total", "10 %, R² 0.98", [](const Column& c) { return cell(fitOf(c.leaf_area_total), 1e4, "cm²", true); });
+    row("leaf area, total", "10 %, R² 0.98", [](const Column& c) {
+      const Fit r = fitOf(c.leaf_area_total);
+      return c.plants ? cell(fitOf(c.leaf_area_rel), 100, "%", false) + " (R² " + std::to_string(r.r2).substr(0, 4) + ")" : std::string("-");
+    });
     row("failed", "0", [](const Column& c) { return std::to_string(c.failures); });
   }
 }

@@ -2,6 +2,7 @@
 // reconstruction folder (its mesh, else its cloud) or a PLY/glTF/OBJ cloud or mesh in the plant
 // frame (z up, metres).
 #include <cstdio>
+#include <fstream>
 #include <iostream>
 
 #include "capture/ply_io.hpp"
@@ -17,6 +18,15 @@ struct TraitsArgs {
   std::string input, output, organs, truth;
 };
 
+// A PLY whose header declares faces (a mesh), read from its header only.
+bool plyHasFaces(const std::filesystem::path& path) {
+  std::ifstream f(path, std::ios::binary);
+  std::string line;
+  while (std::getline(f, line) && line.rfind("end_header", 0) != 0)
+    if (line.rfind("element face ", 0) == 0) return std::strtoll(line.c_str() + 13, nullptr, 10) > 0;
+  return false;
+}
+
 // The model to measure: a reconstruction folder's cloud.ply, a mesh (sampled), or a cloud.
 PointCloud modelPoints(const std::filesystem::path& in) {
   if (std::filesystem::is_directory(in)) {  // as reconstruct measures: the mesh, else the cloud
@@ -31,6 +41,7 @@ PointCloud modelPoints(const std::filesystem::path& in) {
   if (!std::filesystem::exists(in)) throw std::runtime_error(in.string() + ": no such file or folder");
   const std::string ext = in.extension().string();
   if (ext != ".ply") return surfaceSamples(loadSurfaceModel(in).mesh);
+  if (!plyHasFaces(in)) return readPlyCloud(in);
   const TriangleMesh mesh = readPlyMesh(in);
   return mesh.triangles.empty() ? readPlyCloud(in) : surfaceSamples(mesh);
 }

@@ -213,6 +213,18 @@ TEST(Cli, TheReportRecordsTheRunAndEvaluateKeepsTheCeiling) {
   const std::string after = readFileBytes(dir / "o" / "report.json");
   EXPECT_NE(after.find("\"ceiling_cloud\""), std::string::npos) << "evaluate dropped the ceiling";
   EXPECT_NE(after.find("\"command_line\""), std::string::npos);
+  // The traits came with the reconstruction; `traits` measures the folder again, beside the truth.
+  const std::string traits = readFileBytes(dir / "o" / "traits.json");
+  for (const char* key : {"\"height_m\"", "\"height_top10_m\"", "\"stem_diameter_m\"", "\"leaf_count\"", "\"leaves\"",
+                          "\"leaf_area_m2\"", "\"projected_area_m2\"", "\"convex_hull_volume_m3\"", "\"bounding_box_m\""})
+    EXPECT_NE(traits.find(key), std::string::npos) << key;
+  EXPECT_TRUE(fs::exists(dir / "o" / "organs.ply"));
+  r = test::runPlantrec("traits '" + (dir / "o").string() + "' -o '" + (dir / "again.json").string() + "' --truth '" +
+                        (dir / "s" / "groundtruth" / "traits.json").string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("against the truth"), std::string::npos) << r.output;
+  EXPECT_TRUE(fs::exists(dir / "again.json"));
+  EXPECT_TRUE(fs::exists(dir / "organs.ply"));
 }
 
 TEST(Cli, ASparseScanIsToldWhatTheMeshMissesAndTheFilesSayTheirFrameAndUnits) {

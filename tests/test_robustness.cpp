@@ -230,3 +230,18 @@ TEST(Robustness, EvaluateRefusesEditedOrEmptyOutputs) {
   EXPECT_NE(r.exit_code, 0) << r.output;
   EXPECT_EQ(r.output.find("ATE 0.00"), std::string::npos) << r.output;
 }
+
+TEST(Robustness, TraitsOfNothingOrOfNoPlantAreRefusedNamingTheReason) {
+  Fixture& f = fixture();
+  expectRefused("traits " + q(f.dir / "missing.ply") + " -o " + q(f.dir / "t.json"), "missing.ply");
+  expectRefused("traits " + q(f.a), "-o");  // a single file needs -o
+  expectRefused("traits " + q(f.scan) + " -o " + q(f.dir / "t.json"), "no mesh.ply or cloud.ply");
+  // A floor alone: nothing stands above the soil reference.
+  PointCloud floor;
+  for (float x = -0.3f; x <= 0.3f; x += 0.005f)
+    for (float y = -0.3f; y <= 0.3f; y += 0.005f) floor.points.emplace_back(x, y, 0.0f);
+  writePlyCloud(f.dir / "floor.ply", floor);
+  expectRefused("traits " + q(f.dir / "floor.ply") + " -o " + q(f.dir / "t.json"), "no plant to measure");
+  EXPECT_FALSE(fs::exists(f.dir / "t.json"));
+  expectRefused("traits " + q(f.a) + " -o " + q(f.a), "");  // never over its input
+}
