@@ -77,24 +77,25 @@ std::string cell(const Fit& f, double scale, const char* unit, bool r2) {
 
 enum class Capture { Clean, TwiceTheNoise, DaylightGreenhouse };
 
-// The model reconstructed from a simulated 2x12 orbit, as `plantrec reconstruct` measures it:
-// the mesh's surface samples.
+// The model reconstructed from a simulated 2x12 orbit, as `plantrec reconstruct` measures it.
 PointCloud reconstructedModel(const GeneratedPlant& plant, Capture capture, uint64_t seed, const std::filesystem::path& dir) {
   ScanSimulationOptions so;
   if (capture == Capture::TwiceTheNoise) so.sensor.noise_scale = 2.0;
   if (capture == Capture::DaylightGreenhouse) so.sensor.setAmbientPreset("daylight"), so.surroundings = Surroundings::Greenhouse;
   so.seed = seed;
-  OrbitPlan p;  // as the demo: two rings of 12 views, 1.4 m out
+  OrbitPlan p;  // as the demo: two rings of 12 views, 1.4 m out; closer and lower for the 30 cm pepper
   p.views_per_ring = 12;
-  p.ring_heights = {0.6, 1.2};
-  p.radius = 1.4;
+  const bool small = plant.traits.species == "pepper";
+  p.ring_heights = small ? std::vector<double>{0.5, 0.9} : std::vector<double>{0.6, 1.2};
+  p.radius = small ? 1.0 : 1.4;
+  p.look_at = Eigen::Vector3d(0, 0, small ? 0.2 : 0.45);
   so.orbit = p;
   std::filesystem::remove_all(dir);
   const Scan scan = simulateScan(plant.model, &plant.traits, so, dir);
   const Reconstruction rec = reconstructScan(scan, ReconstructionOptions{});
   std::filesystem::remove_all(dir);
   if (rec.frame.up == UpSource::None) throw std::runtime_error("no plant frame (no floor found)");
-  return surfaceSamples(rec.mesh);
+  return measurementPoints(rec.mesh, rec.cloud);
 }
 
 }  // namespace

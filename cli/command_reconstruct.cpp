@@ -186,10 +186,7 @@ void runReconstruct(const ReconstructArgs& a) {
     no_traits = "no floor to find up by: the traits need the plant frame";
   } else {
     try {
-      // The mesh, not the cloud: it holds only what two views saw (--mesh-min-views), where the
-      // cloud keeps single-view noise — in daylight, sheets of it above the plant (measured: the
-      // cloud's height +200 mm, the mesh's +5 mm on the bench's greenhouse sugarcane).
-      const PointCloud model = rec.mesh.triangles.empty() ? rec.cloud : surfaceSamples(rec.mesh);
+      const PointCloud model = measurementPoints(rec.mesh, rec.cloud);
       traits = measurePlant(model);
       writeTraitsJson(out_folder.path() / "traits.json", *traits, rec.mesh.triangles.empty() ? "cloud.ply" : "mesh.ply");
       writeOrgansPly(out_folder.path() / "organs.ply", model, traits->organs);

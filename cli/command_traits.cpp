@@ -30,13 +30,10 @@ bool plyHasFaces(const std::filesystem::path& path) {
 // The model to measure: a reconstruction folder's cloud.ply, a mesh (sampled), or a cloud.
 PointCloud modelPoints(const std::filesystem::path& in) {
   if (std::filesystem::is_directory(in)) {  // as reconstruct measures: the mesh, else the cloud
-    if (std::filesystem::exists(in / "mesh.ply")) {
-      const TriangleMesh mesh = readPlyMesh(in / "mesh.ply");
-      if (!mesh.triangles.empty()) return surfaceSamples(mesh);
-    }
-    if (!std::filesystem::exists(in / "cloud.ply"))
+    const bool mesh = std::filesystem::exists(in / "mesh.ply"), cloud = std::filesystem::exists(in / "cloud.ply");
+    if (!mesh && !cloud)
       throw std::runtime_error(in.string() + ": no mesh.ply or cloud.ply (a folder written by plantrec reconstruct, or give a PLY file)");
-    return readPlyCloud(in / "cloud.ply");
+    return measurementPoints(mesh ? readPlyMesh(in / "mesh.ply") : TriangleMesh{}, cloud ? readPlyCloud(in / "cloud.ply") : PointCloud{});
   }
   if (!std::filesystem::exists(in)) throw std::runtime_error(in.string() + ": no such file or folder");
   const std::string ext = in.extension().string();

@@ -18,7 +18,7 @@ constexpr size_t kStemBaseSlices = 3;      // slices that establish the stem and
 constexpr double kNarrowSearch = 2.0;      // stem radii: the search once the stem is established ...
 constexpr double kNarrowMargin = 0.005;    // ... plus this, m
 constexpr double kMaxStemHeight = 5.0;
-constexpr double kMinRoundness = 0.2;      // a slice flatter than this is a blade, not the stem
+constexpr double kMinRoundness = 0.15;     // a slice flatter than this is a blade, not the stem
 constexpr int kFlatSlicesToStop = 2;     // m: the trace stops here at the latest
 constexpr double kRimBand = 0.015;         // m inside the pot's radius: the rim above the soil
 

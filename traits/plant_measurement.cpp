@@ -80,6 +80,10 @@ PointCloud surfaceSamples(const TriangleMesh& mesh, double spacing, uint64_t see
   return mesh.samplePoints(count, seed);
 }
 
+PointCloud measurementPoints(const TriangleMesh& mesh, const PointCloud& cloud) {
+  return mesh.triangles.empty() ? cloud : surfaceSamples(mesh);
+}
+
 PlantMeasurement measurePlant(const PointCloud& c, const PlantMeasurementOptions& o) {
   if (c.empty()) throw std::invalid_argument("the model has no points to measure");
   PlantMeasurement m;

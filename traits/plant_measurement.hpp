@@ -46,6 +46,12 @@ PlantMeasurement measurePlant(const PointCloud& cloud_z_up, const PlantMeasureme
 // triangles' normals).
 PointCloud surfaceSamples(const TriangleMesh& mesh, double spacing = 0.002, uint64_t seed = 1);
 
+// What a reconstruction is measured on: its mesh's surface samples, where it has a mesh — the
+// mesh holds only what two views saw, where the cloud keeps single-view noise (in daylight,
+// sheets of it above the plant: the bench's greenhouse sugarcane, cloud height +200 mm, mesh
+// +5 mm) — else its cloud.
+PointCloud measurementPoints(const TriangleMesh& mesh, const PointCloud& cloud);
+
 // The circle through points (x, y) in the least-squares sense of Kåsa (1976): x² + y² + D x + E y
 // + F = 0 solved linearly; its diameter, or none for fewer than 3 points or a degenerate fit.
 std::optional<double> circleDiameter(const std::vector<Eigen::Vector2d>& points);
