@@ -212,9 +212,29 @@ TEST(Registration, ThePaperMethodRunsItsFourStagesAndItsVerdictMatchesItsError) 
   EXPECT_EQ(r.times[2].stage, "sac-ia");
   EXPECT_TRUE(r.T_target_source.matrix().allFinite());
   const PoseError e = poseError(r.T_target_source, truthOf(source, target));
+  // With parameters that follow the clouds (PCL's tutorials' values failed here, 151° off on the
+  // bench's Table 2 pair): measured 0.89° / 13 mm, verdict ok.
+  EXPECT_TRUE(e.within(kSuccessRotationDeg, kSuccessTranslationMm)) << e.rotation_deg << " deg, " << e.translation_mm << " mm";
   if (!e.within(kSuccessRotationDeg, kSuccessTranslationMm)) {
     EXPECT_NE(r.verdict, Verdict::Ok);
   }
+}
+
+TEST(Registration, ThePaperMethodRegistersTheRealBunnyPairWithin2DegreesAnd5Millimetres) {
+  const auto dir = test::sharedData() / "bunny";
+  if (!std::filesystem::exists(dir / "bun000.ply")) GTEST_SKIP() << "../shared/data/bunny is absent";
+  const PointCloud target = readPlyCloud(dir / "bun000.ply"), source = readPlyCloud(dir / "bun045.ply");
+  std::ifstream in(dir / "T_bun000_from_bun045.txt");
+  Eigen::Matrix4d M;
+  for (int i = 0; i < 16; ++i) in >> M(i / 4, i % 4);
+  RegistrationOptions o;
+  o.method = RegistrationMethod::Paper;
+  o.fine_voxel = 0.0015;  // the assessment's grid: the bunny is 15 cm tall
+  o.quality.inlier_distance = 0.003;
+  const RegistrationResult r = registerPair(source, target, o);
+  const PoseError e = poseError(r.T_target_source, rigidFromMatrix(M, "bunny"));
+  EXPECT_LT(e.rotation_deg, 2.0);  // measured 1.79° / 1.3 mm (tutorial values: 160° off)
+  EXPECT_LT(e.translation_mm, 5.0);
 }
 
 TEST(GncIcp, AGoodInitialGuessIsUsed) {
