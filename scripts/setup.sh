@@ -11,6 +11,7 @@ PACKAGES=(
   libeigen3-dev        # Eigen 3.4
   libpcl-dev           # PCL 1.13 (pulls VTK, Boost, FLANN, qhull)
   libvtk9-dev          # VTK 9.1, used directly for mesh decimation (fuse/mesh_decimation.cpp)
+  libqhull-dev         # qhull 2020, PCL's convex hull (traits/: the plant's hull volume)
   libopencv-dev        # OpenCV 4.6 (PNG/JPEG I/O, image filters)
   libembree-dev        # Embree 3.13 (ray casting for sim/)
   libceres-dev         # Ceres 2.1 (pose graph in fuse/)
