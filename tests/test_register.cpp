@@ -220,19 +220,35 @@ TEST(Registration, ThePaperMethodRunsItsFourStagesAndItsVerdictMatchesItsError) 
   }
 }
 
-TEST(Registration, ThePaperMethodRegistersTheRealBunnyPairWithin2DegreesAnd5Millimetres) {
+namespace {
+// The real bunny pair of ../shared/data (Stanford scans 45° apart) with its true transform; empty
+// where the data set is absent.
+struct BunnyPair {
+  PointCloud source, target;
+  Eigen::Isometry3d truth;
+};
+std::optional<BunnyPair> bunnyPair() {
   const auto dir = test::sharedData() / "bunny";
-  if (!std::filesystem::exists(dir / "bun000.ply")) GTEST_SKIP() << "../shared/data/bunny is absent";
-  const PointCloud target = readPlyCloud(dir / "bun000.ply"), source = readPlyCloud(dir / "bun045.ply");
+  if (!std::filesystem::exists(dir / "bun000.ply")) return std::nullopt;
+  BunnyPair b{readPlyCloud(dir / "bun045.ply"), readPlyCloud(dir / "bun000.ply"), {}};
   std::ifstream in(dir / "T_bun000_from_bun045.txt");
   Eigen::Matrix4d M;
   for (int i = 0; i < 16; ++i) in >> M(i / 4, i % 4);
+  b.truth = rigidFromMatrix(M, "bunny");
+  return b;
+}
+}  // namespace
+
+TEST(Registration, ThePaperMethodRegistersTheRealBunnyPairWithin2DegreesAnd5Millimetres) {
+  const auto bunny = bunnyPair();
+  if (!bunny) GTEST_SKIP() << "../shared/data/bunny is absent";
+  const PointCloud &source = bunny->source, &target = bunny->target;
   RegistrationOptions o;
   o.method = RegistrationMethod::Paper;
   o.fine_voxel = 0.0015;  // the assessment's grid: the bunny is 15 cm tall
   o.quality.inlier_distance = 0.003;
   const RegistrationResult r = registerPair(source, target, o);
-  const PoseError e = poseError(r.T_target_source, rigidFromMatrix(M, "bunny"));
+  const PoseError e = poseError(r.T_target_source, bunny->truth);
   EXPECT_LT(e.rotation_deg, 2.0);  // measured 1.79° / 1.3 mm (tutorial values: 160° off)
   EXPECT_LT(e.translation_mm, 5.0);
 }
@@ -253,18 +269,15 @@ TEST(GncIcp, AGoodInitialGuessIsUsed) {
 }
 
 TEST(GncIcp, TheRealBunnyPairIsWithin1DegreeAnd5Millimetres) {
-  const auto dir = test::sharedData() / "bunny";
-  if (!std::filesystem::exists(dir / "bun000.ply")) GTEST_SKIP() << "../shared/data/bunny is absent";
-  const PointCloud target = readPlyCloud(dir / "bun000.ply"), source = readPlyCloud(dir / "bun045.ply");
-  std::ifstream in(dir / "T_bun000_from_bun045.txt");
-  Eigen::Matrix4d M;
-  for (int i = 0; i < 16; ++i) in >> M(i / 4, i % 4);
+  const auto bunny = bunnyPair();
+  if (!bunny) GTEST_SKIP() << "../shared/data/bunny is absent";
+  const PointCloud &source = bunny->source, &target = bunny->target;
   RegistrationOptions o;
   o.voxel = 0.004;
   o.fine_voxel = 0.0015;
   o.quality.inlier_distance = 0.003;
   const RegistrationResult r = registerPair(source, target, o);
-  const PoseError e = poseError(r.T_target_source, rigidFromMatrix(M, "bunny"));
+  const PoseError e = poseError(r.T_target_source, bunny->truth);
   EXPECT_LT(e.rotation_deg, 1.0);
   EXPECT_LT(e.translation_mm, 5.0);
   EXPECT_EQ(r.verdict, Verdict::Ok) << r.reason;
