@@ -63,17 +63,16 @@ PoseGraphResult solveWithout(const std::vector<Eigen::Isometry3d>& T, const std:
   return out;
 }
 
-// The multiview refinement of the model's views (fuse/multiview_refinement.hpp).
-void refineViews(const PreparedScan& ps, const Scan& scan, const ReconstructionOptions& o, Reconstruction& rec) {
+// The multiview refinement of the model's views (fuse/multiview_refinement.hpp); the corrections
+// it did not apply.
+int refineViews(const PreparedScan& ps, const Scan& scan, const ReconstructionOptions& o, Reconstruction& rec) {
   MultiviewRefinementOptions mo = o.refinement;
   mo.fix_first = !scan.hasKnownPoses();
   std::vector<const PointCloud*> clouds;
   for (const auto& v : ps.views) clouds.push_back(&v.cloud);
   const MultiviewRefinementResult m = refineViewsAgainstModel(clouds, rec.T_world_cam, rec.registered, mo);
   rec.T_world_cam = m.T_world_cam;
-  if (m.corrections_rejected > 0)
-    rec.warnings.push_back("multiview refinement: " + std::to_string(m.corrections_rejected) +
-                           " corrections larger than a refinement were not applied");
+  return m.corrections_rejected;
 }
 
 // The graph's solution as the reconstruction's poses, groups and kept edges; the world anchored
@@ -102,19 +101,22 @@ void placeViews(const std::vector<Eigen::Isometry3d>& T, const PreparedScan& ps,
   std::vector<const PointCloud*> clouds;
   std::vector<TargetView> depth;
   for (const auto& v : ps.views) clouds.push_back(&v.cloud), depth.push_back(TargetView{scan.depth_intrinsics, v.raw_depth, scan.depth_scale});
+  int not_applied = 0;
   for (int round = 0;; ++round) {
     takeSolution(solveWithout(T, rec.edges, left_out, go), scan, rec);
     clock.lap("pose graph");
-    if (o.refinement.rounds > 0) refineViews(ps, scan, o, rec), clock.lap("multiview refinement");
+    if (o.refinement.rounds > 0) not_applied = refineViews(ps, scan, o, rec), clock.lap("multiview refinement");
     // Not for a turntable: measured on the bench's 24-step clutter scan, two views within 0.09° /
     // 1.4 mm of the truth were seen through at 16–17 % (the depth images hold the static
     // background, which does not turn with the plant) — a check there needs the moving pixels.
-    if (!o.check_view_consistency || ps.turntable || round == kViewCheckRounds) return;
+    if (!o.check_view_consistency || ps.turntable || round == kViewCheckRounds) break;
     const std::vector<ViewDisagreement> bad = disagreeingViews(clouds, depth, rec.T_world_cam, rec.registered, o.view_consistency);
     clock.lap("view check");
-    if (bad.empty()) return;
+    if (bad.empty()) break;
     for (const auto& b : bad) left_out[size_t(b.view)] = true, rec.disagreeing.push_back(b);
   }
+  if (not_applied > 0)
+    rec.warnings.push_back("multiview refinement: " + std::to_string(not_applied) + " corrections larger than a refinement were not applied");
 }
 
 }  // namespace
@@ -230,7 +232,7 @@ Reconstruction reconstructScan(const Scan& scan, const ReconstructionOptions& o,
   }
   placeViews(T, ps, scan, go, o, rec, clock);
 
-  // 6. Fusion of the registered views (turntable: with what is round about the axis).
+  // 5. Fusion of the registered views (turntable: with what is round about the axis).
   if (ps.turntable && o.restore_axis) {
     detail::restoreAxisPixels(scan, ps, rec.T_world_cam, rec.registered, o, rec);
     clock.lap("turntable axis");
@@ -244,7 +246,7 @@ Reconstruction reconstructScan(const Scan& scan, const ReconstructionOptions& o,
     clock.lap("ceiling (true poses)");
   }
 
-  // 7. Every output in the plant frame (z up), when the floor tells where up is.
+  // 6. Every output in the plant frame (z up), when the floor tells where up is.
   if (scan.hasKnownPoses()) {
     rec.frame.up = UpSource::KnownPoses;
   } else {
