@@ -42,8 +42,9 @@ double roundness(const std::vector<double>& x, const std::vector<double>& y, con
 
 // The stem from the soil up: each slice's points near the centre below it; their median is the
 // next centre. The first kStemBaseSlices must stay within stem_max_radius of it (a stem, not a
-// leaf lying on the soil); from then on the search narrows to the stem's own width, and the trace
-// goes on through the whorl where the leaves leave it, as long as a slice has points there.
+// leaf lying on the soil) and give the stem's width, to which the search narrows from the first
+// slice on (a pepper's 8 mm stem has leaves within the first search's 4 cm); the trace goes on
+// through the whorl where the leaves leave it, as long as a slice has points there.
 StemLine traceStem(const PointCloud& c, const SoilReference& ref, const OrganOptions& o) {
   StemLine s;
   Eigen::Vector2d centre = ref.axis;
@@ -70,8 +71,10 @@ StemLine traceStem(const PointCloud& c, const SoilReference& ref, const OrganOpt
     }
     centre = next;
     s.centres.emplace_back(centre.x(), centre.y(), z0 + 0.5 * o.stem_slice);
-    if (radii.size() < kStemBaseSlices) radii.push_back(median(r));
-    if (radii.size() == kStemBaseSlices) search = std::min(o.stem_search, kNarrowSearch * median(radii) + kNarrowMargin);
+    if (radii.size() < kStemBaseSlices) {
+      radii.push_back(median(r));
+      search = std::min(o.stem_search, kNarrowSearch * median(radii) + kNarrowMargin);
+    }
     s.top_z = z0 + o.stem_slice;
   }
   if (!radii.empty()) s.radius = median(radii);
