@@ -111,6 +111,7 @@ PlantIsolationResult isolatePlantInWorld(const std::vector<const PointCloud*>& c
   std::vector<ObjectExtent> ext;
   for (const auto& c : clusters) ext.push_back(extentOf(c, w.above, *focus, up, floor_d, o.ground_contact));
   const size_t plant = plantObject(clusters, ext, o.aim_radius);
+  if (ext[plant].nearest > o.max_focus_miss) return out;
   // Kept: the plant, and what floats within its reach (nothing of it on the floor).
   std::vector<char> kept(clusters.size(), 0);
   for (size_t c = 0; c < clusters.size(); ++c)

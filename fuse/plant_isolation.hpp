@@ -30,10 +30,13 @@ struct PlantIsolationOptions {
   double aim_radius = 0.15;
   // m: floating pieces are kept within the plant's horizontal reach plus this.
   double reach_margin = 0.10;
+  // m: when no object comes this near the focus vertical, the cameras did not aim at one thing
+  // (a pass along a bench): nothing is dropped.
+  double max_focus_miss = 0.5;
 };
 
 struct PlantIsolationResult {
-  bool applied = false;            // false: no floor, or no object found (every point kept)
+  bool applied = false;            // false: no floor, no common focus, or no object at it (every point kept)
   std::vector<std::vector<char>> keep;  // per view, per point of its cloud
   size_t points_in = 0, points_kept = 0;
   int objects = 0, objects_kept = 0;    // clusters above the floor, and those kept
