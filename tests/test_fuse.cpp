@@ -311,6 +311,13 @@ TEST(PlantIsolation, KeepsThePlantWithWhatFloatsNearItAndDropsWhatStandsApartOnT
       const bool plant = w.part[i] <= IsolationWorld::UnderPot;
       ASSERT_EQ(bool(r.keep[v][i]), plant && registered[v]) << "view " << v << ", point " << i << " of part " << int(w.part[i]);
     }
+  // Cameras aimed at nothing (a point 3 m off) isolate nothing.
+  std::vector<Eigen::Isometry3d> elsewhere;
+  for (int k = 0; k < 6; ++k) {
+    const double a = 2 * M_PI * k / 6;
+    elsewhere.push_back(lookAt({3 + 1.2 * std::cos(a), 3 + 1.2 * std::sin(a), 0.8}, {3, 3, 0.3}));
+  }
+  EXPECT_FALSE(isolatePlantInWorld(ptrs, elsewhere, registered, Eigen::Vector3d::UnitZ(), 0.0).applied);
   // Cameras that all look one way meet nowhere: nothing is dropped.
   const std::vector<Eigen::Isometry3d> parallel(6, T[0]);
   const PlantIsolationResult none = isolatePlantInWorld(ptrs, parallel, registered, Eigen::Vector3d::UnitZ(), 0.0);
