@@ -313,11 +313,16 @@ TEST(PlantIsolation, KeepsThePlantWithWhatFloatsNearItAndDropsWhatStandsApartOnT
     }
   // Cameras aimed at nothing (a point 3 m off) isolate nothing.
   std::vector<Eigen::Isometry3d> elsewhere;
+  std::vector<PointCloud> seen_from_there;
+  std::vector<const PointCloud*> there;
   for (int k = 0; k < 6; ++k) {
     const double a = 2 * M_PI * k / 6;
     elsewhere.push_back(lookAt({3 + 1.2 * std::cos(a), 3 + 1.2 * std::sin(a), 0.8}, {3, 3, 0.3}));
+    seen_from_there.push_back(w.points);
+    seen_from_there.back().transform(elsewhere.back().inverse());
   }
-  EXPECT_FALSE(isolatePlantInWorld(ptrs, elsewhere, registered, Eigen::Vector3d::UnitZ(), 0.0).applied);
+  for (const auto& c : seen_from_there) there.push_back(&c);
+  EXPECT_FALSE(isolatePlantInWorld(there, elsewhere, registered, Eigen::Vector3d::UnitZ(), 0.0).applied);
   // Cameras that all look one way meet nowhere: nothing is dropped.
   const std::vector<Eigen::Isometry3d> parallel(6, T[0]);
   const PlantIsolationResult none = isolatePlantInWorld(ptrs, parallel, registered, Eigen::Vector3d::UnitZ(), 0.0);
