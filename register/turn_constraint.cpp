@@ -57,14 +57,14 @@ size_t inliersAfterTurn(const PointCloud& source, const VoxelHashMap& map, const
 }  // namespace
 
 std::optional<double> turnSharpness(const PointCloud& source, const PointCloud& target, const Eigen::Isometry3d& T, const Eigen::Vector3d& up_in,
-                     double inlier_distance, double delta_deg, double stop_below) {
+                                     const QualityOptions& o, double stop_below) {
   if (source.empty() || target.empty() || !(up_in.norm() > 0)) return std::nullopt;
   const Eigen::Vector3d up = up_in.normalized();
-  const VoxelHashMap map(target.points, inlier_distance);
+  const VoxelHashMap map(target.points, o.inlier_distance);
   const PointCloud src = thinned(source);
   const size_t at = inliersAfterTurn(src, map, T, Eigen::Vector3d::Zero(), up, 0.0);
-  if (at < QualityOptions{}.min_inliers) return std::nullopt;
-  const double d = delta_deg * M_PI / 180;
+  if (at < o.min_inliers) return std::nullopt;
+  const double d = o.turn_probe_deg * M_PI / 180;
   // The freest vertical by the turn one way (a surface of revolution turns freely both ways),
   // then the other way about it.
   size_t turned = 0;
@@ -80,7 +80,7 @@ std::optional<double> turnSharpness(const PointCloud& source, const PointCloud& 
 
 void checkTurnConstraint(const PointCloud& source, const PointCloud& target, const Eigen::Vector3d& up, const QualityOptions& o,
                          RegistrationResult& r) {
-  r.turn_sharpness = turnSharpness(source, target, r.T_target_source, up, o.inlier_distance, o.turn_probe_deg, o.min_turn_sharpness);
+  r.turn_sharpness = turnSharpness(source, target, r.T_target_source, up, o, o.min_turn_sharpness);
   if (r.verdict == Verdict::Failed || !r.turn_sharpness || *r.turn_sharpness >= o.min_turn_sharpness) return;
   char buf[200];
   std::snprintf(buf, sizeof buf,

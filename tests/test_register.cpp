@@ -168,7 +168,7 @@ TEST(TurnConstraint, APotFitsTurnedAndIsFlaggedWhileAPlantWithLeavesIsNot) {
       pot.points.emplace_back(float(0.1 * std::cos(a)), float(0.1 - 0.005 * k), float(1.0 - 0.1 * std::sin(a)));
     }
   const Eigen::Vector3d up(0, -1, 0);
-  const auto pot_sharpness = turnSharpness(pot, pot, Eigen::Isometry3d::Identity(), up, 0.006, 10);
+  const auto pot_sharpness = turnSharpness(pot, pot, Eigen::Isometry3d::Identity(), up, QualityOptions{});  // 6 mm, 10°
   ASSERT_TRUE(pot_sharpness.has_value());
   EXPECT_LT(*pot_sharpness, 0.1);
   RegistrationResult r;

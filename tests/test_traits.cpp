@@ -96,7 +96,14 @@ TEST(Traits, AConstructedPottedPlantMeasuresAsBuilt) {
   for (const auto& l : kLeaves) projected += l.area() * std::cos(l.inclination_deg * M_PI / 180);
   EXPECT_NEAR(m.projected_area_m2, projected, 0.15 * projected);
   EXPECT_GT(m.convex_hull_volume_m3, 0.0);
-  EXPECT_NEAR(m.bounding_box_m.z(), m.height_m, 1e-9);
+  // The box of the plant alone (stem and leaves, without the pot), z from the soil.
+  PointCloud alone;
+  addStem(alone, kStemRadius, kSoil, kStemTop);
+  for (const auto& l : kLeaves) addLeaf(alone, l, kStemRadius);
+  const Eigen::Vector3f extent = alone.bounds().sizes();
+  EXPECT_NEAR(m.bounding_box_m.x(), extent.x(), 0.005);
+  EXPECT_NEAR(m.bounding_box_m.y(), extent.y(), 0.005);
+  EXPECT_NEAR(m.bounding_box_m.z(), kStemTop - kSoil, 0.005);
 }
 
 TEST(Traits, WithoutAPotHeightsAreFromTheFloor) {

@@ -125,9 +125,10 @@ OrganLabels segmentOrgans(const PointCloud& c, const SoilReference& ref, const O
   for (const auto& cluster : voxelClusters(free, o.leaf_gap, int(o.min_leaf_points))) {
     std::vector<size_t> idx;
     for (size_t k : cluster) idx.push_back(rest[k]);
-    if (measureLeaf(c.select(idx), out.stem, ref.z).length < o.min_leaf_length) continue;
-    for (size_t i : idx) out.organ[i] = Organ::Leaf, out.leaf[i] = out.leaf_count;
-    ++out.leaf_count;
+    const LeafMeasurement leaf = measureLeaf(c.select(idx), out.stem, ref.z);
+    if (leaf.length < o.min_leaf_length) continue;
+    for (size_t i : idx) out.organ[i] = Organ::Leaf, out.leaf[i] = int(out.leaves.size());
+    out.leaves.push_back(leaf);
   }
   return out;
 }

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "capture/point_cloud.hpp"
+#include "traits/leaf_measurement.hpp"
 #include "traits/soil_reference.hpp"
 
 namespace plantrec {
@@ -39,7 +40,7 @@ struct StemLine {
 struct OrganLabels {
   std::vector<Organ> organ;  // per point
   std::vector<int> leaf;     // per point: the leaf's index, or -1
-  int leaf_count = 0;
+  std::vector<LeafMeasurement> leaves;  // per leaf, measured as its piece was told from a fragment
   StemLine stem;
 };
 

@@ -113,13 +113,8 @@ PlantMeasurement measurePlant(const PointCloud& c, const PlantMeasurementOptions
       ring.push_back(c.points[i].head<2>().cast<double>());
   if (ring.size() >= kMinStemDiameterPoints) m.stem_diameter_m = circleDiameter(ring);
   m.stem_height_m = m.organs.stem.centres.empty() ? 0 : m.organs.stem.top_z - z0;
-  std::vector<std::vector<size_t>> leaf_points(size_t(m.organs.leaf_count));
-  for (size_t i = 0; i < c.size(); ++i)
-    if (m.organs.leaf[i] >= 0) leaf_points[size_t(m.organs.leaf[i])].push_back(i);
-  for (const auto& idx : leaf_points) {
-    m.leaves.push_back(measureLeaf(c.select(idx), m.organs.stem, z0));
-    m.leaf_area_m2 += m.leaves.back().area;
-  }
+  m.leaves = m.organs.leaves;
+  for (const auto& l : m.leaves) m.leaf_area_m2 += l.area;
   m.projected_area_m2 = projectedArea(c, plant, o.projection_cell);
   m.convex_hull_volume_m3 = convexHullVolume(c, plant);
   return m;

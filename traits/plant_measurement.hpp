@@ -31,7 +31,7 @@ struct PlantMeasurement {
   double height_top10_m = 0;
   std::optional<double> stem_diameter_m;   // none when too few stem points lie at that height
   double stem_height_m = 0;                // where the traced stem ends, above the reference
-  std::vector<LeafMeasurement> leaves;     // in the order of OrganLabels::leaf
+  std::vector<LeafMeasurement> leaves;     // OrganLabels::leaves: in the order of OrganLabels::leaf
   double leaf_area_m2 = 0;
   double projected_area_m2 = 0;            // top view
   double convex_hull_volume_m3 = 0;
