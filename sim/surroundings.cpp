@@ -76,11 +76,12 @@ TriangleMesh person(double x, double y, double fz) {
   return m;
 }
 
-// A greenhouse hall around the plant: its walls 2.4–4 m from the plant, so that views from
-// 1.1 m see them at 3–5 m, partly beyond the Kinect's 4.5 m; concrete knee walls under glass,
-// steel poles, a bench and a person 2 m from the plant.
+// A greenhouse hall around the plant: its walls 2–4.9 m from the plant, so that views from
+// 1.1 m see them 3.1–6.0 m ahead, as in the real recording ("walls 3–6 m away", stats.json),
+// partly beyond the Kinect's 4.5 m; concrete knee walls under glass, steel poles, a bench and a
+// person 2 m from the plant.
 void addGreenhouse(SurfaceModel& s, double fz) {
-  const double xw0 = -4.0, xw1 = 2.4, yw0 = -2.0, yw1 = 3.0, knee = 0.6;
+  const double xw0 = -4.9, xw1 = 2.4, yw0 = -2.0, yw1 = 3.5, knee = 0.6;
   TriangleMesh walls = makeBox({xw0 - 0.2, yw1, fz}, {xw1 + 0.2, yw1 + 0.2, fz + knee});
   walls.append(makeBox({xw0 - 0.2, yw0 - 0.2, fz}, {xw1 + 0.2, yw0, fz + knee}));
   walls.append(makeBox({xw0 - 0.2, yw0, fz}, {xw0, yw1, fz + knee}));
