@@ -6,6 +6,7 @@
 #include <pcl/segmentation/extract_clusters.h>
 #include <pcl/segmentation/sac_segmentation.h>
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <limits>
 
@@ -23,6 +24,11 @@ constexpr double kPlaneBandSigmas = 3;   // the removed band in front of the pla
 constexpr double kSigmaWindow = 0.05;    // m
 constexpr double kRangeBin = 0.25;       // m
 constexpr size_t kMinBinPoints = 50;     // fewer: the bin takes the σ of all of them
+// The RANSAC plane is refitted this many times to the points within kPlaneBandSigmas σ of it,
+// each weighted by 1/σ² of its range: a least-squares fit to the RANSAC inliers alone (a 1 cm
+// band in 10 mm noise) keeps whatever tilt the sample had — measured on daylight floors, 0.1–0.65°
+// per view, where the refitted planes are within a few hundredths of a degree.
+constexpr int kPlaneRefits = 3;
 constexpr int kMinClusterPoints = 50;
 constexpr double kAimConeDeg = 10;       // a cluster the optical axis passes this near is aimed at
 constexpr double kFragmentShare = 0.1;   // aimed-at clusters under this share of the largest are fragments
@@ -69,6 +75,31 @@ PlaneNoise planeNoiseByRange(const PointCloud& cloud, const Eigen::Vector4f& pla
 }
 }  // namespace
 
+namespace {
+// The weighted least-squares plane (centroid and smallest principal axis of the weighted
+// scatter) of the points within kPlaneBandSigmas σ(range) of `plane`; `plane` when too few.
+Eigen::Vector4f refitPlane(const PointCloud& cloud, const Eigen::Vector4f& plane, const PlaneNoise& noise) {
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d S = Eigen::Matrix3d::Zero();
+  double wsum = 0;
+  for (const auto& p : cloud.points) {
+    const double sigma = std::max(1e-3, noise.at(p.norm()));
+    if (std::abs(plane.head<3>().dot(p) + plane[3]) > kPlaneBandSigmas * sigma) continue;
+    const double w = 1 / (sigma * sigma);
+    const Eigen::Vector3d x = p.cast<double>();
+    wsum += w, c += w * x, S += w * x * x.transpose();
+  }
+  if (!(wsum > 0)) return plane;
+  c /= wsum;
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(S / wsum - c * c.transpose());
+  Eigen::Vector3d n = eig.eigenvectors().col(0);
+  if (n.dot(plane.head<3>().cast<double>()) < 0) n = -n;
+  Eigen::Vector4f out;
+  out << n.cast<float>(), float(-n.dot(c));
+  return out;
+}
+}  // namespace
+
 PlaneRemovalResult removeDominantPlane(const PointCloud& cloud, double distance, double min_share,
                                        int iterations) {
   PlaneRemovalResult result;
@@ -89,7 +120,11 @@ PlaneRemovalResult removeDominantPlane(const PointCloud& cloud, double distance,
   Eigen::Vector4f plane(coeffs.values[0], coeffs.values[1], coeffs.values[2], coeffs.values[3]);
   plane /= plane.head<3>().norm();
   if (plane[3] < 0) plane = -plane;  // the camera (the origin) on the positive side
-  const PlaneNoise noise = planeNoiseByRange(finite, plane);
+  PlaneNoise noise = planeNoiseByRange(finite, plane);
+  for (int k = 0; k < kPlaneRefits; ++k) {
+    plane = refitPlane(finite, plane, noise);
+    noise = planeNoiseByRange(finite, plane);
+  }
   result.residual_sigma = noise.overall;
   std::vector<size_t> keep;
   for (size_t i = 0; i < finite.size(); ++i)

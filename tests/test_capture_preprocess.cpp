@@ -1,6 +1,7 @@
 // capture/preprocess: each stage on constructed input where the right answer is known.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
 
 #include "capture/preprocess.hpp"
@@ -120,6 +121,29 @@ TEST(PlaneRemoval, AFloorNoisierTheFartherItIsGoesWholeAtEveryRange) {
   size_t far_left = 0;
   for (const auto& p : r.remaining.points) far_left += p.z() > 3.0f;
   EXPECT_LT(double(far_left), 0.01 * 100 * 100) << far_left << " far floor points survived";
+}
+
+TEST(PlaneRemoval, ADaylightFloorsPlaneIsNotTiltedByTheRansacSample) {
+  // The same kind of floor (noise 3-15 mm growing with range), fitted with a 1 cm RANSAC
+  // threshold: a least-squares fit to those inliers alone keeps the sample's tilt (measured on
+  // simulated daylight floors: 0.1-0.65 degrees per view); refitted to the points within 3 σ of
+  // their range, weighted by 1/σ², the plane is the floor's. Several noise seeds.
+  for (unsigned seed : {3u, 4u, 5u, 6u}) {
+    PointCloud c;
+    std::mt19937 rng(seed);
+    std::normal_distribution<float> unit(0, 1);
+    for (int i = 0; i < 200; ++i)
+      for (int j = 0; j < 100; ++j) {
+        const float z = 1.5f + 2.0f * float(i) / 200, x = -1.0f + 0.02f * float(j);
+        const float sigma = 0.003f + 0.006f * (z - 1.5f);
+        c.points.emplace_back(x, 0.85f + sigma * unit(rng), z);
+      }
+    const auto r = removeDominantPlane(c, 0.01);
+    ASSERT_TRUE(r.plane.has_value());
+    const double tilt_deg = std::acos(std::min(1.0f, std::abs((*r.plane)[1]))) * 180 / M_PI;
+    EXPECT_LT(tilt_deg, 0.05) << "seed " << seed;
+    EXPECT_NEAR(std::abs((*r.plane)[3]), 0.85, 0.002) << "seed " << seed;
+  }
 }
 
 TEST(AimedCluster, PiecesNearThePlantJoinItButAChainOfSpeckleDoesNotLeadToTheWall) {
