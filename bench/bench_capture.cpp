@@ -59,7 +59,7 @@ void tallyPairs(const Scan& scan, int step, PairTally& t) {
     RegistrationOptions ro = o.registration;
     ro.source_up = s.up, ro.target_up = g.up;
     ro.target_view = TargetView{scan.depth_intrinsics, g.raw_depth, scan.depth_scale};
-    const RegistrationResult r = registerPair(s.cloud, g.cloud, ro);
+    const RegistrationResult r = registerPair(detail::registrationCloud(s), detail::registrationCloud(g), ro);
     const Eigen::Isometry3d truth =
         scan.frames[size_t((i - step + n) % n)].T_world_cam_truth->inverse() * *scan.frames[size_t(i)].T_world_cam_truth;
     const PoseError e = poseError(r.T_target_source, truth);

@@ -30,8 +30,11 @@ PointCloud preprocessView(const Frame& frame, const Scan& scan, const ViewPrepro
   if (o.keep_central_cluster) cloud = keepCentralCluster(cloud, o.cluster_tolerance), note("central cluster", cloud);
   if (o.voxel_size > 0) cloud = voxelDownsample(cloud, o.voxel_size), note("voxel grid", cloud);
   if (o.remove_outliers) cloud = removeStatisticalOutliers(cloud, o.outlier_k, o.outlier_alpha), note("outlier removal", cloud);
+  const bool surroundings = o.isolate_plant && o.keep_surroundings && report;
+  if (surroundings && o.normal_radius > 0) estimateNormals(cloud, o.normal_radius, Eigen::Vector3f::Zero());
+  if (surroundings) report->surroundings = cloud;
   if (o.isolate_plant) cloud = keepAimedCluster(cloud, o.isolation_gap, o.isolation_merge_gap), note("aimed-at object", cloud);
-  if (o.normal_radius > 0) estimateNormals(cloud, o.normal_radius, Eigen::Vector3f::Zero());
+  if (!surroundings && o.normal_radius > 0) estimateNormals(cloud, o.normal_radius, Eigen::Vector3f::Zero());
   return cloud;
 }
 

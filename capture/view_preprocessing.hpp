@@ -33,6 +33,10 @@ struct ViewPreprocessingOptions {
   bool isolate_plant = false;
   double isolation_gap = 0.05;                 // m
   double isolation_merge_gap = 0.15;           // m: a pole or person nearer than this stays
+  // With isolate_plant: also hand back (ViewPreprocessingReport::surroundings) the whole scene
+  // the plant was isolated from, with normals — for registration, where what stands near a
+  // small plant pins the turn about its axis that the plant alone barely constrains.
+  bool keep_surroundings = false;
   double normal_radius = 0.015;                // 0: no normals
 };
 
@@ -46,11 +50,13 @@ struct ViewPreprocessingReport {
   std::optional<Eigen::Vector3f> up;       // the removed plane's normal, facing the camera
   std::optional<Eigen::Vector4f> floor;    // the removed plane, n·x + d = 0 with n = up (d > 0)
   double floor_sigma = 0;                  // m: the noise of the view on it (robust σ of its residuals)
+  PointCloud surroundings;                 // keep_surroundings: the scene before isolation, with normals
 };
 
 // Runs the stages in this order: flying pixels (on the depth image), depth -> cloud with the
 // range limits, crop box, dominant plane, central cluster, voxel grid, outliers, the aimed-at
-// object (isolate_plant), normals.
+// object (isolate_plant), normals (before the isolation with keep_surroundings: the plant's
+// points keep the normals they have in the scene).
 PointCloud preprocessView(const Frame& frame, const Scan& scan, const ViewPreprocessingOptions& options,
                           ViewPreprocessingReport* report = nullptr);
 

@@ -63,13 +63,13 @@ PoseGraphResult solveWithout(const std::vector<Eigen::Isometry3d>& T, const std:
   return out;
 }
 
-// The multiview refinement of the model's views (fuse/multiview_refinement.hpp); the corrections
-// it did not apply.
+// The multiview refinement of the model's views (fuse/multiview_refinement.hpp) on their
+// registration clouds; the corrections it did not apply.
 int refineViews(const PreparedScan& ps, const Scan& scan, const ReconstructionOptions& o, Reconstruction& rec) {
   MultiviewRefinementOptions mo = o.refinement;
   mo.fix_first = !scan.hasKnownPoses();
-  std::vector<const PointCloud*> clouds;
-  for (const auto& v : ps.views) clouds.push_back(&v.cloud);
+  std::vector<const PointCloud*> clouds;  // on what the pairs were registered on (the surroundings pin the turn)
+  for (const auto& v : ps.views) clouds.push_back(&detail::registrationCloud(v));
   const MultiviewRefinementResult m = refineViewsAgainstModel(clouds, rec.T_world_cam, rec.registered, mo);
   rec.T_world_cam = m.T_world_cam;
   return m.corrections_rejected;
@@ -145,7 +145,7 @@ Reconstruction reconstructScan(const Scan& scan, const ReconstructionOptions& o,
     ro.source_up = views[src].up;
     ro.target_up = views[tgt].up;
     ro.target_view = TargetView{scan.depth_intrinsics, views[tgt].raw_depth, scan.depth_scale};
-    return registerPair(views[src].cloud, views[tgt].cloud, ro);
+    return registerPair(detail::registrationCloud(views[src]), detail::registrationCloud(views[tgt]), ro);
   };
   // Ok edges, and edges uncertain only through what noise lowers (fewer coinciding points,
   // noisier normals) while the free-space and overlap checks passed; the pose graph still

@@ -26,6 +26,12 @@ struct ReconstructionOptions {
     preprocessing.remove_plane = true;   // plants stand on floors and tables
     preprocessing.voxel_size = 0.002;    // before outlier removal and normals: 3-4x fewer points
     preprocessing.isolate_plant = true;  // the plant, not the room: what the camera is aimed at
+    // Pairs registered on the plant with what stands near it (within max_depth, floor removed):
+    // around an orbit the pot, boxes, benches and poles stand still with the plant, and their
+    // lever arm pins the turn about a small plant's axis, which its own leaves barely do. Bench
+    // capture, a pepper in daylight clutter, pairs 30° apart: 0.3–8° off on the plant alone,
+    // 0.01–0.1° with its surroundings. Not for turntables (their background does not turn).
+    preprocessing.keep_surroundings = true;
     // Finer than a single pair's default (4 mm): the rotation error of a view moves the plant
     // by error × distance, and the pairwise errors carry a bias that grows with the grid (see
     // the note of issue 5). Bench fuse, fine voxel 3 / 2 mm: ATE 0.70 / 0.53 mm (2x12 orbit),

@@ -359,6 +359,38 @@ TEST(Reconstruction, AClutteredScanFusedOnItsTruePosesHoldsThePlantNotTheBoxesBe
   EXPECT_GT(rec.cloud.size(), 5000u);
 }
 
+TEST(Reconstruction, ASmallPlantAmongBoxesRegistersOnWhatStandsNearIt) {
+  // A 30 cm pepper seen from four sides 90 degrees apart in daylight: its leaves barely fix the
+  // turn about its axis (on the plant alone, measured: 1 of 4 views registered, pairs 30 degrees
+  // apart 0.3-8 degrees off); the boxes standing beside it, still while the camera moves round,
+  // do. Every view registered within 1 degree / 5 mm, and the model is the plant's alone.
+  test::TempDir dir("fuse-small-plant");
+  const auto plant = generatePlant(plantSpecies("pepper"), 1);
+  ScanSimulationOptions o;
+  o.sensor.setAmbientPreset("daylight");
+  o.surroundings = Surroundings::Clutter;
+  OrbitPlan p;
+  p.views_per_ring = 4;
+  p.ring_heights = {0.85};
+  p.radius = 1.1;
+  p.look_at = Eigen::Vector3d(0, 0, 0.3);
+  o.orbit = p;
+  const Scan scan = simulateScan(plant.model, &plant.traits, o, dir.path() / "scan");
+  const auto truth = truthOf(scan);
+  const Reconstruction rec = reconstructScan(scan, ReconstructionOptions{});
+  for (size_t i = 0; i < rec.registered.size(); ++i) EXPECT_TRUE(rec.registered[i]) << "view " << i;
+  const auto ev = evaluateReconstruction(rec.T_world_cam, truth, rec.registered, nullptr, &rec.cloud, plant.model.mesh);
+  EXPECT_LT(ev.trajectory.max_rotation_deg, 1.0);
+  EXPECT_LT(ev.trajectory.max_translation_mm, 5.0);
+  Eigen::AlignedBox3f plant_box;
+  for (const auto& v : plant.model.mesh.vertices) plant_box.extend(v);
+  plant_box.min() -= Eigen::Vector3f::Constant(0.03f), plant_box.max() += Eigen::Vector3f::Constant(0.03f);
+  const Eigen::Isometry3f T = ev.trajectory.T_truth_estimate.cast<float>();  // the model into the plant's frame
+  size_t outside = 0;
+  for (const auto& q : rec.cloud.points) outside += !plant_box.contains(T * q);
+  EXPECT_LT(double(outside), 0.02 * double(rec.cloud.size())) << outside << " of " << rec.cloud.size() << " points away from the plant";
+}
+
 TEST(ViewConsistency, AViewTurnedSixDegreesAboutThePlantIsTheOneLeftOut) {
   // The slide case: a pair that fits but is wrong places a view turned about the plant's axis.
   // The views next to it saw through its points there; at the true poses no view is contradicted.
