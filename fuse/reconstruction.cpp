@@ -37,6 +37,36 @@ CeilingModel fuseCeiling(const Scan& scan, PreparedScan& ps, const std::vector<E
   return {std::move(c.cloud), std::move(c.mesh)};
 }
 
+// The plant and what stood near it did not move together between the two views: at the pose the
+// surroundings registered, the plants alone contradict it — their points do not coincide, or
+// one camera saw through the other's plant. (Too few points or too little overlap of the plants
+// alone say nothing either way; nor do their normals — measured, a pepper's leaves 90° apart
+// disagree at the right pose — nor a free-space doubt of the surroundings alone — boxes 90°
+// apart raise it at right poses.)
+bool surroundingsMoved(const RegistrationResult& plant) {
+  const VerdictReason c = plant.cause;
+  return plant.verdict == Verdict::Failed &&
+         (c == VerdictReason::FewPointsCoincide || c == VerdictReason::SeenThrough);
+}
+
+// A pair registered on what registrationCloud gives. Where that was the surroundings, the plants
+// are assessed at the result: when the plant moved against what stood near it (a turntable read
+// as an orbit, a pot turned by hand), every view's surroundings are dropped and the pair is
+// registered on the plants alone.
+RegistrationResult registerViewPair(PreparedScan& ps, size_t src, size_t tgt, const RegistrationOptions& ro, Reconstruction& rec) {
+  const PreparedView &s = ps.views[src], &t = ps.views[tgt];
+  const bool on_surroundings = !s.surroundings.empty() || !t.surroundings.empty();
+  const RegistrationResult r = registerPair(detail::registrationCloud(s), detail::registrationCloud(t), ro);
+  if (!on_surroundings) return r;
+  RegistrationResult plant = r;
+  detail::assessOnGrid(s.cloud, t.cloud, ro.fine_voxel, ro, plant);
+  if (!surroundingsMoved(plant)) return r;
+  for (auto& v : ps.views) v.surroundings = PointCloud{};
+  rec.warnings.push_back("views " + std::to_string(src) + " and " + std::to_string(tgt) +
+                         ": the plant moved against what stands near it (a turntable?): pairs registered on the plant alone");
+  return registerPair(s.cloud, t.cloud, ro);
+}
+
 // Rounds of the view check: a view left out changes the solution, which is checked again.
 constexpr int kViewCheckRounds = 2;
 
@@ -138,6 +168,9 @@ Reconstruction reconstructScan(const Scan& scan, const ReconstructionOptions& o,
   std::vector<PreparedView>& views = ps.views;
   rec.turntable = ps.turntable;
   clock.lap("load + preprocess");
+  auto onSurroundings = [&] {
+    return std::any_of(views.begin(), views.end(), [](const PreparedView& v) { return !v.surroundings.empty(); });
+  };
 
   auto registerViews = [&](size_t src, size_t tgt, const std::optional<Eigen::Isometry3d>& guess) {
     RegistrationOptions ro = o.registration;
@@ -145,7 +178,7 @@ Reconstruction reconstructScan(const Scan& scan, const ReconstructionOptions& o,
     ro.source_up = views[src].up;
     ro.target_up = views[tgt].up;
     ro.target_view = TargetView{scan.depth_intrinsics, views[tgt].raw_depth, scan.depth_scale};
-    return registerPair(detail::registrationCloud(views[src]), detail::registrationCloud(views[tgt]), ro);
+    return registerViewPair(ps, src, tgt, ro, rec);
   };
   // Ok edges, and edges uncertain only through what noise lowers (fewer coinciding points,
   // noisier normals) while the free-space and overlap checks passed; the pose graph still
@@ -230,6 +263,7 @@ Reconstruction reconstructScan(const Scan& scan, const ReconstructionOptions& o,
     for (const auto& f : scan.frames) go.priors.push_back(f.T_world_cam_known);
     for (size_t i = 0; i < n; ++i) T[i] = *scan.frames[i].T_world_cam_known;
   }
+  rec.registered_on_surroundings = onSurroundings();
   placeViews(T, ps, scan, go, o, rec, clock);
 
   // 5. Fusion of the registered views (turntable: with what is round about the axis).

@@ -109,6 +109,9 @@ struct Reconstruction {
   std::vector<std::vector<int>> components;
   int floor_views = 0;                         // registered views whose floor plane the pose graph used
   bool turntable = false;
+  // Pairs were registered on the plant with what stood near it (ReconstructionOptions'
+  // preprocessing.keep_surroundings) — false for turntables, and when the plant moved against it.
+  bool registered_on_surroundings = false;
   PointCloud cloud;
   TriangleMesh mesh;
   std::vector<ViewDisagreement> disagreeing;  // views left out after the pose graph, in the order they went

@@ -54,6 +54,7 @@ nlohmann::json reconstructionReport(const Reconstruction& rec, const Scan& scan)
   j["layout"] = layoutName(scan.layout);
   j["views"] = scan.frames.size();
   j["turntable_detected"] = rec.turntable;
+  j["registered_on_surroundings"] = rec.registered_on_surroundings;
   j["floor_views"] = rec.floor_views;
   std::vector<double> T;
   for (int r = 0; r < 4; ++r)

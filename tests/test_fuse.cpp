@@ -378,6 +378,7 @@ TEST(Reconstruction, ASmallPlantAmongBoxesRegistersOnWhatStandsNearIt) {
   const Scan scan = simulateScan(plant.model, &plant.traits, o, dir.path() / "scan");
   const auto truth = truthOf(scan);
   const Reconstruction rec = reconstructScan(scan, ReconstructionOptions{});
+  EXPECT_TRUE(rec.registered_on_surroundings);
   for (size_t i = 0; i < rec.registered.size(); ++i) EXPECT_TRUE(rec.registered[i]) << "view " << i;
   const auto ev = evaluateReconstruction(rec.T_world_cam, truth, rec.registered, nullptr, &rec.cloud, plant.model.mesh);
   EXPECT_LT(ev.trajectory.max_rotation_deg, 1.0);
@@ -389,6 +390,26 @@ TEST(Reconstruction, ASmallPlantAmongBoxesRegistersOnWhatStandsNearIt) {
   size_t outside = 0;
   for (const auto& q : rec.cloud.points) outside += !plant_box.contains(T * q);
   EXPECT_LT(double(outside), 0.02 * double(rec.cloud.size())) << outside << " of " << rec.cloud.size() << " points away from the plant";
+}
+
+TEST(Reconstruction, APlantThatTurnsAgainstItsSurroundingsIsRegisteredOnItsOwn) {
+  // A turntable scan read as an orbit (the static room stays, the plant turns): at a pose that
+  // fits the room, the plants' own assessment tells that the plant moved against what stood near
+  // it, and registration falls back to the plant alone (and says so). (Such a scan does not
+  // register either way — the static pot and disc hold the plant's views together; a turntable
+  // must be read as one, as the native layout and --static-background do.)
+  test::TempDir dir("fuse-turning");
+  const auto plant = generatePlant(plantSpecies("sugarcane"), 1);
+  ScanSimulationOptions o;
+  o.surroundings = Surroundings::Clutter;
+  TurntablePlan t;
+  t.steps = 8;
+  o.turntable = t;
+  const Scan scan = simulateScan(plant.model, &plant.traits, o, dir.path() / "scan");
+  ReconstructionOptions ro;
+  ro.static_background = false;
+  const Reconstruction rec = reconstructScan(scan, ro);
+  EXPECT_FALSE(rec.registered_on_surroundings);
 }
 
 TEST(ViewConsistency, AViewTurnedSixDegreesAboutThePlantIsTheOneLeftOut) {
