@@ -67,6 +67,89 @@ RegistrationResult registerViewPair(PreparedScan& ps, size_t src, size_t tgt, co
   return registerPair(s.cloud, t.cloud, ro);
 }
 
+// What the pair registrations of one scan share: each pair's options, and where its result goes.
+struct ScanRegistration {
+  const Scan& scan;
+  PreparedScan& ps;
+  const ReconstructionOptions& o;
+  Reconstruction& rec;
+
+  RegistrationResult registerViews(size_t src, size_t tgt, const std::optional<Eigen::Isometry3d>& guess) {
+    RegistrationOptions ro = o.registration;
+    ro.initial_guess = guess;
+    ro.source_up = ps.views[src].up;
+    ro.target_up = ps.views[tgt].up;
+    ro.target_view = TargetView{scan.depth_intrinsics, ps.views[tgt].raw_depth, scan.depth_scale};
+    return registerViewPair(ps, src, tgt, ro, rec);
+  }
+  // Ok edges, and edges uncertain only through what noise lowers (fewer coinciding points,
+  // noisier normals) while the free-space and overlap checks passed, go to the pose graph (which
+  // still prunes the wrong ones); the others are kept as rejected. Returns whether it was an edge.
+  bool record(size_t src, size_t tgt, const RegistrationResult& r, bool loop) {
+    ReconstructionEdge e;
+    e.edge.source = int(src), e.edge.target = int(tgt), e.edge.loop_closure = loop;
+    e.pairwise = r;
+    const bool usable = r.verdict == Verdict::Ok || uncertainOnlyThroughNoise(r);
+    if (!usable) {
+      rec.rejected.push_back(e);
+      return false;
+    }
+    e.edge.T_target_source = r.T_target_source;
+    e.edge.information = r.information;
+    e.edge.note = verdictName(r.verdict);
+    rec.edges.push_back(e);
+    return true;
+  }
+};
+
+// The poses chained along the frame order, and which chain placed each view: a failure with no
+// step to guess from starts a new chain, whose poses say nothing about the old one's.
+struct Odometry {
+  std::vector<Eigen::Isometry3d> T;
+  std::vector<size_t> chain;
+};
+
+// Each view registered to the one before it, the previous step the guess for the next; a
+// failed step is taken as the previous one (or the identity).
+template <typename Progress>
+Odometry runOdometry(ScanRegistration& sr, const Progress& progress) {
+  const size_t n = sr.ps.views.size();
+  Odometry od{std::vector<Eigen::Isometry3d>(n, Eigen::Isometry3d::Identity()), std::vector<size_t>(n, 0)};
+  std::optional<Eigen::Isometry3d> step;
+  for (size_t i = 1; i < n; ++i) {
+    const RegistrationResult r = sr.registerViews(i, i - 1, step);
+    if (sr.record(i, i - 1, r, false)) {
+      od.chain[i] = od.chain[i - 1];
+      step = r.T_target_source;
+    } else {
+      od.chain[i] = step ? od.chain[i - 1] : i;
+      sr.rec.warnings.push_back("odometry " + std::to_string(i) + " -> " + std::to_string(i - 1) + " " +
+                                verdictName(r.verdict) + ": " + r.reason);
+    }
+    od.T[i] = od.T[i - 1] * step.value_or(Eigen::Isometry3d::Identity());
+    progress("odometry", int(i), int(n) - 1);
+  }
+  return od;
+}
+
+// Loop-closure pairs: for each view, the views of its chain (not its odometry neighbour) whose
+// optical axes are within loop_closure_max_angle_deg of its own, the nearest
+// loop_closures_per_view first (across chains the poses do not say which way a view looks).
+std::vector<std::pair<size_t, size_t>> loopClosureCandidates(const Odometry& od, const ReconstructionOptions& o) {
+  std::vector<std::pair<size_t, size_t>> candidates;
+  for (size_t i = 0; i < od.T.size(); ++i) {
+    std::vector<std::pair<double, size_t>> near;
+    for (size_t j = 0; j + 1 < i; ++j) {
+      if (od.chain[j] != od.chain[i]) continue;
+      const double a = opticalAxisAngleDeg(od.T[i], od.T[j]);
+      if (a < o.loop_closure_max_angle_deg) near.emplace_back(a, j);
+    }
+    std::sort(near.begin(), near.end());
+    for (size_t k = 0; k < near.size() && int(k) < o.loop_closures_per_view; ++k) candidates.emplace_back(i, near[k].second);
+  }
+  return candidates;
+}
+
 // Rounds of the view check: a view left out changes the solution, which is checked again.
 constexpr int kViewCheckRounds = 2;
 
@@ -168,82 +251,15 @@ Reconstruction reconstructScan(const Scan& scan, const ReconstructionOptions& o,
   std::vector<PreparedView>& views = ps.views;
   rec.turntable = ps.turntable;
   clock.lap("load + preprocess");
-  auto onSurroundings = [&] {
-    return std::any_of(views.begin(), views.end(), [](const PreparedView& v) { return !v.surroundings.empty(); });
-  };
 
-  auto registerViews = [&](size_t src, size_t tgt, const std::optional<Eigen::Isometry3d>& guess) {
-    RegistrationOptions ro = o.registration;
-    ro.initial_guess = guess;
-    ro.source_up = views[src].up;
-    ro.target_up = views[tgt].up;
-    ro.target_view = TargetView{scan.depth_intrinsics, views[tgt].raw_depth, scan.depth_scale};
-    return registerViewPair(ps, src, tgt, ro, rec);
-  };
-  // Ok edges, and edges uncertain only through what noise lowers (fewer coinciding points,
-  // noisier normals) while the free-space and overlap checks passed; the pose graph still
-  // prunes the wrong ones.
-  auto usable = [](const RegistrationResult& r) { return r.verdict == Verdict::Ok || uncertainOnlyThroughNoise(r); };
-  auto addEdge = [&](size_t src, size_t tgt, const RegistrationResult& r, bool loop) {
-    ReconstructionEdge e;
-    e.edge.source = int(src);
-    e.edge.target = int(tgt);
-    e.edge.T_target_source = r.T_target_source;
-    e.edge.information = r.information;
-    e.edge.loop_closure = loop;
-    e.edge.note = verdictName(r.verdict);
-    e.pairwise = r;
-    rec.edges.push_back(e);
-  };
-  auto rejectPair = [&](size_t src, size_t tgt, const RegistrationResult& r, bool loop) {
-    ReconstructionEdge e;
-    e.edge.source = int(src), e.edge.target = int(tgt), e.edge.loop_closure = loop;
-    e.pairwise = r;
-    rec.rejected.push_back(e);
-  };
-
-  // 2. Odometry along the frame order; the previous step is the guess for the next.
-  std::vector<Eigen::Isometry3d> T(n, Eigen::Isometry3d::Identity());
-  std::optional<Eigen::Isometry3d> step;
-  // Views placed by one chain of estimates (a measured or a guessed step); a failure with no
-  // step to guess from starts a new chain, whose poses say nothing about the old one's.
-  std::vector<size_t> chain(n, 0);
-  for (size_t i = 1; i < n; ++i) {
-    const RegistrationResult r = registerViews(i, i - 1, step);
-    if (usable(r)) {
-      addEdge(i, i - 1, r, false);
-      chain[i] = chain[i - 1];
-      step = r.T_target_source;
-      T[i] = T[i - 1] * r.T_target_source;
-    } else {
-      rejectPair(i, i - 1, r, false);
-      T[i] = T[i - 1] * step.value_or(Eigen::Isometry3d::Identity());
-      chain[i] = step ? chain[i - 1] : i;
-      rec.warnings.push_back("odometry " + std::to_string(i) + " -> " + std::to_string(i - 1) + " " +
-                             verdictName(r.verdict) + ": " + r.reason);
-    }
-    progress("odometry", int(i), int(n) - 1);
-  }
+  // 2. Odometry along the frame order; 3. loop closures between views that look the same way.
+  ScanRegistration sr{scan, ps, o, rec};
+  const Odometry odometry = runOdometry(sr, progress);
   clock.lap("odometry");
-
-  // 3. Loop closures between views of one chain that look the same way (from the current
-  // estimate; across chains the poses do not say which way a view looks).
-  std::vector<std::pair<size_t, size_t>> candidates;
-  for (size_t i = 0; i < n; ++i) {
-    std::vector<std::pair<double, size_t>> near;
-    for (size_t j = 0; j + 1 < i; ++j) {
-      if (chain[j] != chain[i]) continue;
-      const double a = opticalAxisAngleDeg(T[i], T[j]);
-      if (a < o.loop_closure_max_angle_deg) near.emplace_back(a, j);
-    }
-    std::sort(near.begin(), near.end());
-    for (size_t k = 0; k < near.size() && int(k) < o.loop_closures_per_view; ++k) candidates.emplace_back(i, near[k].second);
-  }
+  const auto candidates = loopClosureCandidates(odometry, o);
   for (size_t c = 0; c < candidates.size(); ++c) {
     const auto [i, j] = candidates[c];
-    const RegistrationResult r = registerViews(i, j, Eigen::Isometry3d(T[j].inverse() * T[i]));
-    if (usable(r)) addEdge(i, j, r, true);
-    else rejectPair(i, j, r, true);
+    sr.record(i, j, sr.registerViews(i, j, Eigen::Isometry3d(odometry.T[j].inverse() * odometry.T[i])), true);
     progress("loop candidates", int(c) + 1, int(candidates.size()));  // tried; the summary counts those kept
   }
   for (const auto& e : extra) {
@@ -252,6 +268,7 @@ Reconstruction reconstructScan(const Scan& scan, const ReconstructionOptions& o,
     re.injected = true;
     rec.edges.push_back(re);
   }
+  std::vector<Eigen::Isometry3d> T = odometry.T;
   clock.lap("loop closures");
 
   // 4. The pose graph, the multiview refinement, and the views checked against their neighbours.
@@ -263,7 +280,8 @@ Reconstruction reconstructScan(const Scan& scan, const ReconstructionOptions& o,
     for (const auto& f : scan.frames) go.priors.push_back(f.T_world_cam_known);
     for (size_t i = 0; i < n; ++i) T[i] = *scan.frames[i].T_world_cam_known;
   }
-  rec.registered_on_surroundings = onSurroundings();
+  rec.registered_on_surroundings =
+      std::any_of(views.begin(), views.end(), [](const PreparedView& v) { return !v.surroundings.empty(); });
   placeViews(T, ps, scan, go, o, rec, clock);
 
   // 5. Fusion of the registered views (turntable: with what is round about the axis).
