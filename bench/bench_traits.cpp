@@ -83,6 +83,10 @@ PointCloud reconstructedModel(const GeneratedPlant& plant, Capture capture, uint
   if (capture == Capture::TwiceTheNoise) so.sensor.noise_scale = 2.0;
   if (capture == Capture::DaylightGreenhouse) so.sensor.setAmbientPreset("daylight"), so.surroundings = Surroundings::Greenhouse;
   so.seed = seed;
+  // The 30 cm pepper alone on a bare floor does not register (its smooth leaves and round pot fit
+  // as well turned as not; README, "Scanning a plant"): indoors it stands among boxes, as a
+  // phenotyping bench has pots beside it. The open daylight greenhouse has nothing near it.
+  if (plant.traits.species == "pepper" && capture != Capture::DaylightGreenhouse) so.surroundings = Surroundings::Clutter;
   OrbitPlan p;  // as the demo: two rings of 12 views, 1.4 m out; closer and lower for the 30 cm pepper
   p.views_per_ring = 12;
   const bool small = plant.traits.species == "pepper";

@@ -271,7 +271,7 @@ void addReconstructCommand(CLI::App& app) {
   cmd->add_option("--fine-voxel", a.fine_voxel, "finest ICP voxel, m")->capture_default_str()->check(finiteIn(FlagBounds::kMinVoxel, FlagBounds::kMaxVoxel));
   cmd->add_option("--tsdf-voxel", a.tsdf_voxel, "TSDF voxel, m")->capture_default_str()->check(finiteIn(0.001, 0.05));
   cmd->add_option("--truncation", a.truncation, "TSDF truncation, m")->capture_default_str()->check(finiteIn(0.002, 0.5));
-  cmd->add_option("--max-depth", a.max_depth, "crop: depth beyond this is background, m")->capture_default_str()->check(finiteIn(0.2, FlagBounds::kMaxDepth));
+  cmd->add_option("--max-depth", a.max_depth, "depth beyond this is background: neither registered on nor fused, m")->capture_default_str()->check(finiteIn(0.2, FlagBounds::kMaxDepth));
   cmd->add_option("--seed", a.seed, "random seed")->capture_default_str();
   cmd->add_flag("--static-background", a.static_background,
                 "fixed camera (turntable): remove what stays in place (default: when scan.json says rig turntable)");

@@ -147,6 +147,184 @@ T* scratch(std::vector<T>& buffer, size_t n) {
   return buffer.data();
 }
 
+// What every pass over one frame shares: the scene, the model, the rays and the camera pose.
+struct FramePass {
+  const RayScene& scene;
+  const TofSensorModel& m;
+  const std::vector<Eigen::Vector3f>& centre_rays;  // per pixel, camera frame
+  const std::vector<Eigen::Vector3f>& corner_rays;  // (W+1) x (H+1)
+  int W, H;
+  Eigen::Matrix3f R;
+  Eigen::Vector3f origin;
+  float tnear, tfar;
+  int cornerStride() const { return W + 1; }
+};
+
+// Pass 1: a ray through every pixel centre (and, for multipath, the surface normal facing the camera).
+void castCentreRays(const FramePass& f, Sample* centre, Eigen::Vector3f* centre_normal) {
+  const double gain = f.m.amplitude_gain;
+#pragma omp parallel
+  {
+    std::vector<Eigen::Vector3f> dirs(static_cast<size_t>(f.W));
+    std::vector<SurfaceHit> hits(static_cast<size_t>(f.W));
+#pragma omp for schedule(dynamic, 4)
+    for (int v = 0; v < f.H; ++v) {
+      const Eigen::Vector3f* rays = &f.centre_rays[size_t(v) * f.W];
+      for (int u = 0; u < f.W; ++u) dirs[size_t(u)] = f.R * rays[u];
+      f.scene.intersect(f.origin, dirs.data(), size_t(f.W), f.tnear, f.tfar, hits.data());
+      for (int u = 0; u < f.W; ++u) {
+        const SurfaceHit& h = hits[size_t(u)];
+        centre[size_t(v) * f.W + u] = toSample(h, dirs[size_t(u)], rays[u].norm(), f.scene, gain);
+        if (centre_normal)
+          centre_normal[size_t(v) * f.W + u] = h.normal.dot(dirs[size_t(u)]) > 0 ? Eigen::Vector3f(-h.normal) : h.normal;
+      }
+    }
+  }
+}
+
+// Pass 2a: the pixels that may see more than one surface. On a smooth surface the 5-ray
+// mixture equals the centre ray to second order, so corners are cast only where the centre
+// rays' 3x3 neighbourhood is not locally planar or mixes hits with misses (adaptive supersampling).
+void markEdgePixels(const FramePass& f, const Sample* centre, uint8_t* needs_corners) {
+  const float tol = float(f.m.edge_depth_spread);
+  const int W = f.W, H = f.H;
+#pragma omp parallel for schedule(dynamic, 8)
+  for (int v = 0; v < H; ++v) {
+    const Sample* rows[3] = {centre + size_t(std::max(v - 1, 0)) * W, centre + size_t(v) * W,
+                             centre + size_t(std::min(v + 1, H - 1)) * W};
+    for (int u = 0; u < W; ++u) {
+      const int l = std::max(u - 1, 0), r = std::min(u + 1, W - 1);
+      const float c = rows[1][u].z;
+      // Opposite neighbour pairs through the centre: left-right, up-down and the diagonals.
+      const float pairs[4][2] = {{rows[1][l].z, rows[1][r].z}, {rows[0][u].z, rows[2][u].z},
+                                 {rows[0][l].z, rows[2][r].z}, {rows[0][r].z, rows[2][l].z}};
+      bool edge = false;
+      for (const auto& p : pairs) {
+        // A miss beside a hit, or a kink: the centre off the line through the pair.
+        if ((p[0] > 0) != (c > 0) || (p[1] > 0) != (c > 0) || (c > 0 && std::abs(p[0] + p[1] - 2 * c) > 2 * tol)) {
+          edge = true;
+          break;
+        }
+      }
+      needs_corners[size_t(v) * W + u] = edge;
+    }
+  }
+}
+
+// Pass 2b: the corner rays of the marked pixels, shared between neighbours.
+void castCornerRays(const FramePass& f, const uint8_t* needs_corners, Sample* corner) {
+  const int W = f.W, H = f.H, Wc = f.cornerStride();
+  const double gain = f.m.amplitude_gain;
+#pragma omp parallel
+  {
+    std::vector<Eigen::Vector3f> dirs(static_cast<size_t>(Wc)), cam(static_cast<size_t>(Wc));
+    std::vector<SurfaceHit> hits(static_cast<size_t>(Wc));
+    std::vector<int> columns(static_cast<size_t>(Wc));
+#pragma omp for schedule(dynamic, 4)
+    for (int v = 0; v <= H; ++v) {
+      // Corner (u, v) touches pixels (u-1..u, v-1..v).
+      int n = 0;
+      for (int u = 0; u <= W; ++u) {
+        bool need = false;
+        for (int y = v - 1; y <= v && !need; ++y)
+          for (int x = u - 1; x <= u; ++x)
+            if (x >= 0 && y >= 0 && x < W && y < H && needs_corners[size_t(y) * W + x]) need = true;
+        if (!need) continue;
+        columns[size_t(n)] = u;
+        cam[size_t(n)] = f.corner_rays[size_t(v) * Wc + u];
+        dirs[size_t(n)] = f.R * cam[size_t(n)];
+        ++n;
+      }
+      f.scene.intersect(f.origin, dirs.data(), size_t(n), f.tnear, f.tfar, hits.data());
+      for (int k = 0; k < n; ++k)
+        corner[size_t(v) * Wc + columns[size_t(k)]] = toSample(hits[size_t(k)], dirs[size_t(k)], cam[size_t(k)].norm(), f.scene, gain);
+    }
+  }
+}
+
+// Ray direction (camera frame) through any sub-pixel position, bilinear in the corner table.
+Eigen::Vector3f rayAt(const FramePass& f, double x, double y) {
+  const int Wc = f.cornerStride();
+  const double gx = std::clamp(x + 0.5, 0.0, double(f.W) - 1e-6), gy = std::clamp(y + 0.5, 0.0, double(f.H) - 1e-6);
+  const int i = int(gx), j = int(gy);
+  const float fx = float(gx - i), fy = float(gy - j);
+  const auto& c = f.corner_rays;
+  return Eigen::Vector3f((1 - fy) * ((1 - fx) * c[size_t(j) * Wc + i] + fx * c[size_t(j) * Wc + i + 1]) +
+                         fy * ((1 - fx) * c[size_t(j + 1) * Wc + i] + fx * c[size_t(j + 1) * Wc + i + 1]));
+}
+
+// Lateral noise: at an edge the pixel sees the scene shifted by N(0, σ_lateral) pixels; its
+// five rays are cast again there.
+void resampleEdge(const FramePass& f, int u, int v, const CounterRng& rng, PixelRays& p) {
+  const double x = u + f.m.lateral_noise_px * rng.normal(kLateralU), y = v + f.m.lateral_noise_px * rng.normal(kLateralV);
+  const double off[5][2] = {{0, 0}, {-0.5, -0.5}, {0.5, -0.5}, {-0.5, 0.5}, {0.5, 0.5}};
+  Eigen::Vector3f cam[5], dirs[5];
+  SurfaceHit hits[5];
+  for (int k = 0; k < 5; ++k) cam[k] = rayAt(f, x + off[k][0], y + off[k][1]), dirs[k] = f.R * cam[k];
+  f.scene.intersect(f.origin, dirs, 5, f.tnear, f.tfar, hits);
+  for (int k = 0; k < 5; ++k) p.s[k] = toSample(hits[k], dirs[k], cam[k].norm(), f.scene, f.m.amplitude_gain);
+}
+
+// Pass 3: each pixel mixes its rays; edges are re-sampled with lateral jitter. Fills the truth
+// images when `out` has them.
+void mixPixels(const FramePass& f, const Sample* centre, const Sample* corner, const uint8_t* needs_corners, uint64_t seed,
+               uint64_t frame, DepthRender& out, Mixture* mixture) {
+  const int W = f.W, Wc = f.cornerStride();
+  const bool with_truth = !out.truth.empty();
+#pragma omp parallel for schedule(dynamic, 4)
+  for (int v = 0; v < f.H; ++v) {
+    for (int u = 0; u < W; ++u) {
+      const size_t pix = size_t(v) * W + u;
+      mixture[pix] = Mixture{};
+      PixelRays p;
+      p.s[0] = centre[pix];
+      if (corner && needs_corners[pix]) {
+        p.s[1] = corner[size_t(v) * Wc + u], p.s[2] = corner[size_t(v) * Wc + u + 1];
+        p.s[3] = corner[size_t(v + 1) * Wc + u], p.s[4] = corner[size_t(v + 1) * Wc + u + 1];
+      } else {
+        p.n = 1;
+      }
+      if (with_truth) {
+        out.truth.at<float>(v, u) = p.s[0].z;
+        out.object_id.at<int>(v, u) = p.s[0].object;
+      }
+      if (p.s[0].z <= 0 && (p.n == 1 || (p.s[1].z <= 0 && p.s[2].z <= 0 && p.s[3].z <= 0 && p.s[4].z <= 0))) continue;
+      if (p.n == 5 && f.m.lateral_noise_px > 0 && isEdge(p, f.m.edge_depth_spread)) resampleEdge(f, u, v, CounterRng(seed, frame, pix), p);
+      mixture[pix] = mixRays(p, f.m.ambient);
+    }
+  }
+}
+
+// Pass 4: crosstalk, then libfreenect2's validity tests, multipath and noise, into the depth image.
+void measurePixels(const FramePass& f, const Mixture* mixture, const Sample* centre, const Eigen::Vector3f* centre_normal,
+                   uint64_t seed, uint64_t frame, DepthRender& out) {
+  const TofSensorModel& m = f.m;
+  const int W = f.W;
+  const bool with_truth = !out.amplitude.empty();
+  const double cos_grazing = std::cos(m.max_incidence_deg * M_PI / 180.0);
+#pragma omp parallel for schedule(dynamic, 4)
+  for (int v = 0; v < f.H; ++v) {
+    uint16_t* depth_row = out.depth.ptr<uint16_t>(v);
+    for (int u = 0; u < W; ++u) {
+      const size_t pix = size_t(v) * W + u;
+      const Mixture mix = m.crosstalk > 0 ? withCrosstalk(mixture, W, f.H, u, v, m.crosstalk) : mixture[pix];
+      if (with_truth) out.amplitude.at<float>(v, u) = float(mix.amplitude);
+      if (mix.amplitude <= 0) continue;
+      const CounterRng rng(seed, frame, pix);
+      if (!keepPixel(mix, m, rng, cos_grazing)) continue;
+      double z = mix.depth;
+      if (centre_normal && centre[pix].z > 0) {
+        const Eigen::Vector3f at = f.origin + f.R * f.centre_rays[pix] * centre[pix].z;
+        z += m.multipath_bias * multipathExposure(f.scene, at, centre_normal[pix], rng, m.multipath_range);
+      }
+      z = noisyDepth(z, mix, m, rng);
+      if (z < m.min_depth || z > m.max_depth) continue;
+      if (m.quantisation > 0) z = std::floor(z / m.quantisation + 0.5) * m.quantisation;
+      depth_row[u] = uint16_t(std::min(65535.0, std::floor(z * 1000.0 + 0.5)));  // z > 0: floor(x+.5) rounds
+    }
+  }
+}
+
 }  // namespace
 
 TofSensor::TofSensor(TofSensorModel model) : model_(std::move(model)) {
@@ -162,88 +340,24 @@ TofSensor::TofSensor(TofSensorModel model) : model_(std::move(model)) {
 DepthRender TofSensor::render(const RayScene& scene, const Eigen::Isometry3d& T_world_cam, uint64_t seed,
                               uint64_t frame, bool with_truth) const {
   const TofSensorModel& m = model_;
-  const int W = m.depth.width, H = m.depth.height, Wc = W + 1;
-  const Eigen::Matrix3f R = T_world_cam.rotation().cast<float>();
-  const Eigen::Vector3f origin = T_world_cam.translation().cast<float>();
-  const float tnear = float(0.5 * m.min_depth), tfar = float(2.0 * m.max_depth);
-  const bool mixed = m.mixed_pixels;
-  const double gain = m.amplitude_gain;
-
-  // Pass 1: a ray through every pixel centre.
+  const int W = m.depth.width, H = m.depth.height;
+  const FramePass f{scene, m, centre_rays_, corner_rays_, W, H, T_world_cam.rotation().cast<float>(),
+                    T_world_cam.translation().cast<float>(), float(0.5 * m.min_depth), float(2.0 * m.max_depth)};
   static thread_local std::vector<Sample> centre_buf, corner_buf;
   static thread_local std::vector<Eigen::Vector3f> normal_buf;
   static thread_local std::vector<uint8_t> needs_buf;
   static thread_local std::vector<Mixture> mixture_buf;
   Sample* centre = scratch(centre_buf, size_t(W) * H);
-  const bool multipath = m.multipath_bias > 0;
-  Eigen::Vector3f* centre_normal = multipath ? scratch(normal_buf, size_t(W) * H) : nullptr;
-  // Pass 2 (mixed pixels only): corner rays where the pixel may see more than one surface.
-  // On a smooth surface the 5-ray mixture equals the centre ray to second order, so corners
-  // are cast only where the centre rays' 3x3 neighbourhood is not locally planar or mixes hits
-  // with misses (adaptive supersampling); the corners are shared between neighbours.
-  Sample* corner = mixed ? scratch(corner_buf, size_t(Wc) * (H + 1)) : nullptr;
-  uint8_t* needs_corners = mixed ? scratch(needs_buf, size_t(W) * H) : nullptr;
-#pragma omp parallel
-  {
-    std::vector<Eigen::Vector3f> dirs(static_cast<size_t>(Wc)), cam(static_cast<size_t>(Wc));
-    std::vector<SurfaceHit> hits(static_cast<size_t>(Wc));
-    std::vector<int> columns(static_cast<size_t>(Wc));
-#pragma omp for schedule(dynamic, 4)
-    for (int v = 0; v < H; ++v) {
-      const Eigen::Vector3f* rays = &centre_rays_[size_t(v) * W];
-      for (int u = 0; u < W; ++u) dirs[size_t(u)] = R * rays[u];
-      scene.intersect(origin, dirs.data(), size_t(W), tnear, tfar, hits.data());
-      for (int u = 0; u < W; ++u) {
-        const SurfaceHit& h = hits[size_t(u)];
-        centre[size_t(v) * W + u] = toSample(h, dirs[size_t(u)], rays[u].norm(), scene, gain);
-        if (centre_normal) centre_normal[size_t(v) * W + u] = h.normal.dot(dirs[size_t(u)]) > 0 ? Eigen::Vector3f(-h.normal) : h.normal;
-      }
-    }
-    if (mixed) {
-      const float tol = float(m.edge_depth_spread);
-#pragma omp for schedule(dynamic, 8)
-      for (int v = 0; v < H; ++v) {
-        const Sample* rows[3] = {centre + size_t(std::max(v - 1, 0)) * W, centre + size_t(v) * W,
-                                 centre + size_t(std::min(v + 1, H - 1)) * W};
-        for (int u = 0; u < W; ++u) {
-          const int l = std::max(u - 1, 0), r = std::min(u + 1, W - 1);
-          const float c = rows[1][u].z;
-          // Opposite neighbour pairs through the centre: left-right, up-down and the diagonals.
-          const float pairs[4][2] = {{rows[1][l].z, rows[1][r].z}, {rows[0][u].z, rows[2][u].z},
-                                     {rows[0][l].z, rows[2][r].z}, {rows[0][r].z, rows[2][l].z}};
-          bool edge = false;
-          for (const auto& p : pairs) {
-            // A miss beside a hit, or a kink: the centre off the line through the pair.
-            if ((p[0] > 0) != (c > 0) || (p[1] > 0) != (c > 0) || (c > 0 && std::abs(p[0] + p[1] - 2 * c) > 2 * tol)) {
-              edge = true;
-              break;
-            }
-          }
-          needs_corners[size_t(v) * W + u] = edge;
-        }
-      }
-#pragma omp for schedule(dynamic, 4)
-      for (int v = 0; v <= H; ++v) {
-        // Corner (u, v) touches pixels (u-1..u, v-1..v).
-        int n = 0;
-        for (int u = 0; u <= W; ++u) {
-          bool need = false;
-          for (int y = v - 1; y <= v && !need; ++y)
-            for (int x = u - 1; x <= u; ++x)
-              if (x >= 0 && y >= 0 && x < W && y < H && needs_corners[size_t(y) * W + x]) need = true;
-          if (!need) continue;
-          columns[size_t(n)] = u;
-          cam[size_t(n)] = corner_rays_[size_t(v) * Wc + u];
-          dirs[size_t(n)] = R * cam[size_t(n)];
-          ++n;
-        }
-        scene.intersect(origin, dirs.data(), size_t(n), tnear, tfar, hits.data());
-        for (int k = 0; k < n; ++k)
-          corner[size_t(v) * Wc + columns[size_t(k)]] = toSample(hits[size_t(k)], dirs[size_t(k)], cam[size_t(k)].norm(), scene, gain);
-      }
-    }
+  Eigen::Vector3f* centre_normal = m.multipath_bias > 0 ? scratch(normal_buf, size_t(W) * H) : nullptr;
+  castCentreRays(f, centre, centre_normal);
+  Sample* corner = nullptr;
+  uint8_t* needs_corners = nullptr;
+  if (m.mixed_pixels) {
+    corner = scratch(corner_buf, size_t(f.cornerStride()) * (H + 1));
+    needs_corners = scratch(needs_buf, size_t(W) * H);
+    markEdgePixels(f, centre, needs_corners);
+    castCornerRays(f, needs_corners, corner);
   }
-
   DepthRender out;
   out.depth = cv::Mat::zeros(H, W, CV_16UC1);
   if (with_truth) {
@@ -251,74 +365,9 @@ DepthRender TofSensor::render(const RayScene& scene, const Eigen::Isometry3d& T_
     out.object_id = cv::Mat(H, W, CV_32SC1, cv::Scalar(-1));
     out.amplitude = cv::Mat::zeros(H, W, CV_32FC1);
   }
-  const double cos_grazing = std::cos(m.max_incidence_deg * M_PI / 180.0);
-  // Ray direction (camera frame) through any sub-pixel position, bilinear in the corner table.
-  auto rayAt = [&](double x, double y) {
-    const double gx = std::clamp(x + 0.5, 0.0, double(W) - 1e-6), gy = std::clamp(y + 0.5, 0.0, double(H) - 1e-6);
-    const int i = int(gx), j = int(gy);
-    const float fx = float(gx - i), fy = float(gy - j);
-    const auto& c = corner_rays_;
-    return Eigen::Vector3f((1 - fy) * ((1 - fx) * c[size_t(j) * Wc + i] + fx * c[size_t(j) * Wc + i + 1]) +
-                           fy * ((1 - fx) * c[size_t(j + 1) * Wc + i] + fx * c[size_t(j + 1) * Wc + i + 1]));
-  };
-
-  // Pass 3: each pixel mixes its rays; edges are re-sampled with lateral jitter.
   Mixture* mixture = scratch(mixture_buf, size_t(W) * H);
-#pragma omp parallel for schedule(dynamic, 4)
-  for (int v = 0; v < H; ++v) {
-    for (int u = 0; u < W; ++u) {
-      const size_t pix = size_t(v) * W + u;
-      mixture[pix] = Mixture{};
-      PixelRays p;
-      p.s[0] = centre[pix];
-      if (mixed && needs_corners[pix]) {
-        p.s[1] = corner[size_t(v) * Wc + u], p.s[2] = corner[size_t(v) * Wc + u + 1];
-        p.s[3] = corner[size_t(v + 1) * Wc + u], p.s[4] = corner[size_t(v + 1) * Wc + u + 1];
-      } else {
-        p.n = 1;
-      }
-      if (with_truth) {
-        out.truth.at<float>(v, u) = p.s[0].z;
-        out.object_id.at<int>(v, u) = p.s[0].object;
-      }
-      if (p.s[0].z <= 0 && (p.n == 1 || (p.s[1].z <= 0 && p.s[2].z <= 0 && p.s[3].z <= 0 && p.s[4].z <= 0))) continue;
-      if (p.n == 5 && m.lateral_noise_px > 0 && isEdge(p, m.edge_depth_spread)) {
-        // Lateral noise: at an edge the pixel sees the scene shifted by N(0, σ_lateral) pixels.
-        const CounterRng rng(seed, frame, pix);
-        const double x = u + m.lateral_noise_px * rng.normal(kLateralU), y = v + m.lateral_noise_px * rng.normal(kLateralV);
-        const double off[5][2] = {{0, 0}, {-0.5, -0.5}, {0.5, -0.5}, {-0.5, 0.5}, {0.5, 0.5}};
-        Eigen::Vector3f cam[5], dirs[5];
-        SurfaceHit hits[5];
-        for (int k = 0; k < 5; ++k) cam[k] = rayAt(x + off[k][0], y + off[k][1]), dirs[k] = R * cam[k];
-        scene.intersect(origin, dirs, 5, tnear, tfar, hits);
-        for (int k = 0; k < 5; ++k) p.s[k] = toSample(hits[k], dirs[k], cam[k].norm(), scene, gain);
-      }
-      mixture[pix] = mixRays(p, m.ambient);
-    }
-  }
-
-  // Pass 4: crosstalk, then libfreenect2's validity tests, multipath and noise.
-#pragma omp parallel for schedule(dynamic, 4)
-  for (int v = 0; v < H; ++v) {
-    uint16_t* depth_row = out.depth.ptr<uint16_t>(v);
-    for (int u = 0; u < W; ++u) {
-      const size_t pix = size_t(v) * W + u;
-      const Mixture mix = m.crosstalk > 0 ? withCrosstalk(mixture, W, H, u, v, m.crosstalk) : mixture[pix];
-      if (with_truth) out.amplitude.at<float>(v, u) = float(mix.amplitude);
-      if (mix.amplitude <= 0) continue;
-      const CounterRng rng(seed, frame, pix);
-      if (!keepPixel(mix, m, rng, cos_grazing)) continue;
-      double z = mix.depth;
-      if (multipath && centre[pix].z > 0) {
-        const Eigen::Vector3f at = origin + R * centre_rays_[pix] * centre[pix].z;
-        z += m.multipath_bias * multipathExposure(scene, at, centre_normal[pix], rng, m.multipath_range);
-      }
-      z = noisyDepth(z, mix, m, rng);
-      if (z < m.min_depth || z > m.max_depth) continue;
-      if (m.quantisation > 0) z = std::floor(z / m.quantisation + 0.5) * m.quantisation;
-      depth_row[u] = uint16_t(std::min(65535.0, std::floor(z * 1000.0 + 0.5)));  // z > 0: floor(x+.5) rounds
-    }
-  }
+  mixPixels(f, centre, corner, needs_corners, seed, frame, out, mixture);
+  measurePixels(f, mixture, centre, centre_normal, seed, frame, out);
   return out;
 }
 
