@@ -73,9 +73,7 @@ PlaneNoise planeNoiseByRange(const PointCloud& cloud, const Eigen::Vector4f& pla
     if (bins[b].size() >= kMinBinPoints) n.per_bin[b] = madSigma(bins[b]);
   return n;
 }
-}  // namespace
 
-namespace {
 // The weighted least-squares plane (centroid and smallest principal axis of the weighted
 // scatter) of the points within kPlaneBandSigmas σ(range) of `plane`; `plane` when too few.
 Eigen::Vector4f refitPlane(const PointCloud& cloud, const Eigen::Vector4f& plane, const PlaneNoise& noise) {

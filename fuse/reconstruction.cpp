@@ -58,8 +58,8 @@ RegistrationResult registerViewPair(PreparedScan& ps, size_t src, size_t tgt, co
   const bool on_surroundings = !s.surroundings.empty() || !t.surroundings.empty();
   const RegistrationResult r = registerPair(detail::registrationCloud(s), detail::registrationCloud(t), ro);
   if (!on_surroundings) return r;
-  RegistrationResult plant = r;
-  detail::assessOnGrid(s.cloud, t.cloud, ro.fine_voxel, ro, plant);
+  RegistrationResult plant = r;  // the plants as preprocessed (on the fine grid, with normals): no second grid
+  assessAlignment(s.cloud, t.cloud, ro.quality, plant, ro.target_view ? &*ro.target_view : nullptr);
   if (!surroundingsMoved(plant)) return r;
   for (auto& v : ps.views) v.surroundings = PointCloud{};
   rec.warnings.push_back("views " + std::to_string(src) + " and " + std::to_string(tgt) +
@@ -283,6 +283,7 @@ Reconstruction reconstructScan(const Scan& scan, const ReconstructionOptions& o,
   rec.registered_on_surroundings =
       std::any_of(views.begin(), views.end(), [](const PreparedView& v) { return !v.surroundings.empty(); });
   placeViews(T, ps, scan, go, o, rec, clock);
+  for (auto& v : views) v.surroundings = PointCloud{};  // registered: only the plant is fused
 
   // 5. Fusion of the registered views (turntable: with what is round about the axis).
   if (ps.turntable && o.restore_axis) {
