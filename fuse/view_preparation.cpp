@@ -54,7 +54,8 @@ PreparedScan prepareViews(const Scan& scan, const ReconstructionOptions& o, Reco
       views[i].cloud = cv::countNonZero(f.depth) ? preprocessView(f, scan, p, &report) : PointCloud{};
       if (report.up) views[i].up = report.up->cast<double>();
       if (report.floor) views[i].floor = report.floor->cast<double>();
-      views[i].surroundings = std::move(report.surroundings);
+      // Only where there is something beside the plant (a bare floor's scene is the plant alone).
+      if (report.surroundings.size() > views[i].cloud.size()) views[i].surroundings = std::move(report.surroundings);
       f.depth = keptDepth(f, views[i].cloud, scan.depth_intrinsics);
       progress("preprocess", int(i) + 1, int(n));
     }

@@ -22,7 +22,7 @@ struct PreparedView {
   std::optional<Eigen::Vector4d> floor;  // the floor plane in the camera frame
   cv::Mat raw_depth;      // as recorded, for the free-space test
   cv::Mat with_static;    // turntable: kept depth before the static background went
-  PointCloud surroundings;  // camera frame, with normals: the plant with what stood near it (orbits)
+  PointCloud surroundings;  // camera frame, with normals: the plant with what stood near it (orbits; empty: nothing did)
 };
 
 // What a view is registered on: its surroundings where preprocessing kept them, else its cloud.

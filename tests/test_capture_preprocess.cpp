@@ -25,6 +25,21 @@ PointCloud noisyPlane(int outliers, unsigned seed = 1) {
   return c;
 }
 
+// A floor `height` below a camera (y down) from z0 to z1 ahead, `rows` x 100 points 2 cm apart
+// across, its noise growing from 3 mm at z0 by `sigma_per_m` per metre, as a daylight floor's does.
+PointCloud daylightFloor(unsigned seed, float height, float z0, float z1, float sigma_per_m, int rows) {
+  PointCloud c;
+  std::mt19937 rng(seed);
+  std::normal_distribution<float> unit(0, 1);
+  for (int i = 0; i < rows; ++i)
+    for (int j = 0; j < 100; ++j) {
+      const float z = z0 + (z1 - z0) * float(i) / float(rows), x = -1.0f + 0.02f * float(j);
+      const float sigma = 0.003f + sigma_per_m * (z - z0);
+      c.points.emplace_back(x, height + sigma * unit(rng), z);
+    }
+  return c;
+}
+
 }  // namespace
 
 TEST(CropBox, KeepsExactlyThePointsInsideTheBox) {
@@ -107,15 +122,7 @@ TEST(PlaneRemoval, AFloorNoisierTheFartherItIsGoesWholeAtEveryRange) {
   // A floor seen from a camera 0.8 m above it (y down), 1-4 m away, its noise growing from 3 to
   // 15 mm with range, as a daylight floor's does: the removal band follows the noise at each
   // range, so its far half does not survive as speckle (a single σ would be the near half's).
-  PointCloud c;
-  std::mt19937 rng(3);
-  std::normal_distribution<float> unit(0, 1);
-  for (int i = 0; i < 300; ++i)
-    for (int j = 0; j < 100; ++j) {
-      const float z = 1.0f + 3.0f * float(i) / 300, x = -1.0f + 0.02f * float(j);
-      const float sigma = 0.003f + 0.004f * (z - 1.0f);
-      c.points.emplace_back(x, 0.8f + sigma * unit(rng), z);
-    }
+  const PointCloud c = daylightFloor(3, 0.8f, 1.0f, 4.0f, 0.004f, 300);
   const auto r = removeDominantPlane(c, 0.01);
   ASSERT_TRUE(r.plane.has_value());
   size_t far_left = 0;
@@ -129,15 +136,7 @@ TEST(PlaneRemoval, ADaylightFloorsPlaneIsNotTiltedByTheRansacSample) {
   // simulated daylight floors: 0.1-0.65 degrees per view); refitted to the points within 3 σ of
   // their range, weighted by 1/σ², the plane is the floor's. Several noise seeds.
   for (unsigned seed : {3u, 4u, 5u, 6u}) {
-    PointCloud c;
-    std::mt19937 rng(seed);
-    std::normal_distribution<float> unit(0, 1);
-    for (int i = 0; i < 200; ++i)
-      for (int j = 0; j < 100; ++j) {
-        const float z = 1.5f + 2.0f * float(i) / 200, x = -1.0f + 0.02f * float(j);
-        const float sigma = 0.003f + 0.006f * (z - 1.5f);
-        c.points.emplace_back(x, 0.85f + sigma * unit(rng), z);
-      }
+    const PointCloud c = daylightFloor(seed, 0.85f, 1.5f, 3.5f, 0.006f, 200);
     const auto r = removeDominantPlane(c, 0.01);
     ASSERT_TRUE(r.plane.has_value());
     const double tilt_deg = std::acos(std::min(1.0f, std::abs((*r.plane)[1]))) * 180 / M_PI;

@@ -330,31 +330,42 @@ TEST(PlantIsolation, KeepsThePlantWithWhatFloatsNearItAndDropsWhatStandsApartOnT
   EXPECT_EQ(none.points_kept, none.points_in);
 }
 
+namespace {
+// A daylight pepper among the clutter's boxes, one ring of `views` views 1.1 m out.
+Scan pepperAmongBoxes(const test::TempDir& dir, const GeneratedPlant& plant, int views) {
+  ScanSimulationOptions o;
+  o.sensor.setAmbientPreset("daylight");
+  o.surroundings = Surroundings::Clutter;
+  OrbitPlan p;
+  p.views_per_ring = views;
+  p.ring_heights = {0.85};
+  p.radius = 1.1;
+  p.look_at = Eigen::Vector3d(0, 0, 0.3);
+  o.orbit = p;
+  return simulateScan(plant.model, &plant.traits, o, dir.path() / "scan");
+}
+
+// Points of `cloud`, moved by T, more than 3 cm outside the plant mesh's box.
+size_t pointsAwayFromPlant(const PointCloud& cloud, const TriangleMesh& plant, const Eigen::Isometry3f& T) {
+  Eigen::AlignedBox3f box;
+  for (const auto& v : plant.vertices) box.extend(v);
+  box.min() -= Eigen::Vector3f::Constant(0.03f), box.max() += Eigen::Vector3f::Constant(0.03f);
+  size_t outside = 0;
+  for (const auto& q : cloud.points) outside += !box.contains(T * q);
+  return outside;
+}
+}  // namespace
+
 TEST(Reconstruction, AClutteredScanFusedOnItsTruePosesHoldsThePlantNotTheBoxesBesideIt) {
   // Boxes stand 0.45-0.9 m from the pot (sim/surroundings.cpp); a view's own isolation merges some
   // of them with the plant (measured: 6,000 of a view's 14,000 points more than 0.5 m from the
   // axis); the world-space isolation must take them out of the model.
   test::TempDir dir("fuse-clutter");
   const auto plant = generatePlant(plantSpecies("pepper"), 1);
-  ScanSimulationOptions o;
-  o.sensor.setAmbientPreset("daylight");
-  o.surroundings = Surroundings::Clutter;
-  OrbitPlan p;
-  p.views_per_ring = 6;
-  p.ring_heights = {0.85};
-  p.radius = 1.1;
-  p.look_at = Eigen::Vector3d(0, 0, 0.3);
-  o.orbit = p;
-  const Scan scan = simulateScan(plant.model, &plant.traits, o, dir.path() / "scan");
-  std::vector<Eigen::Isometry3d> truth;
-  for (const auto& f : scan.frames) truth.push_back(*f.T_world_cam_truth);
-  const Reconstruction rec = fuseWithPoses(scan, truth, ReconstructionOptions{});
+  const Scan scan = pepperAmongBoxes(dir, plant, 6);
+  const Reconstruction rec = fuseWithPoses(scan, truthOf(scan), ReconstructionOptions{});
   ASSERT_TRUE(rec.isolation.applied);
-  Eigen::AlignedBox3f plant_box;
-  for (const auto& v : plant.model.mesh.vertices) plant_box.extend(v);
-  plant_box.min() -= Eigen::Vector3f::Constant(0.03f), plant_box.max() += Eigen::Vector3f::Constant(0.03f);
-  size_t outside = 0;
-  for (const auto& q : rec.cloud.points) outside += !plant_box.contains(q);
+  const size_t outside = pointsAwayFromPlant(rec.cloud, plant.model.mesh, Eigen::Isometry3f::Identity());
   EXPECT_LT(double(outside), 0.01 * double(rec.cloud.size())) << outside << " of " << rec.cloud.size() << " points away from the plant";
   EXPECT_GT(rec.cloud.size(), 5000u);
 }
@@ -366,16 +377,7 @@ TEST(Reconstruction, ASmallPlantAmongBoxesRegistersOnWhatStandsNearIt) {
   // do. Every view registered within 1 degree / 5 mm, and the model is the plant's alone.
   test::TempDir dir("fuse-small-plant");
   const auto plant = generatePlant(plantSpecies("pepper"), 1);
-  ScanSimulationOptions o;
-  o.sensor.setAmbientPreset("daylight");
-  o.surroundings = Surroundings::Clutter;
-  OrbitPlan p;
-  p.views_per_ring = 4;
-  p.ring_heights = {0.85};
-  p.radius = 1.1;
-  p.look_at = Eigen::Vector3d(0, 0, 0.3);
-  o.orbit = p;
-  const Scan scan = simulateScan(plant.model, &plant.traits, o, dir.path() / "scan");
+  const Scan scan = pepperAmongBoxes(dir, plant, 4);
   const auto truth = truthOf(scan);
   const Reconstruction rec = reconstructScan(scan, ReconstructionOptions{});
   EXPECT_TRUE(rec.registered_on_surroundings);
@@ -383,12 +385,8 @@ TEST(Reconstruction, ASmallPlantAmongBoxesRegistersOnWhatStandsNearIt) {
   const auto ev = evaluateReconstruction(rec.T_world_cam, truth, rec.registered, nullptr, &rec.cloud, plant.model.mesh);
   EXPECT_LT(ev.trajectory.max_rotation_deg, 1.0);
   EXPECT_LT(ev.trajectory.max_translation_mm, 5.0);
-  Eigen::AlignedBox3f plant_box;
-  for (const auto& v : plant.model.mesh.vertices) plant_box.extend(v);
-  plant_box.min() -= Eigen::Vector3f::Constant(0.03f), plant_box.max() += Eigen::Vector3f::Constant(0.03f);
-  const Eigen::Isometry3f T = ev.trajectory.T_truth_estimate.cast<float>();  // the model into the plant's frame
-  size_t outside = 0;
-  for (const auto& q : rec.cloud.points) outside += !plant_box.contains(T * q);
+  // The model into the plant's frame by the trajectory's alignment.
+  const size_t outside = pointsAwayFromPlant(rec.cloud, plant.model.mesh, ev.trajectory.T_truth_estimate.cast<float>());
   EXPECT_LT(double(outside), 0.02 * double(rec.cloud.size())) << outside << " of " << rec.cloud.size() << " points away from the plant";
 }
 
