@@ -14,6 +14,13 @@
 
 namespace plantrec::detail {
 
+namespace {
+// A view keeps its surroundings for registration only where they add at least this share to
+// the plant's points: on a bare floor, isolation takes only speckle (a few per cent), and the
+// registration on the near-identical scene plus the plants' check cost +0.9-1.3 s per 24 views.
+constexpr double kMinSurroundingsShare = 0.1;
+}  // namespace
+
 PreparedScan prepareViews(const Scan& scan, const ReconstructionOptions& o, Reconstruction& rec) {
   const size_t n = scan.frames.size();
   auto progress = [&](const std::string& s, int d, int t) {
@@ -54,8 +61,8 @@ PreparedScan prepareViews(const Scan& scan, const ReconstructionOptions& o, Reco
       views[i].cloud = cv::countNonZero(f.depth) ? preprocessView(f, scan, p, &report) : PointCloud{};
       if (report.up) views[i].up = report.up->cast<double>();
       if (report.floor) views[i].floor = report.floor->cast<double>();
-      // Only where there is something beside the plant (a bare floor's scene is the plant alone).
-      if (report.surroundings.size() > views[i].cloud.size()) views[i].surroundings = std::move(report.surroundings);
+      if (double(report.surroundings.size()) > (1 + kMinSurroundingsShare) * double(views[i].cloud.size()))
+        views[i].surroundings = std::move(report.surroundings);
       f.depth = keptDepth(f, views[i].cloud, scan.depth_intrinsics);
       progress("preprocess", int(i) + 1, int(n));
     }
