@@ -16,9 +16,9 @@ namespace plantrec::detail {
 
 namespace {
 // A view keeps its surroundings for registration only where they add at least this share to
-// the plant's points: on a bare floor, isolation takes only speckle (a few per cent), and the
-// registration on the near-identical scene plus the plants' check cost +0.9-1.3 s per 24 views.
-constexpr double kMinSurroundingsShare = 0.1;
+// the plant's points. Measured: on a bare floor isolation takes only speckle (0-0.2 %), a box
+// beside the plant adds 5 % to a view, clutter and greenhouse views 15-235 %.
+constexpr double kMinSurroundingsShare = 0.01;
 }  // namespace
 
 PreparedScan prepareViews(const Scan& scan, const ReconstructionOptions& o, Reconstruction& rec) {
