@@ -118,11 +118,9 @@ PlaneRemovalResult removeDominantPlane(const PointCloud& cloud, double distance,
   Eigen::Vector4f plane(coeffs.values[0], coeffs.values[1], coeffs.values[2], coeffs.values[3]);
   plane /= plane.head<3>().norm();
   if (plane[3] < 0) plane = -plane;  // the camera (the origin) on the positive side
-  PlaneNoise noise = planeNoiseByRange(finite, plane);
-  for (int k = 0; k < kPlaneRefits; ++k) {
-    plane = refitPlane(finite, plane, noise);
-    noise = planeNoiseByRange(finite, plane);
-  }
+  const PlaneNoise sample_noise = planeNoiseByRange(finite, plane);  // the weights: barely move with the refits
+  for (int k = 0; k < kPlaneRefits; ++k) plane = refitPlane(finite, plane, sample_noise);
+  const PlaneNoise noise = planeNoiseByRange(finite, plane);
   result.residual_sigma = noise.overall;
   std::vector<size_t> keep;
   for (size_t i = 0; i < finite.size(); ++i)
