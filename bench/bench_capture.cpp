@@ -47,7 +47,9 @@ struct PairTally {
   int pairs = 0, right_accepted = 0, wrong = 0, wrong_flagged = 0, right_flagged = 0;
 };
 
-// Every pair i -> i - step of a ring, registered as the reconstruction registers neighbours.
+// Every pair i -> i - step of a ring, registered as the reconstruction registers neighbours (on
+// the views' registration clouds; the reconstruction's fallback to the plant alone, for a plant
+// that moved against its surroundings, never applies to these orbits and is not repeated here).
 void tallyPairs(const Scan& scan, int step, PairTally& t) {
   ReconstructionOptions o;
   Reconstruction scratch;
