@@ -50,6 +50,7 @@ add_subdirectory(register)
 add_subdirectory(fuse)
 add_subdirectory(traits)
 add_subdirectory(eval)
+add_subdirectory(report)
 add_subdirectory(cli)
 
 if(PLANTREC_BUILD_TESTS)

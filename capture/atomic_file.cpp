@@ -1,4 +1,5 @@
 #include "capture/atomic_file.hpp"
+#include "capture/input_error.hpp"
 
 #include <fcntl.h>
 #include <stdio.h>
@@ -74,9 +75,9 @@ OutputFolder::OutputFolder(std::filesystem::path target, std::string marker) : t
   namespace fs = std::filesystem;
   std::error_code ec;
   if (fs::exists(target_, ec)) {
-    if (!fs::is_directory(target_, ec)) throw std::runtime_error(target_.string() + ": exists and is not a folder");
+    if (!fs::is_directory(target_, ec)) throw InputError(target_.string() + ": exists and is not a folder");
     if (!fs::is_empty(target_, ec) && !fs::exists(target_ / marker, ec))
-      throw std::runtime_error(target_.string() + ": exists and holds no " + marker +
+      throw InputError(target_.string() + ": exists and holds no " + marker +
                                " (not an output of this command): choose another output folder, or empty it");
   }
   fs::path t = target_;
@@ -153,9 +154,9 @@ void writeFileAtomic(const std::filesystem::path& path, const std::string& bytes
 
 std::string readFileBytes(const std::filesystem::path& path) {
   std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) throw std::runtime_error(path.string() + ": is a folder, not a file");
+  if (std::filesystem::is_directory(path, ec)) throw InputError(path.string() + ": is a folder, not a file");
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error(path.string() + ": cannot open (missing or unreadable)");
+  if (!in) throw InputError(path.string() + ": cannot open (missing or unreadable)");
   std::ostringstream ss;
   ss << in.rdbuf();
   return ss.str();

@@ -1,4 +1,5 @@
 #include "capture/depth_statistics.hpp"
+#include "capture/input_error.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -132,7 +133,7 @@ DepthStatistics readDepthStatisticsJson(const std::string& path) {
     const nlohmann::json j = nlohmann::json::parse(text);
     auto share = [&](const char* key) {
       const double v = j.at(key).get<double>();
-      if (!(v >= 0 && v <= 1)) throw std::runtime_error(std::string(key) + " must be a share in [0, 1]");
+      if (!(v >= 0 && v <= 1)) throw InputError(std::string(key) + " must be a share in [0, 1]");
       return v;
     };
     s.frames = j.value("frames", size_t(0));
@@ -145,16 +146,16 @@ DepthStatistics readDepthStatisticsJson(const std::string& path) {
       const char* key = kNoiseBands[b].key;
       if (noise.contains(key) && !noise.at(key).is_null()) {
         const double v = noise.at(key).get<double>();
-        if (!(v > 0 && v < 1000)) throw std::runtime_error(std::string("local_noise_mm.") + key + " must be in (0, 1000) mm");
+        if (!(v > 0 && v < 1000)) throw InputError(std::string("local_noise_mm.") + key + " must be in (0, 1000) mm");
         s.local_noise_mm[b] = v;
       }
       if (j.contains("local_noise_windows") && j.at("local_noise_windows").contains(key))
         s.noise_windows[b] = j.at("local_noise_windows").at(key).get<size_t>();
     }
   } catch (const nlohmann::json::exception& e) {
-    throw std::runtime_error(path + ": " + e.what());
+    throw InputError(path + ": " + e.what());
   } catch (const std::runtime_error& e) {
-    throw std::runtime_error(path + ": " + e.what());
+    throw InputError(path + ": " + e.what());
   }
   return s;
 }

@@ -9,6 +9,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "capture/input_error.hpp"
 #include "capture/atomic_file.hpp"
 #include "capture/color_space.hpp"
 #include "capture/ply_io.hpp"
@@ -20,7 +21,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-[[noreturn]] void fail(const fs::path& p, const std::string& why) { throw std::runtime_error(p.string() + ": " + why); }
+[[noreturn]] void fail(const fs::path& p, const std::string& why) { throw InputError(p.string() + ": " + why); }
 
 // ---------- reading ----------
 

@@ -1,4 +1,5 @@
 #include "capture/image_io.hpp"
+#include "capture/input_error.hpp"
 
 #include <algorithm>
 
@@ -16,7 +17,7 @@ namespace plantrec {
 namespace {
 
 [[noreturn]] void fail(const std::filesystem::path& p, const std::string& why) {
-  throw std::runtime_error(p.string() + ": " + why);
+  throw InputError(p.string() + ": " + why);
 }
 
 bool isPng(const std::string& b) { return b.size() >= 8 && b.compare(0, 8, "\x89PNG\r\n\x1a\n") == 0; }

@@ -1,4 +1,5 @@
 #include "capture/npy_depth.hpp"
+#include "capture/input_error.hpp"
 
 #include <cmath>
 #include <cstring>
@@ -12,7 +13,7 @@ namespace plantrec {
 namespace {
 
 [[noreturn]] void fail(const std::filesystem::path& p, const std::string& why) {
-  throw std::runtime_error(p.string() + ": " + why);
+  throw InputError(p.string() + ": " + why);
 }
 
 constexpr long long kMaxSide = 100000;  // pixels per axis

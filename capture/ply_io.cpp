@@ -1,4 +1,5 @@
 #include "capture/ply_io.hpp"
+#include "capture/input_error.hpp"
 
 #include <cstring>
 #include <map>
@@ -103,7 +104,7 @@ class PlyParser {
   }
 
  private:
-  [[noreturn]] void fail(const std::string& why) const { throw std::runtime_error(path_.string() + ": " + why); }
+  [[noreturn]] void fail(const std::string& why) const { throw InputError(path_.string() + ": " + why); }
 
   // Every record takes at least its scalars' bytes (binary) or two characters per value
   // (ASCII: a digit and a separator), list counts included: an element whose count cannot fit
@@ -226,14 +227,14 @@ void writePlyMesh(const std::filesystem::path& path, const TriangleMesh& m, cons
 PointCloud readPlyCloud(const std::filesystem::path& path) {
   PointCloud cloud;
   PlyParser(path).parse(cloud.points, cloud.normals, cloud.colors, nullptr);
-  if (cloud.empty()) throw std::runtime_error(path.string() + ": PLY file has no vertices");
+  if (cloud.empty()) throw InputError(path.string() + ": PLY file has no vertices");
   return cloud;
 }
 
 TriangleMesh readPlyMesh(const std::filesystem::path& path) {
   TriangleMesh mesh;
   PlyParser(path).parse(mesh.vertices, mesh.normals, mesh.colors, &mesh.triangles);
-  if (mesh.triangles.empty()) throw std::runtime_error(path.string() + ": PLY file has no faces");
+  if (mesh.triangles.empty()) throw InputError(path.string() + ": PLY file has no faces");
   return mesh;
 }
 

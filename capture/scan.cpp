@@ -1,4 +1,5 @@
 #include "capture/scan.hpp"
+#include "capture/input_error.hpp"
 
 #include <opencv2/core.hpp>
 #include <stdexcept>
@@ -53,16 +54,16 @@ bool Scan::hasTruthPoses() const {
 
 Scan openScan(const fs::path& folder, const ScanOpenOptions& options) {
   std::error_code ec;
-  if (!fs::exists(folder, ec)) throw std::runtime_error(folder.string() + ": scan folder does not exist");
-  if (!fs::is_directory(folder, ec)) throw std::runtime_error(folder.string() + ": not a folder");
+  if (!fs::exists(folder, ec)) throw InputError(folder.string() + ": scan folder does not exist");
+  if (!fs::is_directory(folder, ec)) throw InputError(folder.string() + ": not a folder");
   Scan scan;
   if (fs::exists(folder / "scan.json")) scan = detail::readNativeScan(folder);
   else if (fs::exists(folder / "depth.txt")) scan = detail::readTumScan(folder, options);
   else if (fs::is_directory(folder / "depth")) scan = detail::readOpen3DScan(folder, options);
   else
-    throw std::runtime_error(folder.string() +
+    throw InputError(folder.string() +
                              ": not a scan folder (no scan.json, no depth.txt, no depth/ folder)");
-  if (scan.frames.empty()) throw std::runtime_error(folder.string() + ": scan has no frames");
+  if (scan.frames.empty()) throw InputError(folder.string() + ": scan has no frames");
   return scan;
 }
 
@@ -82,7 +83,7 @@ Frame loadFrame(const Scan& scan, size_t i) {
     f.color = readColorImage(ff.color);
     const auto& C = scan.color_registered ? K : scan.color_intrinsics;
     if (f.color.cols != C.width || f.color.rows != C.height)
-      throw std::runtime_error(ff.color.string() + ": colour image is " + std::to_string(f.color.cols) +
+      throw InputError(ff.color.string() + ": colour image is " + std::to_string(f.color.cols) +
                                "x" + std::to_string(f.color.rows) + " but " +
                                (scan.color_registered ? "the depth image is" : "the colour intrinsics say") + " " +
                                std::to_string(C.width) + "x" + std::to_string(C.height) +

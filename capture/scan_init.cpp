@@ -1,4 +1,5 @@
 #include "capture/scan_init.hpp"
+#include "capture/input_error.hpp"
 
 #include <algorithm>
 #include <stdexcept>
@@ -19,25 +20,25 @@ bool colourIsRegistered(const fs::path& first, const ScanInitOptions& o) {
   const cv::Size c = readColorImage(first).size(), d(o.depth.width, o.depth.height), raw(o.color.width, o.color.height);
   if (c == d) return true;
   if (c == raw) return false;
-  throw std::runtime_error(first.string() + ": colour is " + size(c) + ", neither the depth size " + size(d) +
+  throw InputError(first.string() + ": colour is " + size(c) + ", neither the depth size " + size(d) +
                            " (registered colour) nor the sensor's raw colour " + size(raw));
 }
 
 }  // namespace
 
 ScanInitResult initScan(const fs::path& folder, const ScanInitOptions& o) {
-  if (!fs::is_directory(folder)) throw std::runtime_error(folder.string() + ": not a folder");
+  if (!fs::is_directory(folder)) throw InputError(folder.string() + ": not a folder");
   if (fs::exists(folder / "scan.json") && !o.overwrite)
-    throw std::runtime_error((folder / "scan.json").string() + ": exists; --force replaces it");
+    throw InputError((folder / "scan.json").string() + ": exists; --force replaces it");
   const auto depth = detail::filesWithExtensions(folder / "depth", detail::kDepthFrameExtensions);
   const auto color = detail::filesWithExtensions(folder / "color", detail::kColorFrameExtensions);
-  if (depth.empty()) throw std::runtime_error((folder / "depth").string() + ": no depth frames (16-bit PNG or .npy millimetres)");
+  if (depth.empty()) throw InputError((folder / "depth").string() + ": no depth frames (16-bit PNG or .npy millimetres)");
   if (!color.empty() && color.size() != depth.size())
-    throw std::runtime_error(folder.string() + ": " + std::to_string(color.size()) + " colour frames but " +
+    throw InputError(folder.string() + ": " + std::to_string(color.size()) + " colour frames but " +
                              std::to_string(depth.size()) + " depth frames (they are paired by name order)");
   const cv::Size d = readDepthImage(depth.front()).size();
   if (d != cv::Size(o.depth.width, o.depth.height))
-    throw std::runtime_error(depth.front().string() + ": depth is " + size(d) + " but the " + o.sensor + " sensor's is " +
+    throw InputError(depth.front().string() + ": depth is " + size(d) + " but the " + o.sensor + " sensor's is " +
                              size(cv::Size(o.depth.width, o.depth.height)) + ": give --sensor with your camera's intrinsics");
   ScanInitResult r;
   Scan& s = r.scan;

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
+#include "capture/input_error.hpp"
 #include "capture/atomic_file.hpp"
 #include "capture/image_io.hpp"
 #include "capture/intrinsics_json.hpp"
@@ -41,7 +42,7 @@ nlohmann::json detail::readJsonFile(const fs::path& file) {
   try {
     return json::parse(text);
   } catch (const json::exception& e) {  // parse errors, and out_of_range for numbers like 1e309
-    throw std::runtime_error(file.string() + ": malformed JSON: " + e.what());
+    throw InputError(file.string() + ": malformed JSON: " + e.what());
   }
 }
 
@@ -100,15 +101,15 @@ Scan detail::readNativeScan(const fs::path& folder) {
       s.frames.push_back(f);
     }
   } catch (const json::exception& e) {
-    throw std::runtime_error(file.string() + ": " + e.what() + kKeysHint);
+    throw InputError(file.string() + ": " + e.what() + kKeysHint);
   } catch (const std::invalid_argument& e) {
-    throw std::runtime_error(file.string() + ": " + e.what());
+    throw InputError(file.string() + ": " + e.what());
   }
   auto attach = [&](const fs::path& log, bool known) {
     if (!fs::exists(log)) return;
     const auto poses = readRedwoodLog(log);
     if (poses.size() != s.frames.size())
-      throw std::runtime_error(log.string() + ": has " + std::to_string(poses.size()) +
+      throw InputError(log.string() + ": has " + std::to_string(poses.size()) +
                                " poses but the scan has " + std::to_string(s.frames.size()) + " frames");
     for (size_t i = 0; i < poses.size(); ++i)
       (known ? s.frames[i].T_world_cam_known : s.frames[i].T_world_cam_truth) = poses[i];

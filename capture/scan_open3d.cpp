@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
+#include "capture/input_error.hpp"
 #include "capture/scan_readers.hpp"
 #include "capture/trajectory.hpp"
 
@@ -41,9 +42,9 @@ CameraIntrinsics detail::readOpen3DIntrinsics(const fs::path& file) {
     K.cy = m[7];
     K.validate("intrinsics");
   } catch (const nlohmann::json::exception& e) {
-    throw std::runtime_error(file.string() + ": " + e.what());
+    throw InputError(file.string() + ": " + e.what());
   } catch (const std::invalid_argument& e) {
-    throw std::runtime_error(file.string() + ": " + e.what());
+    throw InputError(file.string() + ": " + e.what());
   }
   return K;
 }
@@ -57,7 +58,7 @@ Scan detail::readOpen3DScan(const fs::path& folder, const ScanOpenOptions& optio
   if (fs::exists(intr)) s.depth_intrinsics = readOpen3DIntrinsics(intr);
   else if (options.intrinsics) s.depth_intrinsics = *options.intrinsics;
   else
-    throw std::runtime_error(intr.string() + ": missing. A folder of depth/ (and color/) frames needs its camera: "
+    throw InputError(intr.string() + ": missing. A folder of depth/ (and color/) frames needs its camera: "
                              "`plantrec init-scan " + folder.string() + "` writes a scan.json with Kinect v2 defaults "
                              "(docs/scan-format.md), or give Open3D's camera_intrinsic.json (width, height, intrinsic_matrix), or "
                              "--intrinsics fx,fy,cx,cy,width,height");
@@ -66,9 +67,9 @@ Scan detail::readOpen3DScan(const fs::path& folder, const ScanOpenOptions& optio
   // JPEGs too, so that an 8-bit depth frame is refused by name rather than overlooked.
   const auto depth = filesWithExtensions(folder / "depth", {".png", ".npy", ".jpg", ".jpeg"});
   const auto color = filesWithExtensions(folder / "color", kColorFrameExtensions);
-  if (depth.empty()) throw std::runtime_error((folder / "depth").string() + ": no depth images");
+  if (depth.empty()) throw InputError((folder / "depth").string() + ": no depth images");
   if (!color.empty() && color.size() != depth.size())
-    throw std::runtime_error(folder.string() + ": " + std::to_string(color.size()) + " colour images but " +
+    throw InputError(folder.string() + ": " + std::to_string(color.size()) + " colour images but " +
                              std::to_string(depth.size()) + " depth images");
   for (size_t i = 0; i < depth.size(); ++i) {
     FrameFiles f;
@@ -81,7 +82,7 @@ Scan detail::readOpen3DScan(const fs::path& folder, const ScanOpenOptions& optio
   if (fs::exists(log)) {
     const auto poses = readRedwoodLog(log);
     if (poses.size() != s.frames.size())
-      throw std::runtime_error(log.string() + ": has " + std::to_string(poses.size()) +
+      throw InputError(log.string() + ": has " + std::to_string(poses.size()) +
                                " poses but the folder has " + std::to_string(s.frames.size()) + " frames");
     // Redwood trajectories are ground truth: used for evaluation, never fed to the pipeline.
     for (size_t i = 0; i < poses.size(); ++i) s.frames[i].T_world_cam_truth = poses[i];

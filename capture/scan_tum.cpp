@@ -6,6 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "capture/input_error.hpp"
 #include "capture/scan_readers.hpp"
 #include "capture/trajectory.hpp"
 
@@ -23,7 +24,7 @@ struct Stamped {
 std::vector<Stamped> readList(const fs::path& folder, const std::string& name) {
   const fs::path file = folder / name;
   std::ifstream in(file);
-  if (!in) throw std::runtime_error(file.string() + ": cannot open");
+  if (!in) throw InputError(file.string() + ": cannot open");
   std::vector<Stamped> list;
   std::string line;
   int line_no = 0;
@@ -34,7 +35,7 @@ std::vector<Stamped> readList(const fs::path& folder, const std::string& name) {
     Stamped s;
     std::string rel;
     if (!(ss >> s.t >> rel) || !std::isfinite(s.t))
-      throw std::runtime_error(file.string() + ":" + std::to_string(line_no) + ": expected 'timestamp path'");
+      throw InputError(file.string() + ":" + std::to_string(line_no) + ": expected 'timestamp path'");
     s.path = folder / rel;
     list.push_back(s);
   }
@@ -71,7 +72,7 @@ Scan detail::readTumScan(const fs::path& folder, const ScanOpenOptions& options)
   } else if (fs::exists(folder / "camera_intrinsic.json")) {
     s.depth_intrinsics = readOpen3DIntrinsics(folder / "camera_intrinsic.json");
   } else {
-    throw std::runtime_error(folder.string() +
+    throw InputError(folder.string() +
                              ": TUM folder without intrinsics: add camera_intrinsic.json or pass --intrinsics");
   }
   s.color_intrinsics = s.depth_intrinsics;
@@ -93,7 +94,7 @@ Scan detail::readTumScan(const fs::path& folder, const ScanOpenOptions& options)
     if (g >= 0) f.T_world_cam_truth = gt[g].second;
     s.frames.push_back(f);
   }
-  if (s.frames.empty()) throw std::runtime_error((folder / "depth.txt").string() + ": lists no frames");
+  if (s.frames.empty()) throw InputError((folder / "depth.txt").string() + ": lists no frames");
   return s;
 }
 

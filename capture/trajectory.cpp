@@ -1,4 +1,5 @@
 #include "capture/trajectory.hpp"
+#include "capture/input_error.hpp"
 
 #include <cmath>
 #include <cstdlib>
@@ -41,7 +42,7 @@ Eigen::Isometry3d rigidFromMatrix(const Eigen::Matrix4d& M, const std::string& w
 
 std::vector<Eigen::Isometry3d> readRedwoodLog(const std::filesystem::path& path) {
   std::ifstream in(path);
-  if (!in) throw std::runtime_error(path.string() + ": cannot open trajectory");
+  if (!in) throw InputError(path.string() + ": cannot open trajectory");
   std::vector<Eigen::Isometry3d> poses;
   std::string line;
   int line_no = 0;
@@ -56,17 +57,17 @@ std::vector<Eigen::Isometry3d> readRedwoodLog(const std::filesystem::path& path)
     std::istringstream head(line);
     long a, b, c;
     if (!(head >> a >> b >> c))
-      throw std::runtime_error(path.string() + ":" + std::to_string(line_no) +
+      throw InputError(path.string() + ":" + std::to_string(line_no) +
                                ": expected a header line 'i j k'");
     Eigen::Matrix4d M;
     for (int r = 0; r < 4; ++r) {
       if (!nextLine())
-        throw std::runtime_error(path.string() + ": pose " + std::to_string(poses.size()) +
+        throw InputError(path.string() + ": pose " + std::to_string(poses.size()) +
                                  " is cut off (fewer than 4 matrix rows)");
       std::istringstream row(line);
       for (int col = 0; col < 4; ++col)
         if (!readNumber(row, M(r, col)))
-          throw std::runtime_error(path.string() + ":" + std::to_string(line_no) +
+          throw InputError(path.string() + ":" + std::to_string(line_no) +
                                    ": expected 4 numbers in a matrix row");
     }
     poses.push_back(rigidFromMatrix(M, path.string() + " pose " + std::to_string(poses.size())));
@@ -88,7 +89,7 @@ void writeRedwoodLog(const std::filesystem::path& path, const std::vector<Eigen:
 
 std::vector<std::pair<double, Eigen::Isometry3d>> readTumTrajectory(const std::filesystem::path& path) {
   std::ifstream in(path);
-  if (!in) throw std::runtime_error(path.string() + ": cannot open trajectory");
+  if (!in) throw InputError(path.string() + ": cannot open trajectory");
   std::vector<std::pair<double, Eigen::Isometry3d>> out;
   std::string line;
   int line_no = 0;
@@ -101,11 +102,11 @@ std::vector<std::pair<double, Eigen::Isometry3d>> readTumTrajectory(const std::f
     bool ok = true;
     for (double* v : {&t, &tx, &ty, &tz, &qx, &qy, &qz, &qw}) ok = ok && readNumber(ss, *v);
     if (!ok)
-      throw std::runtime_error(where + ": expected 'timestamp tx ty tz qx qy qz qw'");
+      throw InputError(where + ": expected 'timestamp tx ty tz qx qy qz qw'");
     Eigen::Quaterniond q(qw, qx, qy, qz);
     const double n = q.norm();
     if (!std::isfinite(n) || !std::isfinite(tx + ty + tz + t) || std::abs(n - 1.0) > 1e-2)
-      throw std::runtime_error(where + ": pose is not finite or its quaternion is not unit length");
+      throw InputError(where + ": pose is not finite or its quaternion is not unit length");
     Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
     T.linear() = q.normalized().toRotationMatrix();
     T.translation() = Eigen::Vector3d(tx, ty, tz);

@@ -22,7 +22,7 @@ void runCloud(CloudArgs& a) {
   refuseOutputOverInput(a.output, a.scan.folder);
   const Scan scan = a.scan.open();
   if (a.frame < 0 || size_t(a.frame) >= scan.frames.size())
-    throw std::runtime_error(a.scan.folder + ": --frame " + std::to_string(a.frame) + " does not exist (" +
+    throw InputError(a.scan.folder + ": --frame " + std::to_string(a.frame) + " does not exist (" +
                              std::to_string(scan.frames.size()) + " frames)");
   const Frame frame = loadFrame(scan, size_t(a.frame));
   ViewPreprocessingOptions o = a.o;
@@ -38,12 +38,12 @@ void runCloud(CloudArgs& a) {
   PointCloud cloud = preprocessView(frame, scan, o, &report);
   for (const auto& s : report.stages) std::cerr << "  " << s.stage << ": " << s.points_after << " points\n";
   if (cloud.empty())
-    throw std::runtime_error(a.scan.folder + ": frame " + std::to_string(a.frame) +
+    throw InputError(a.scan.folder + ": frame " + std::to_string(a.frame) +
                              " has no points left after preprocessing (check the depth range and crop)");
   if (a.world) {
     const auto& ff = scan.frames[size_t(a.frame)];
     const auto T = ff.T_world_cam_known ? ff.T_world_cam_known : ff.T_world_cam_truth;
-    if (!T) throw std::runtime_error(a.scan.folder + ": --world needs a known or ground-truth pose for the frame");
+    if (!T) throw InputError(a.scan.folder + ": --world needs a known or ground-truth pose for the frame");
     cloud.transform(*T);
   }
   writePlyCloud(a.output, cloud, a.world ? "the scan's world (known or true poses)" : "frame " + std::to_string(a.frame) + "'s camera (x right, y down, z forward)");

@@ -21,7 +21,7 @@ void runPlant(const PlantArgs& a) {
   const std::string ext = out.extension().string();
   if (ext == ".glb") writeGlb(out, plant.model);
   else if (ext == ".ply") writePlyMesh(out, plant.model.mesh);
-  else throw std::runtime_error(a.output + ": the plant is written as .glb or .ply");
+  else throw InputError(a.output + ": the plant is written as .glb or .ply");
   const auto traits = std::filesystem::path(out).replace_extension(".traits.json");
   writeTraitsJson(traits, plant.traits);
   std::cout << "wrote " << out.string() << ": " << a.species << " seed " << a.seed << ", "

@@ -17,6 +17,8 @@
 #include "eval/reconstruction_evaluation.hpp"
 #include "fuse/reconstruction.hpp"
 #include "fuse/reconstruction_output.hpp"
+#include "report/batch_summary.hpp"
+#include "report/reconstruction_report.hpp"
 
 namespace plantrec::cli {
 namespace {
@@ -115,6 +117,24 @@ void printReconstructionSummary(const std::string& folder, const Scan& scan, con
   if (ev) printEvaluation(*ev);
 }
 
+// A model is two or more registered views fused into something: with fewer, the folder holds
+// what could be made (the report says why) and the run exits kExitNoResult.
+std::optional<std::string> whyNoModel(const Reconstruction& rec) {
+  if (rec.components.empty() || rec.components[0].size() < 2)
+    return std::string("no two views registered to each other: no model of the plant");
+  if (rec.cloud.empty()) return std::string("the registered views left nothing of a plant to fuse");
+  return std::nullopt;
+}
+
+// complete.json, the last file of a reconstruction folder: a batch engine trusts a folder that has it.
+void writeCompletionMarker(const std::filesystem::path& folder, const std::optional<std::string>& no_model) {
+  nlohmann::json m{{"status", runOutcomeName(no_model ? RunOutcome::NoModel : RunOutcome::Model)},
+                   {"exit_code", no_model ? kExitNoResult : kExitOk},
+                   {"plantrec_version", kVersion}};
+  if (no_model) m["reason"] = *no_model;
+  writeFileAtomic(folder / "complete.json", m.dump(2) + "\n");
+}
+
 void runReconstruct(const ReconstructArgs& a) {
   refuseOutputOverInput(a.output, a.scan.folder);
   if (a.truncation < 2 * a.tsdf_voxel)
@@ -139,6 +159,7 @@ void runReconstruct(const ReconstructArgs& a) {
   std::string last;
   const bool terminal = isatty(fileno(stderr));
   o.progress = [&](const std::string& stage, int done, int total) {
+    if (quiet()) return;
     if (!terminal) {  // a log file: one line per finished stage, no carriage returns
       if (done == total) std::fprintf(stderr, "  %-14s %d/%d\n", stage.c_str(), done, total);
       return;
@@ -156,7 +177,7 @@ void runReconstruct(const ReconstructArgs& a) {
   const auto start = std::chrono::steady_clock::now();
   const Reconstruction rec = reconstructScan(scan, o, {}, with_ceiling ? &truth : nullptr);
   const double reconstruction_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (terminal) std::fprintf(stderr, "\n");
+  if (terminal && !quiet()) std::fprintf(stderr, "\n");
   std::optional<ReconstructionEvaluation> ev;
   if (!truth.empty()) {
     const TriangleMesh none;
@@ -194,6 +215,9 @@ void runReconstruct(const ReconstructArgs& a) {
       no_traits = e.what();
     }
   }
+  writeReconstructionReportHtml(out_folder.path(), &rec.mesh);
+  const std::optional<std::string> no_model = whyNoModel(rec);
+  writeCompletionMarker(out_folder.path(), no_model);  // last: the folder is whole
   out_folder.commit();
   const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
@@ -209,7 +233,8 @@ void runReconstruct(const ReconstructArgs& a) {
   if (!rec.cloud.empty()) files += ", cloud.ply";
   if (!rec.mesh.triangles.empty()) files += ", mesh.ply, mesh.glb";
   if (traits) files += ", traits.json, organs.ply";
-  std::printf("wrote %s/{%s, report.json}\n", a.output.c_str(), files.c_str());
+  std::printf("wrote %s/{%s, report.json, report.html, complete.json}\n", a.output.c_str(), files.c_str());
+  if (no_model) throw NoResultError(a.output + ": " + *no_model);
 }
 
 struct EvaluateArgs {
@@ -220,9 +245,9 @@ void runEvaluate(const EvaluateArgs& a) {
   const std::filesystem::path out = a.output, gt = a.truth;
   const auto est = readRedwoodLog(out / "trajectory.log");
   const auto truth = readRedwoodLog(gt / "trajectory.log");
-  if (est.empty()) throw std::runtime_error((out / "trajectory.log").string() + ": no poses to evaluate");
+  if (est.empty()) throw InputError((out / "trajectory.log").string() + ": no poses to evaluate");
   if (est.size() != truth.size())
-    throw std::runtime_error((out / "trajectory.log").string() + ": " + std::to_string(est.size()) + " poses, but the truth has " +
+    throw InputError((out / "trajectory.log").string() + ": " + std::to_string(est.size()) + " poses, but the truth has " +
                              std::to_string(truth.size()));
   std::vector<bool> registered(est.size(), true);
   nlohmann::json report;
@@ -231,13 +256,13 @@ void runEvaluate(const EvaluateArgs& a) {
       report = nlohmann::json::parse(readFileBytes(out / "report.json"));
       for (int v : report.value("unregistered_views", std::vector<int>{})) {
         if (v < 0 || size_t(v) >= registered.size())
-          throw std::runtime_error("unregistered_views names view " + std::to_string(v) + " of " + std::to_string(registered.size()));
+          throw InputError("unregistered_views names view " + std::to_string(v) + " of " + std::to_string(registered.size()));
         registered[size_t(v)] = false;
       }
     } catch (const nlohmann::json::exception& e) {
-      throw std::runtime_error((out / "report.json").string() + ": " + e.what());
+      throw InputError((out / "report.json").string() + ": " + e.what());
     } catch (const std::runtime_error& e) {
-      throw std::runtime_error((out / "report.json").string() + ": " + e.what());
+      throw InputError((out / "report.json").string() + ": " + e.what());
     }
   }
   std::optional<TriangleMesh> mesh;

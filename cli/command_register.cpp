@@ -33,7 +33,7 @@ Eigen::Isometry3d parseInit(const std::string& text) {
     std::ifstream in(text);
     double x;
     while (in >> x) v.push_back(x);
-    if (v.size() != 16) throw std::runtime_error(text + ": expected 16 numbers (a 4x4 matrix, row by row)");
+    if (v.size() != 16) throw InputError(text + ": expected 16 numbers (a 4x4 matrix, row by row)");
   } else {
     v = parseNumberList(text, 16, "--init");
   }
@@ -82,12 +82,12 @@ void runRegister(const RegisterArgs& a) {
   std::optional<OutputFolder> out_folder;
   if (!a.output.empty()) out_folder.emplace(a.output, "registration.json");
   if (a.inputs.size() == 2) {
-    if (!a.pair.empty()) throw std::runtime_error("--pair goes with a scan folder, not with two PLY files");
+    if (!a.pair.empty()) throw InputError("--pair goes with a scan folder, not with two PLY files");
     source = readPlyCloud(a.inputs[0]);
     target = readPlyCloud(a.inputs[1]);
   } else if (a.inputs.size() == 1) {
-    if (a.pair.size() != 2) throw std::runtime_error(a.inputs[0] + ": give the views to align with --pair I J");
-    if (a.pair[0] == a.pair[1]) throw std::runtime_error(a.inputs[0] + ": --pair needs two different views (got " +
+    if (a.pair.size() != 2) throw InputError(a.inputs[0] + ": give the views to align with --pair I J");
+    if (a.pair[0] == a.pair[1]) throw InputError(a.inputs[0] + ": --pair needs two different views (got " +
                                                          std::to_string(a.pair[0]) + " twice)");
     ScanArgument sa{a.inputs[0], a.intrinsics};
     const Scan scan = sa.open();
@@ -102,7 +102,7 @@ void runRegister(const RegisterArgs& a) {
     for (int k = 0; k < 2; ++k) {
       const int i = a.pair[size_t(k)];
       if (i < 0 || size_t(i) >= scan.frames.size())
-        throw std::runtime_error(a.inputs[0] + ": frame " + std::to_string(i) + " does not exist (" +
+        throw InputError(a.inputs[0] + ": frame " + std::to_string(i) + " does not exist (" +
                                  std::to_string(scan.frames.size()) + " frames)");
       frames.push_back(loadFrame(scan, size_t(i)));
     }
@@ -131,7 +131,7 @@ void runRegister(const RegisterArgs& a) {
     const Frame target_frame = loadFrame(scan, size_t(a.pair[1]));  // unmasked: the free-space test needs all it saw
     target_view = TargetView{scan.depth_intrinsics, target_frame.depth, target_frame.depth_scale};
   } else {
-    throw std::runtime_error("give a scan folder with --pair I J, or two PLY files (source first, then target)");
+    throw InputError("give a scan folder with --pair I J, or two PLY files (source first, then target)");
   }
   RegistrationOptions o;
   o.method = registrationMethodFromName(a.method);
@@ -180,7 +180,7 @@ void runRegister(const RegisterArgs& a) {
     out_folder->commit();
     if (!a.json) std::printf("wrote         %s/{source_aligned,target}.ply, registration.json\n", a.output.c_str());
   }
-  if (r.verdict == Verdict::Failed) throw std::runtime_error("registration failed: " + r.reason);
+  if (r.verdict == Verdict::Failed) throw NoResultError("registration failed: " + r.reason);
 }
 
 }  // namespace

@@ -71,6 +71,7 @@ void runSimulate(const SimulateArgs& a) {
   const auto start = std::chrono::steady_clock::now();
   const bool terminal = isatty(fileno(stderr));
   o.progress = [&](int done, int total) {
+    if (quiet()) return;
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (terminal) std::fprintf(stderr, "\r  rendering frame %d/%d (%.1f s)", done, total, s);
     else if (done == total || done % 10 == 0) std::fprintf(stderr, "  rendering frame %d/%d (%.1f s)\n", done, total, s);

@@ -76,10 +76,11 @@ void runFit(const StatsArgs& a, const DepthStatistics& target) {
   o.max_evaluations = a.max_evaluations;
   const bool terminal = isatty(fileno(stderr));
   const SensorFitResult fit = fitSensorModel(target, plant, recordingSetupOptions(setup, plant, start), o, [&](int n, double m) {
+    if (quiet()) return;
     if (terminal) std::fprintf(stderr, "\r  simulation %d/%d, mismatch %.4f", n, o.max_evaluations, m);
     else if (n % 10 == 0) std::fprintf(stderr, "  simulation %d, mismatch %.4f\n", n, m);
   });
-  if (terminal) std::fprintf(stderr, "\n");
+  if (terminal && !quiet()) std::fprintf(stderr, "\n");
   TofSensorModel fitted = fit.sensor;
   fitted.name = start.name + " (fitted by plantrec stats)";
   writeSensorPreset(a.fit_output, fitted);

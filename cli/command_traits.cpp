@@ -32,10 +32,10 @@ PointCloud modelPoints(const std::filesystem::path& in) {
   if (std::filesystem::is_directory(in)) {  // as reconstruct measures: the mesh, else the cloud
     const bool mesh = std::filesystem::exists(in / "mesh.ply"), cloud = std::filesystem::exists(in / "cloud.ply");
     if (!mesh && !cloud)
-      throw std::runtime_error(in.string() + ": no mesh.ply or cloud.ply (a folder written by plantrec reconstruct, or give a PLY file)");
+      throw InputError(in.string() + ": no mesh.ply or cloud.ply (a folder written by plantrec reconstruct, or give a PLY file)");
     return measurementPoints(mesh ? readPlyMesh(in / "mesh.ply") : TriangleMesh{}, cloud ? readPlyCloud(in / "cloud.ply") : PointCloud{});
   }
-  if (!std::filesystem::exists(in)) throw std::runtime_error(in.string() + ": no such file or folder");
+  if (!std::filesystem::exists(in)) throw InputError(in.string() + ": no such file or folder");
   const std::string ext = in.extension().string();
   if (ext != ".ply") return surfaceSamples(loadSurfaceModel(in).mesh);
   if (!plyHasFaces(in)) return readPlyCloud(in);
@@ -71,7 +71,12 @@ void runTraits(const TraitsArgs& a) {
   if (out.empty()) throw CLI::ValidationError("-o", "a single model file needs -o for its traits.json");
   if (!folder) refuseOutputOverInput(out.string(), in.string());
   const PointCloud cloud = modelPoints(in);
-  const PlantMeasurement m = measurePlant(cloud);
+  PlantMeasurement m;
+  try {
+    m = measurePlant(cloud);
+  } catch (const std::invalid_argument& e) {  // read fine, but no plant to measure in it
+    throw NoResultError(in.string() + ": " + e.what());
+  }
   writeTraitsJson(out, m, in.string());
   const std::filesystem::path organs = !a.organs.empty() ? std::filesystem::path(a.organs) : out.parent_path() / "organs.ply";
   writeOrgansPly(organs, cloud, m.organs);

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "capture/scan.hpp"
+#include "cli/exit_codes.hpp"
 #include "sim/plant_traits.hpp"
 #include "traits/plant_measurement.hpp"
 
@@ -20,6 +21,12 @@ void addReconstructCommand(CLI::App& app);
 void addStatsCommand(CLI::App& app);
 void addInitScanCommand(CLI::App& app);
 void addTraitsCommand(CLI::App& app);
+void addReportCommand(CLI::App& app);
+void addSummaryCommand(CLI::App& app);
+
+// --quiet (set by main): no progress, no summaries.
+void setQuiet();
+bool quiet();
 
 // The measured traits, for people.
 void printTraits(const PlantMeasurement& measured);

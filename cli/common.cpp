@@ -90,12 +90,19 @@ namespace {
 std::vector<std::string> g_command_line;
 }  // namespace
 
+namespace {
+bool g_quiet = false;
+}  // namespace
+
+void setQuiet() { g_quiet = true; }
+bool quiet() { return g_quiet; }
+
 const std::vector<std::string>& commandLine() { return g_command_line; }
 void setCommandLine(int argc, char** argv) { g_command_line.assign(argv, argv + argc); }
 
 void refuseOutputOverInput(const std::string& output, const std::string& input) {
   if (within(output, input) || within(input, output))
-    throw std::runtime_error("output " + output + " would overwrite or lie inside the input " + input +
+    throw InputError("output " + output + " would overwrite or lie inside the input " + input +
                              ": choose an output outside it");
 }
 

@@ -42,7 +42,10 @@ nlohmann::json evaluationJson(const ReconstructionEvaluation& e) {
   j["trajectory"]["max_rotation_error_deg"] = e.trajectory.max_rotation_deg;
   j["trajectory"]["max_translation_error_mm"] = e.trajectory.max_translation_mm;
   auto& per = j["trajectory"]["per_view"] = nlohmann::json::array();
-  for (const auto& p : e.trajectory.per_view) per.push_back({{"rotation_deg", p.rotation_deg}, {"translation_mm", p.translation_mm}});
+  for (size_t k = 0; k < e.trajectory.per_view.size(); ++k) {
+    const PoseError& p = e.trajectory.per_view[k];
+    per.push_back({{"view", e.trajectory.views[k]}, {"rotation_deg", p.rotation_deg}, {"translation_mm", p.translation_mm}});
+  }
   if (e.mesh) j["mesh"] = modelJson(*e.mesh);
   if (e.cloud) j["cloud"] = modelJson(*e.cloud);
   if (e.ceiling_mesh) j["ceiling_mesh"] = modelJson(*e.ceiling_mesh);

@@ -31,6 +31,7 @@ TrajectoryError trajectoryError(const std::vector<Eigen::Isometry3d>& est, const
     const Eigen::Isometry3d aligned = out.T_truth_estimate * est[idx[k]];
     const PoseError e = poseError(aligned, truth[idx[k]]);
     out.per_view.push_back(e);
+    out.views.push_back(int(idx[k]));
     se += e.translation_mm * e.translation_mm;
     out.max_rotation_deg = std::max(out.max_rotation_deg, e.rotation_deg);
     out.max_translation_mm = std::max(out.max_translation_mm, e.translation_mm);

@@ -12,6 +12,7 @@ namespace plantrec {
 struct TrajectoryError {
   double ate_rmse_mm = 0;                 // camera centres, after alignment
   std::vector<PoseError> per_view;        // after alignment
+  std::vector<int> views;                 // the view each per_view entry is of
   double max_rotation_deg = 0, max_translation_mm = 0;
   Eigen::Isometry3d T_truth_estimate = Eigen::Isometry3d::Identity();  // the alignment
 };

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "capture/input_error.hpp"
 #include "fuse/view_preparation.hpp"
 #include "register/stage_clock.hpp"
 
@@ -237,7 +238,7 @@ void placeViews(const std::vector<Eigen::Isometry3d>& T, const PreparedScan& ps,
 Reconstruction reconstructScan(const Scan& scan, const ReconstructionOptions& o, const std::vector<PoseGraphEdge>& extra,
                                const std::vector<Eigen::Isometry3d>* ceiling_poses) {
   const size_t n = scan.frames.size();
-  if (n < 2) throw std::runtime_error(scan.root.string() + ": a reconstruction needs at least two frames (the scan has " +
+  if (n < 2) throw InputError(scan.root.string() + ": a reconstruction needs at least two frames (the scan has " +
                                       std::to_string(n) + ")");
   if (ceiling_poses && ceiling_poses->size() != n)
     throw std::invalid_argument(scan.root.string() + ": the ceiling needs one pose per frame");

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "capture/depth_to_cloud.hpp"
+#include "capture/input_error.hpp"
 #include "fuse/mesh_decimation.hpp"
 #include "fuse/plant_frame.hpp"
 #include "capture/pixel_rays.hpp"
@@ -73,7 +74,7 @@ PreparedScan prepareViews(const Scan& scan, const ReconstructionOptions& o, Reco
     if (views[i].cloud.empty()) rec.warnings.push_back("view " + std::to_string(i) + " has no points after preprocessing");
   }
   if (with_depth == 0)
-    throw std::runtime_error(scan.root.string() + ": no frame has any valid depth within " + std::to_string(o.max_depth) + " m");
+    throw InputError(scan.root.string() + ": no frame has any valid depth within " + std::to_string(o.max_depth) + " m");
   return ps;
 }
 

@@ -4,7 +4,8 @@
 #   2. a simulated Kinect v2 scan of it: two orbit rings of 12 views, with ground truth
 #   3. what the scan folder holds, and one preprocessed view as a coloured PLY
 #   4. a pairwise registration of two neighbouring views, checked against the ground truth
-#   5. the whole reconstruction (pose graph, fused model) with its evaluation, when built
+#   5. the whole reconstruction (pose graph, fused model, report.html) with its evaluation
+#   6. a small greenhouse (3 simulated plants) through the batch workflow (Snakemake): summary.html
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh
@@ -27,4 +28,11 @@ if "$BIN" reconstruct --help >/dev/null 2>&1; then
   echo "== 5. reconstruction"
   "$BIN" reconstruct "$OUT/scan" -o "$OUT/model"
 fi
+echo "== 6. a batch of 3 simulated plants through Snakemake"
+PLANTREC_ABS=$(realpath "$BIN")
+snakemake -s workflow/greenhouse.smk --cores 2 --directory "$OUT/greenhouse" -q --config plants=3 views=8 plantrec="$PLANTREC_ABS" >/dev/null
+snakemake -s workflow/Snakefile --profile workflow/profiles/local --directory "$OUT/batch" -q \
+  --config scans="$OUT/greenhouse" plantrec="$PLANTREC_ABS" >"$OUT/batch.log" 2>&1 || { tail -20 "$OUT/batch.log"; exit 1; }
+awk -F, '{ printf "   %-22s %-9s %-6s %-8s %-9s %-10s %s\n", $1, $2, $4, $6, $9, $11, $14 }' "$OUT/batch/summary.csv"
+echo "   open $OUT/model/report.html and $OUT/batch/summary.html in a browser"
 echo "== done in $(( $(date +%s) - start )) s after the build; outputs in $OUT/"

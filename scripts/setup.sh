@@ -19,6 +19,9 @@ PACKAGES=(
   nlohmann-json3-dev   # JSON
   libcli11-dev         # command line
   libgtest-dev libgmock-dev    # tests
+  snakemake            # Snakemake 7.21: the batch workflow (workflow/Snakefile) and its tests
+  slurm-wlm munge      # Slurm 22.05 (slurmctld, slurmd, sbatch): the workflow's cluster test starts a local one
+  chromium python3     # the report's test opens report.html in headless chromium (tests/report/)
 )
 
 missing=()

@@ -1,4 +1,5 @@
 #include "sim/plant_traits.hpp"
+#include "capture/input_error.hpp"
 
 #include <nlohmann/json.hpp>
 #include <stdexcept>
@@ -47,7 +48,7 @@ PlantTraits readTraitsJson(const std::filesystem::path& path) {
       t.leaves.push_back({l.at("length").get<double>(), l.at("width").get<double>(), l.at("area").get<double>(),
                           l.value("insertion_height", 0.0), l.value("azimuth_deg", 0.0), l.value("inclination_deg", 0.0)});
   } catch (const nlohmann::json::exception& e) {
-    throw std::runtime_error(path.string() + ": " + e.what());
+    throw InputError(path.string() + ": " + e.what());
   }
   return t;
 }

@@ -1,4 +1,5 @@
 #include "sim/tof_sensor_model.hpp"
+#include "capture/input_error.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -128,9 +129,9 @@ TofSensorModel readSensorPreset(const std::filesystem::path& path) {
     m.crosstalk = j.value("crosstalk", m.crosstalk);
     m.validate("sensor preset");
   } catch (const json::exception& e) {
-    throw std::runtime_error(path.string() + ": " + e.what());
+    throw InputError(path.string() + ": " + e.what());
   } catch (const std::invalid_argument& e) {
-    throw std::runtime_error(path.string() + ": " + e.what());
+    throw InputError(path.string() + ": " + e.what());
   }
   return m;
 }

@@ -28,5 +28,13 @@ plantrec_add_test(test_register SOURCES test_register.cpp
                   DEPS plantrec_register plantrec_sim plantrec_eval OpenMP::OpenMP_CXX)
 plantrec_add_test(test_fuse SOURCES test_fuse.cpp DEPS plantrec_fuse plantrec_eval plantrec_sim)
 plantrec_add_test(test_traits SOURCES test_traits.cpp DEPS plantrec_traits plantrec_eval plantrec_sim)
-plantrec_add_test(test_cli SOURCES test_cli.cpp test_robustness.cpp DEPS plantrec_capture)
+plantrec_add_test(test_cli SOURCES test_cli.cpp test_robustness.cpp test_batch.cpp DEPS plantrec_capture plantrec_report)
 target_compile_definitions(test_cli PRIVATE PLANTREC_BINARY_FOR_TESTS="$<TARGET_FILE:plantrec>")
+
+# The batch workflow through a real engine — Snakemake locally, and Snakemake on a single-node
+# Slurm that the test starts (munge, slurmctld, slurmd) — and the report in a real headless
+# browser (chromium). Each says why and exits 77 (skipped) where the machine cannot.
+add_test(NAME workflow.local_batch COMMAND bash ${PROJECT_SOURCE_DIR}/tests/workflow/batch_test.sh local $<TARGET_FILE:plantrec>)
+add_test(NAME workflow.slurm_batch COMMAND bash ${PROJECT_SOURCE_DIR}/tests/workflow/batch_test.sh slurm $<TARGET_FILE:plantrec>)
+add_test(NAME report.in_browser COMMAND bash ${PROJECT_SOURCE_DIR}/tests/report/browser_test.sh $<TARGET_FILE:plantrec>)
+set_tests_properties(workflow.local_batch workflow.slurm_batch report.in_browser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)

@@ -1,0 +1,161 @@
+#include "report/batch_summary.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "capture/atomic_file.hpp"
+#include "report/html_text.hpp"
+#include "report/report_json.hpp"
+
+namespace plantrec {
+namespace {
+
+using nlohmann::json;
+namespace fs = std::filesystem;
+
+struct Row {
+  std::string name;
+  RunOutcome outcome = RunOutcome::Failed;
+  std::string why;         // a failed run's error, from its log
+  json report, traits;     // null when absent
+};
+
+// The last line the run printed as its error ("plantrec: error: ..."), or a note that there is none.
+std::string errorFromLog(const fs::path& log) {
+  std::ifstream in(log);
+  if (!in) return "no output folder and no log (" + log.string() + ")";
+  std::string line, last, any;
+  while (std::getline(in, line)) {
+    if (line.rfind("plantrec: ", 0) == 0) last = line.substr(10);
+    if (!line.empty()) any = line;
+  }
+  return !last.empty() ? last : !any.empty() ? any : "the log is empty";
+}
+
+Row readRow(const fs::path& folder, const fs::path& page_dir, const BatchSummaryOptions& o) {
+  Row row;
+  row.name = fs::relative(fs::absolute(folder), fs::absolute(page_dir)).generic_string();
+  const fs::path marker = folder / "complete.json";
+  if (!fs::exists(marker)) {
+    row.why = errorFromLog(o.logs / (row.name + ".log"));
+    return row;
+  }
+  try {
+    const json m = readJsonFile(marker);
+    row.outcome = m.value("status", "") == runOutcomeName(RunOutcome::Model) ? RunOutcome::Model : RunOutcome::NoModel;
+    row.why = m.value("reason", "");
+    row.report = readJsonFile(folder / "report.json");
+    if (fs::exists(folder / "traits.json")) row.traits = readJsonFile(folder / "traits.json");
+  } catch (const std::exception& e) {
+    row.outcome = RunOutcome::Failed;
+    row.why = e.what();
+  }
+  return row;
+}
+
+double at(const json& j, std::initializer_list<const char*> path) {
+  const json* p = &j;
+  for (const char* k : path) {
+    if (!p->is_object() || !p->contains(k)) return NAN;
+    p = &(*p)[k];
+  }
+  return p->is_number() ? p->get<double>() : NAN;
+}
+
+struct Column {
+  const char* header;
+  int decimals;
+  double (*value)(const Row&);
+};
+
+const Column kColumns[] = {
+    {"views", 0, [](const Row& r) { return at(r.report, {"views"}); }},
+    {"registered_views", 0, [](const Row& r) { return r.report.is_object() ? at(r.report, {"views"}) - double(r.report.value("unregistered_views", json::array()).size()) : NAN; }},
+    {"neighbour_angle_deg", 0, [](const Row& r) { return at(r.report, {"neighbours", "angle_deg"}); }},
+    {"ate_mm", 2, [](const Row& r) { return at(r.report, {"evaluation", "trajectory", "ate_rmse_mm"}); }},
+    {"worst_view_deg", 3, [](const Row& r) { return at(r.report, {"evaluation", "trajectory", "max_rotation_error_deg"}); }},
+    {"worst_view_mm", 2, [](const Row& r) { return at(r.report, {"evaluation", "trajectory", "max_translation_error_mm"}); }},
+    {"mesh_f5", 3, [](const Row& r) { return at(r.report, {"evaluation", "mesh", "tau_5mm", "f_score"}); }},
+    {"ceiling_mesh_f5", 3, [](const Row& r) { return at(r.report, {"evaluation", "ceiling_mesh", "tau_5mm", "f_score"}); }},
+    {"height_m", 3, [](const Row& r) { return at(r.traits, {"height_m"}); }},
+    {"height_top10_m", 3, [](const Row& r) { return at(r.traits, {"height_top10_m"}); }},
+    {"stem_diameter_m", 4, [](const Row& r) { return at(r.traits, {"stem_diameter_m"}); }},
+    {"leaf_count", 0, [](const Row& r) { return at(r.traits, {"leaf_count"}); }},
+    {"leaf_area_m2", 4, [](const Row& r) { return at(r.traits, {"leaf_area_m2"}); }},
+    {"projected_area_m2", 4, [](const Row& r) { return at(r.traits, {"projected_area_m2"}); }},
+    {"convex_hull_volume_m3", 5, [](const Row& r) { return at(r.traits, {"convex_hull_volume_m3"}); }},
+    {"seconds", 1, [](const Row& r) {
+       double s = r.report.is_object() ? 0 : NAN;
+       const json times = r.report.is_object() ? r.report.value("times", json::object()) : json::object();
+       for (const auto& [stage, v] : times.items()) s += v.is_number() ? v.get<double>() : 0;
+       return s;
+     }},
+};
+
+std::string csvField(const std::string& text) {
+  if (text.find_first_of(",\"\n") == std::string::npos) return text;
+  std::string out = "\"";
+  for (const char c : text) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return out + "\"";
+}
+
+std::string csvNumber(double v, int decimals) { return std::isfinite(v) ? html::number(v, decimals) : ""; }
+
+std::string summaryCsv(const std::vector<Row>& rows) {
+  std::ostringstream s;
+  s << "scan,outcome";
+  for (const auto& c : kColumns) s << "," << c.header;
+  s << ",why\n";
+  for (const auto& r : rows) {
+    s << csvField(r.name) << "," << runOutcomeName(r.outcome);
+    for (const auto& c : kColumns) s << "," << csvNumber(c.value(r), c.decimals);
+    s << "," << csvField(r.why) << "\n";
+  }
+  return s.str();
+}
+
+std::string summaryHtml(const std::vector<Row>& rows, int models) {
+  std::ostringstream s;
+  s << html::pageStart("plantrec: batch summary") << "<h1>Batch summary</h1>\n<p><b data-key=\"models\">" << models << "</b> of <b data-key=\"scans\">"
+    << rows.size() << "</b> scans gave a model.</p>\n<table id=\"summary\">\n<tr><th class=\"text\">scan</th><th class=\"text\">outcome</th>";
+  for (const auto& c : kColumns) s << "<th>" << c.header << "</th>";
+  s << "<th class=\"text\">why</th></tr>\n";
+  for (const auto& r : rows) {
+    const bool has_report = r.outcome != RunOutcome::Failed;
+    s << "<tr><td class=\"text\">" << (has_report ? "<a href=\"" + html::escape(r.name) + "/report.html\">" : "") << html::escape(r.name)
+      << (has_report ? "</a>" : "") << "</td><td class=\"text " << (r.outcome == RunOutcome::Model ? "good" : "bad") << "\">"
+      << runOutcomeName(r.outcome) << "</td>";
+    for (const auto& c : kColumns) s << "<td>" << (std::isfinite(c.value(r)) ? html::number(c.value(r), c.decimals) : "") << "</td>";
+    s << "<td class=\"text\">" << html::escape(r.why) << "</td></tr>\n";
+  }
+  s << "</table>\n" << html::kPageEnd;
+  return s.str();
+}
+
+}  // namespace
+
+const char* runOutcomeName(RunOutcome outcome) {
+  switch (outcome) {
+    case RunOutcome::Model: return "model";
+    case RunOutcome::NoModel: return "no_model";
+    case RunOutcome::Failed: return "failed";
+  }
+  return "failed";
+}
+
+int writeBatchSummary(const std::vector<fs::path>& folders, const fs::path& csv, const fs::path& html_path, const BatchSummaryOptions& o) {
+  std::vector<Row> rows;
+  int models = 0;
+  const fs::path page_dir = html_path.has_parent_path() ? html_path.parent_path() : fs::path(".");
+  for (const auto& f : folders) {
+    rows.push_back(readRow(f, page_dir, o));
+    models += rows.back().outcome == RunOutcome::Model;
+  }
+  writeFileAtomic(csv, summaryCsv(rows));
+  writeFileAtomic(html_path, summaryHtml(rows, models));
+  return models;
+}
+
+}  // namespace plantrec
