@@ -29,10 +29,9 @@ if "$BIN" reconstruct --help >/dev/null 2>&1; then
   "$BIN" reconstruct "$OUT/scan" -o "$OUT/model"
 fi
 echo "== 6. a batch of 3 simulated plants through Snakemake"
-PLANTREC_ABS=$(realpath "$BIN")
-snakemake -s workflow/greenhouse.smk --cores 2 --directory "$OUT/greenhouse" -q --config plants=3 views=8 plantrec="$PLANTREC_ABS" >/dev/null
+snakemake -s workflow/greenhouse.smk --cores 2 --directory "$OUT/greenhouse" -q --config plants=3 views=8 plantrec="$BIN" >"$OUT/greenhouse.log" 2>&1 || { tail -20 "$OUT/greenhouse.log"; exit 1; }
 snakemake -s workflow/Snakefile --profile workflow/profiles/local --directory "$OUT/batch" -q \
-  --config scans="$OUT/greenhouse" plantrec="$PLANTREC_ABS" >"$OUT/batch.log" 2>&1 || { tail -20 "$OUT/batch.log"; exit 1; }
+  --config scans="$OUT/greenhouse" plantrec="$BIN" >"$OUT/batch.log" 2>&1 || { tail -20 "$OUT/batch.log"; exit 1; }
 awk -F, '{ printf "   %-22s %-9s %-6s %-8s %-9s %-10s %s\n", $1, $2, $4, $6, $9, $11, $14 }' "$OUT/batch/summary.csv"
 echo "   open $OUT/model/report.html and $OUT/batch/summary.html in a browser"
 echo "== done in $(( $(date +%s) - start )) s after the build; outputs in $OUT/"

@@ -5,6 +5,8 @@
 #
 # config: plants (default 20), views (per scan, default 12), scene (default clutter), ambient
 # (indoor or daylight, default indoor), plantrec (the command, default: plantrec on PATH).
+import os
+
 SPECIES = ["maize", "pepper", "sorghum", "sugarcane"]
 N = int(config.get("plants", 20))
 VIEWS = int(config.get("views", 12))
@@ -12,7 +14,9 @@ VIEWS = int(config.get("views", 12))
 # floor does not register yet (its round pot and smooth leaves fit as well turned; README).
 SCENE = str(config.get("scene", "clutter"))
 AMBIENT = str(config.get("ambient", "indoor"))
-PLANTREC = config.get("plantrec", "plantrec")
+PLANTREC = str(config.get("plantrec", "plantrec"))
+if "/" in PLANTREC and not os.path.isabs(PLANTREC):  # relative to where snakemake was started
+    PLANTREC = os.path.join(os.environ.get("PWD", os.getcwd()), PLANTREC)
 PLANTS = {f"plant{i:02d}_{SPECIES[i % len(SPECIES)]}": i for i in range(1, N + 1)}
 
 wildcard_constraints:
