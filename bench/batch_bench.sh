@@ -41,10 +41,9 @@ source "$REPO/tests/workflow/slurm_cluster.sh"
 if start_slurm_cluster "$T/slurm" >/dev/null; then
   export USER=${USER:-$(id -un)}
   slurm_s=$(batch slurm "$T/slurm-out")
-  # Where Slurm's extra time goes: the jobs' own run time (StartTime..EndTime, whole seconds)
-  # against the plantrec runs inside them (the "time" line of each log).
+  # Where Slurm's extra time goes: inside its jobs (their RunTime, whole seconds: Snakemake and
+  # srun starting in the job, then plantrec) or between them (scheduling, status polling).
   in_jobs=$(scontrol show job -o | grep -o 'RunTime=[0-9:]*' | awk -F'[=:]' '{ s += $2 * 3600 + $3 * 60 + $4 } END { print s }')
-  in_plantrec=$(cat "$T"/slurm-out/logs/plant*/day1.log | awk '/^  time / { s += $2 } END { printf "%.1f", s }')
   stop_slurm_cluster
 else
   echo "  skipped: no local Slurm"
@@ -65,6 +64,8 @@ printf "| %-40s | %9.1f | %12s |\n" "one plantrec reconstruct after another" "$s
 printf "| %-40s | %9.1f | %12s |\n" "snakemake, local profile" "$local_s" "$(ratio "$local_s")"
 printf "| %-40s | %9s | %12s |\n" "snakemake, local Slurm" "$( [ "$slurm_s" = NaN ] && echo - || printf %.1f "$slurm_s")" "$(ratio "$slurm_s")"
 printf "| %-40s | %9.1f | %12s |\n" "snakemake again, nothing changed" "$again_s" "(target <= 5 s)"
-[ "$slurm_s" != NaN ] && echo "Slurm: ${in_jobs} s inside its jobs (whole seconds), of which plantrec's reconstructions ${in_plantrec} s"
+[ "$slurm_s" != NaN ] && awk -v w="$slurm_s" -v j="$in_jobs" -v s="$single" -v n="$N" 'BEGIN {
+  printf "Slurm: %.1f s more than the singles, %.2f s per job: %.1f s inside the jobs (RunTime %d s in all), %.1f s between them\n", w - s, (w - s) / n, j - s, j, w - j }'
+
 echo "one corrupt scan among $N: $complete folders complete, $models models in summary.csv (expected $((N - 1)) and the corrupt one's row 'failed')"
 grep "^$first," "$T/corrupt/summary.csv" | cut -c1-200

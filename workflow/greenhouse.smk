@@ -4,8 +4,9 @@
 #   snakemake -s workflow/greenhouse.smk --cores 2 --directory SCANS --config plants=20
 #
 # config: plants (default 20), views (per scan, default 12), scene (default clutter), ambient
-# (indoor or daylight, default indoor), plantrec (the command, default: plantrec on PATH).
+# (indoor or daylight, default indoor), plantrec (the command, default: plantrec on PATH, else this repository's build).
 import os
+import shutil
 
 SPECIES = ["maize", "pepper", "sorghum", "sugarcane"]
 N = int(config.get("plants", 20))
@@ -14,7 +15,8 @@ VIEWS = int(config.get("views", 12))
 # floor does not register yet (its round pot and smooth leaves fit as well turned; README).
 SCENE = str(config.get("scene", "clutter"))
 AMBIENT = str(config.get("ambient", "indoor"))
-PLANTREC = str(config.get("plantrec", "plantrec"))
+BUILT = os.path.join(os.path.dirname(workflow.basedir), "build", "cli", "plantrec")
+PLANTREC = str(config.get("plantrec", "plantrec" if shutil.which("plantrec") or not os.path.exists(BUILT) else BUILT))
 if "/" in PLANTREC and not os.path.isabs(PLANTREC):  # relative to where snakemake was started
     PLANTREC = os.path.join(os.environ.get("PWD", os.getcwd()), PLANTREC)
 PLANTS = {f"plant{i:02d}_{SPECIES[i % len(SPECIES)]}": i for i in range(1, N + 1)}
