@@ -135,6 +135,42 @@ void writeCompletionMarker(const std::filesystem::path& folder, const std::optio
   writeFileAtomic(folder / "complete.json", m.dump(2) + "\n");
 }
 
+// The errors against ground truth (poses; the model where the truth has a surface; the ceiling
+// when it was fused), or nothing without true poses.
+std::optional<ReconstructionEvaluation> evaluate(const Reconstruction& rec, const std::vector<Eigen::Isometry3d>& truth,
+                                                 const TriangleMesh* gt_mesh) {
+  if (truth.empty()) return std::nullopt;
+  const TriangleMesh none;
+  const TriangleMesh& gt = gt_mesh ? *gt_mesh : none;  // not read without a surface
+  ReconstructionEvaluation ev = evaluateReconstruction(rec.T_world_cam, truth, rec.registered, gt_mesh ? &rec.mesh : nullptr,
+                                                       gt_mesh ? &rec.cloud : nullptr, gt);
+  if (rec.ceiling) {
+    const auto c = evaluateReconstruction(truth, truth, {}, &rec.ceiling->mesh, &rec.ceiling->cloud, gt);
+    ev.ceiling_mesh = c.mesh;
+    ev.ceiling_cloud = c.cloud;
+  }
+  return ev;
+}
+
+// The traits, where the model stands upright on its floor (the plant frame): traits.json and
+// organs.ply in `folder`; nothing, and why in `why_not`, where they cannot be measured.
+std::optional<PlantMeasurement> writeTraits(const Reconstruction& rec, const std::filesystem::path& folder, std::string& why_not) {
+  if (rec.frame.up == UpSource::None) {
+    why_not = "no floor to find up by: the traits need the plant frame";
+    return std::nullopt;
+  }
+  try {
+    const PointCloud model = measurementPoints(rec.mesh, rec.cloud);
+    PlantMeasurement traits = measurePlant(model);
+    writeTraitsJson(folder / "traits.json", traits, rec.mesh.triangles.empty() ? "cloud.ply" : "mesh.ply");
+    writeOrgansPly(folder / "organs.ply", model, traits.organs);
+    return traits;
+  } catch (const std::invalid_argument& e) {
+    why_not = e.what();
+    return std::nullopt;
+  }
+}
+
 void runReconstruct(const ReconstructArgs& a) {
   refuseOutputOverInput(a.output, a.scan.folder);
   if (a.truncation < 2 * a.tsdf_voxel)
@@ -178,18 +214,7 @@ void runReconstruct(const ReconstructArgs& a) {
   const Reconstruction rec = reconstructScan(scan, o, {}, with_ceiling ? &truth : nullptr);
   const double reconstruction_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (terminal && !quiet()) std::fprintf(stderr, "\n");
-  std::optional<ReconstructionEvaluation> ev;
-  if (!truth.empty()) {
-    const TriangleMesh none;
-    const TriangleMesh& gt = gt_mesh ? *gt_mesh : none;  // not read without a surface
-    ev = evaluateReconstruction(rec.T_world_cam, truth, rec.registered, gt_mesh ? &rec.mesh : nullptr,
-                                gt_mesh ? &rec.cloud : nullptr, gt);
-    if (rec.ceiling) {
-      const auto c = evaluateReconstruction(truth, truth, {}, &rec.ceiling->mesh, &rec.ceiling->cloud, gt);
-      ev->ceiling_mesh = c.mesh;
-      ev->ceiling_cloud = c.cloud;
-    }
-  }
+  const std::optional<ReconstructionEvaluation> ev = evaluate(rec, truth, gt_mesh ? &*gt_mesh : nullptr);
   nlohmann::json evj;
   if (ev) evj = evaluationJson(*ev);
   const nlohmann::json provenance{
@@ -200,21 +225,8 @@ void runReconstruct(const ReconstructArgs& a) {
                    {"seed", a.seed}, {"isolate_plant", !a.no_isolate}, {"remove_plane", !a.keep_plane},
                    {"floor_constraints", !a.no_floor}, {"ceiling", !a.no_ceiling}}}};
   writeReconstruction(out_folder.path(), rec, scan, ev ? &evj : nullptr, &provenance);
-  // The traits, where the model stands upright on its floor (the plant frame).
-  std::optional<PlantMeasurement> traits;
   std::string no_traits;
-  if (rec.frame.up == UpSource::None) {
-    no_traits = "no floor to find up by: the traits need the plant frame";
-  } else {
-    try {
-      const PointCloud model = measurementPoints(rec.mesh, rec.cloud);
-      traits = measurePlant(model);
-      writeTraitsJson(out_folder.path() / "traits.json", *traits, rec.mesh.triangles.empty() ? "cloud.ply" : "mesh.ply");
-      writeOrgansPly(out_folder.path() / "organs.ply", model, traits->organs);
-    } catch (const std::invalid_argument& e) {
-      no_traits = e.what();
-    }
-  }
+  const std::optional<PlantMeasurement> traits = writeTraits(rec, out_folder.path(), no_traits);
   writeReconstructionReportHtml(out_folder.path(), &rec.mesh);
   const std::optional<std::string> no_model = whyNoModel(rec);
   writeCompletionMarker(out_folder.path(), no_model);  // last: the folder is whole

@@ -47,6 +47,8 @@ Row readRow(const fs::path& folder, const fs::path& page_dir, const BatchSummary
     row.outcome = m.value("status", "") == runOutcomeName(RunOutcome::Model) ? RunOutcome::Model : RunOutcome::NoModel;
     row.why = m.value("reason", "");
     row.report = readJsonFile(folder / "report.json");
+    if (!row.report.is_object() || !row.report.contains("views") || !row.report["views"].is_number())
+      throw std::runtime_error((folder / "report.json").string() + ": not the report of a reconstruction");
     if (fs::exists(folder / "traits.json")) row.traits = readJsonFile(folder / "traits.json");
   } catch (const std::exception& e) {
     row.outcome = RunOutcome::Failed;

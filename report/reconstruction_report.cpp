@@ -21,6 +21,13 @@ namespace {
 using nlohmann::json;
 namespace fs = std::filesystem;
 
+// j[key] when j is an object that has it, else an empty object (so that .value() and member()
+// chain through a report that lacks a section).
+const json& member(const json& j, const char* key) {
+  static const json kEmpty = json::object();
+  return j.is_object() && j.contains(key) ? j[key] : kEmpty;
+}
+
 constexpr double kFlagRotationDeg = 1.0, kFlagTranslationMm = 5.0;  // the real-capture issue's "view off" bounds
 
 struct ReportSources {
@@ -53,7 +60,7 @@ std::string headline(const json& r) {
     << html::escape(r.value("layout", "")) << (r.value("turntable_detected", false) ? ", turntable" : "") << "); model: "
     << "<span data-key=\"cloud_points\">" << r.value("cloud_points", 0) << "</span> cloud points, "
     << "<span data-key=\"mesh_triangles\">" << r.value("mesh_triangles", 0) << "</span> mesh triangles. Frame: "
-    << html::escape(r["frame"].value("description", "")) << ".</p>\n";
+    << html::escape(member(r, "frame").value("description", "")) << ".</p>\n";
   for (const auto& w : r.value("warnings", json::array())) s << "<p class=\"warn\">warning: " << html::escape(w.get<std::string>()) << "</p>\n";
   for (const auto& a : r.value("advice", json::array())) s << "<p>advice: " << html::escape(a.get<std::string>()) << "</p>\n";
   return s.str();
@@ -113,7 +120,7 @@ std::string viewTable(const json& r) {
   const auto ok = registeredViews(r);
   const auto why = viewReasons(r);
   std::vector<std::optional<std::pair<double, double>>> error(ok.size());
-  const json per = r.contains("evaluation") ? r["evaluation"]["trajectory"].value("per_view", json::array()) : json::array();
+  const json per = member(member(r, "evaluation"), "trajectory").value("per_view", json::array());
   for (size_t k = 0, next = 0; k < per.size(); ++k) {
     while (next < ok.size() && !ok[next]) ++next;  // reports without "view" list the registered views in order
     const size_t v = per[k].contains("view") ? size_t(per[k]["view"].get<int>()) : next++;
@@ -165,8 +172,8 @@ std::string modelRow(const char* name, const json& m, const json& ceiling) {
 
 std::string evaluationSection(const json& r) {
   if (!r.contains("evaluation")) return "<h2>Against ground truth</h2>\n<p>The scan has no ground truth.</p>\n";
-  const json& e = r["evaluation"];
-  const json& t = e["trajectory"];
+  const json& e = member(r, "evaluation");
+  const json& t = member(e, "trajectory");
   std::ostringstream s;
   s << "<h2>Against ground truth</h2>\n<p>Trajectory: ATE <b data-key=\"ate_rmse_mm\">" << html::number(t.value("ate_rmse_mm", NAN), 2)
     << "</b> mm over the registered views; worst view " << html::number(t.value("max_rotation_error_deg", NAN), 3) << "&deg; / "
@@ -200,7 +207,7 @@ std::string leafTable(const json& leaves) {
 }
 
 std::string traitsSection(const json& t, const json& truth) {
-  if (t.is_null()) return "<h2>Traits</h2>\n<p>Not measured (no traits.json: the model has no floor to stand it upright on).</p>\n";
+  if (t.is_null()) return "<h2>Traits</h2>\n<p>Not measured (no traits.json: the model had no floor to stand it upright on, or nothing stood above its soil; the run's summary says which).</p>\n";
   const json g = truth.is_object() ? truth : json::object();
   std::ostringstream s;
   s << "<h2>Traits</h2>\n<table><tr><th class=\"text\">trait</th><th>measured</th><th>true</th></tr>\n"
@@ -226,16 +233,17 @@ std::string runSection(const json& r) {
   s << "</table>\n";
   if (r.contains("plantrec")) {
     std::string line;
-    for (const auto& a : r["plantrec"].value("command_line", json::array())) line += (line.empty() ? "" : " ") + a.get<std::string>();
-    s << "<p>plantrec " << html::escape(r["plantrec"].value("version", "")) << ": <code>" << html::escape(line) << "</code></p>\n";
+    for (const auto& a : member(r, "plantrec").value("command_line", json::array())) line += (line.empty() ? "" : " ") + a.get<std::string>();
+    s << "<p>plantrec " << html::escape(member(r, "plantrec").value("version", "")) << ": <code>" << html::escape(line) << "</code></p>\n";
   }
   return s.str();
 }
 
 }  // namespace
 
-void writeReconstructionReportHtml(const fs::path& folder, const TriangleMesh* mesh) {
-  const ReportSources src = readSources(folder, mesh);
+namespace {
+
+std::string reportPage(const ReportSources& src, const fs::path& folder) {
   const json& r = src.report;
   std::string page = html::pageStart("plantrec: " + r.value("scan", folder.string()));
   page += headline(r);
@@ -247,6 +255,18 @@ void writeReconstructionReportHtml(const fs::path& folder, const TriangleMesh* m
   page += traitsSection(src.traits, src.truth_traits);
   page += runSection(r);
   page += html::kPageEnd;
+  return page;
+}
+
+}  // namespace
+
+void writeReconstructionReportHtml(const fs::path& folder, const TriangleMesh* mesh) {
+  std::string page;
+  try {
+    page = reportPage(readSources(folder, mesh), folder);
+  } catch (const json::exception& e) {  // a field of the wrong type: the files were edited or are not ours
+    throw InputError((folder / "report.json").string() + " or traits.json: " + e.what());
+  }
   writeFileAtomic(folder / "report.html", page);
 }
 
