@@ -33,8 +33,9 @@ constexpr double kFlagRotationDeg = 1.0, kFlagTranslationMm = 5.0;  // the real-
 struct ReportSources {
   json report, traits, truth_traits;  // null when absent
   std::vector<Eigen::Isometry3d> T_world_cam;
-  std::optional<TriangleMesh> mesh_read;
-  const TriangleMesh* mesh = nullptr;
+  const TriangleMesh* given = nullptr;      // the caller's mesh, or
+  std::optional<TriangleMesh> read;          // the folder's mesh.ply
+  const TriangleMesh* mesh() const { return given ? given : read ? &*read : nullptr; }
 };
 
 ReportSources readSources(const fs::path& folder, const TriangleMesh* mesh) {
@@ -46,8 +47,8 @@ ReportSources readSources(const fs::path& folder, const TriangleMesh* mesh) {
   const fs::path truth = fs::path(s.report.value("scan", "")) / "groundtruth" / "traits.json";
   if (!s.report.value("scan", "").empty() && fs::exists(truth)) s.truth_traits = readJsonFile(truth);
   if (fs::exists(folder / "trajectory.log")) s.T_world_cam = readRedwoodLog(folder / "trajectory.log");
-  s.mesh = mesh;
-  if (!mesh && fs::exists(folder / "mesh.ply")) s.mesh = &s.mesh_read.emplace(readPlyMesh(folder / "mesh.ply"));
+  s.given = mesh;
+  if (!mesh && fs::exists(folder / "mesh.ply")) s.read = readPlyMesh(folder / "mesh.ply");
   return s;
 }
 
@@ -94,8 +95,8 @@ std::string cameraSection(const ReportSources& src) {
     plot.edges.push_back({e.value("source", -1), e.value("target", -1), e.value("kept", false) ? EdgeFate::Kept : EdgeFate::RejectedByPoseGraph});
   for (const auto& e : src.report.value("rejected_pairs", json::array()))
     plot.edges.push_back({e.value("source", -1), e.value("target", -1), EdgeFate::RejectedBeforeIt});
-  if (src.mesh && !src.mesh->triangles.empty()) {
-    const auto b = src.mesh->bounds();
+  if (src.mesh() && !src.mesh()->triangles.empty()) {
+    const auto b = src.mesh()->bounds();
     plot.model_footprint = Eigen::AlignedBox2d(b.min().head<2>().cast<double>(), b.max().head<2>().cast<double>());
   }
   return "<h2>Cameras and pose-graph edges, from above</h2>\n" + cameraPlotSvg(plot) +
@@ -247,7 +248,7 @@ std::string reportPage(const ReportSources& src, const fs::path& folder) {
   const json& r = src.report;
   std::string page = html::pageStart("plantrec: " + r.value("scan", folder.string()));
   page += headline(r);
-  page += picturesSection(src.mesh);
+  page += picturesSection(src.mesh());
   page += cameraSection(src);
   page += viewTable(r);
   page += edgeTable(r);
