@@ -75,9 +75,18 @@ CaptureDiagnosis diagnoseCapture(const Reconstruction& rec, int mesh_min_views, 
       d.dropped.push_back({v, int(g), it == rec.disagreeing.end() ? why : disagreementText(*it)});
     }
   }
+  // A pair whose turn about the vertical was free (a round pot) says nothing about the angle
+  // between its views: its estimate may be any turn (a bare-floor pepper's came out 180°).
   std::vector<double> angles, overlaps;
+  int neighbour_pairs = 0, turn_free = 0;
   for (int i = 1; i < int(rec.registered.size()); ++i)
     if (const ReconstructionEdge* e = neighbourPair(rec, i)) {
+      ++neighbour_pairs;
+      const auto& doubts = e->pairwise.doubts;
+      if (std::find(doubts.begin(), doubts.end(), VerdictReason::TurnUnconstrained) != doubts.end()) {
+        ++turn_free;
+        continue;
+      }
       angles.push_back(Eigen::AngleAxisd(e->edge.T_target_source.rotation()).angle() * 180 / M_PI);
       overlaps.push_back(e->pairwise.overlap);
     }
@@ -91,6 +100,13 @@ CaptureDiagnosis diagnoseCapture(const Reconstruction& rec, int mesh_min_views, 
                   "%d views per ring, at most %.0f deg apart (README: Scanning a plant)",
                   *d.neighbour_angle_deg,
                   int(std::ceil(360.0 / o.max_neighbour_angle_deg)), o.max_neighbour_angle_deg);
+    d.advice.push_back(buf);
+  } else if (!d.dropped.empty() && 2 * turn_free >= neighbour_pairs && turn_free > 0) {
+    std::snprintf(buf, sizeof buf,
+                  "%d of %d neighbouring pairs fit as well turned about the plant's vertical as not (a round pot, smooth "
+                  "leaves): put something that is not round on the floor beside the pot (a box, a labelled stick) so that "
+                  "the turn shows, or scan on a turntable (README: Scanning a plant)",
+                  turn_free, neighbour_pairs);
     d.advice.push_back(buf);
   } else if (!d.dropped.empty()) {
     d.advice.push_back("views failed although their neighbours are close: did the plant move, or is it far (> 1.5 m) or in "

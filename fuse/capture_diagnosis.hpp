@@ -20,7 +20,8 @@ struct DroppedView {
 struct CaptureDiagnosis {
   std::vector<DroppedView> dropped;
   // Between neighbouring views in frame order: the rotation of their registration (kept or
-  // rejected; a rejected one is the best guess there was). Medians; empty without pairs.
+  // rejected; a rejected one is the best guess there was; not a pair whose turn about the
+  // vertical was free). Medians; empty without such pairs.
   std::optional<double> neighbour_angle_deg, neighbour_overlap;
   std::vector<std::string> advice;
 };

@@ -6,6 +6,7 @@
 #include "capture/surface_model.hpp"
 #include "eval/reconstruction_evaluation.hpp"
 #include "eval/pose_error.hpp"
+#include "fuse/capture_diagnosis.hpp"
 #include "fuse/mesh_decimation.hpp"
 #include "fuse/multiview_refinement.hpp"
 #include "fuse/plant_isolation.hpp"
@@ -732,4 +733,30 @@ TEST(Evaluation, TrajectoryErrorIsZeroForARigidlyMovedCopyAndModelErrorSeesAShif
   EXPECT_LT(shifted.scores[0].f, 0.01) << "7 mm off is outside 5 mm";
   EXPECT_GT(shifted.scores[1].f, 0.99) << "and inside 10 mm";
   EXPECT_NEAR(shifted.chamfer_mm, 7.0, 0.5);
+}
+
+TEST(CaptureDiagnosis, PairsWhoseTurnWasFreeGiveNoAngleButAdviceOnTheRoundPot) {
+  // Four views, none registered to another: every odometry pair fit a round pot "as well turned"
+  // and came out 180° (a bare-floor pepper's did). That is no angle between the views.
+  Reconstruction rec;
+  rec.registered = {true, false, false, false};
+  rec.components = {{0}, {1}, {2}, {3}};
+  for (int i = 1; i < 4; ++i) {
+    ReconstructionEdge e;
+    e.edge.source = i, e.edge.target = i - 1;
+    e.edge.T_target_source = Eigen::Isometry3d(Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitY()));
+    e.pairwise.verdict = Verdict::Uncertain;
+    e.pairwise.doubts = {VerdictReason::NormalsPartlyDisagree, VerdictReason::TurnUnconstrained};
+    rec.rejected.push_back(e);
+  }
+  CaptureDiagnosis d = diagnoseCapture(rec, 2);
+  EXPECT_FALSE(d.neighbour_angle_deg);
+  ASSERT_FALSE(d.advice.empty());
+  EXPECT_NE(d.advice[0].find("3 of 3 neighbouring pairs fit as well turned"), std::string::npos) << d.advice[0];
+  // The same pairs with their turn constrained: their 180° is an angle, and too far apart.
+  for (auto& e : rec.rejected) e.pairwise.doubts = {VerdictReason::NormalsPartlyDisagree};
+  d = diagnoseCapture(rec, 2);
+  ASSERT_TRUE(d.neighbour_angle_deg);
+  EXPECT_NEAR(*d.neighbour_angle_deg, 180, 1e-6);
+  EXPECT_NE(d.advice[0].find("too far to register"), std::string::npos) << d.advice[0];
 }
