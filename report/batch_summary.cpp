@@ -20,6 +20,7 @@ struct Row {
   RunOutcome outcome = RunOutcome::Failed;
   std::string why;         // a failed run's error, from its log
   json report, traits;     // null when absent
+  bool picture = false;    // the folder has model.png
 };
 
 // The last line the run printed as its error ("plantrec: error: ..."), or a note that there is none.
@@ -50,6 +51,7 @@ Row readRow(const fs::path& folder, const fs::path& page_dir, const BatchSummary
     if (!row.report.is_object() || !row.report.contains("views") || !row.report["views"].is_number())
       throw std::runtime_error((folder / "report.json").string() + ": not the report of a reconstruction");
     if (fs::exists(folder / "traits.json")) row.traits = readJsonFile(folder / "traits.json");
+    row.picture = fs::exists(folder / "model.png");
   } catch (const std::exception& e) {
     row.outcome = RunOutcome::Failed;
     row.why = e.what();
@@ -67,28 +69,29 @@ double at(const json& j, std::initializer_list<const char*> path) {
 }
 
 struct Column {
-  const char* header;
+  const char* header;  // the CSV's
+  const char* label;   // the page's
   int decimals;
   double (*value)(const Row&);
 };
 
 const Column kColumns[] = {
-    {"views", 0, [](const Row& r) { return at(r.report, {"views"}); }},
-    {"registered_views", 0, [](const Row& r) { return r.report.is_object() ? at(r.report, {"views"}) - double(r.report.value("unregistered_views", json::array()).size()) : NAN; }},
-    {"neighbour_angle_deg", 0, [](const Row& r) { return at(r.report, {"neighbours", "angle_deg"}); }},
-    {"ate_mm", 2, [](const Row& r) { return at(r.report, {"evaluation", "trajectory", "ate_rmse_mm"}); }},
-    {"worst_view_deg", 3, [](const Row& r) { return at(r.report, {"evaluation", "trajectory", "max_rotation_error_deg"}); }},
-    {"worst_view_mm", 2, [](const Row& r) { return at(r.report, {"evaluation", "trajectory", "max_translation_error_mm"}); }},
-    {"mesh_f5", 3, [](const Row& r) { return at(r.report, {"evaluation", "mesh", "tau_5mm", "f_score"}); }},
-    {"ceiling_mesh_f5", 3, [](const Row& r) { return at(r.report, {"evaluation", "ceiling_mesh", "tau_5mm", "f_score"}); }},
-    {"height_m", 3, [](const Row& r) { return at(r.traits, {"height_m"}); }},
-    {"height_top10_m", 3, [](const Row& r) { return at(r.traits, {"height_top10_m"}); }},
-    {"stem_diameter_m", 4, [](const Row& r) { return at(r.traits, {"stem_diameter_m"}); }},
-    {"leaf_count", 0, [](const Row& r) { return at(r.traits, {"leaf_count"}); }},
-    {"leaf_area_m2", 4, [](const Row& r) { return at(r.traits, {"leaf_area_m2"}); }},
-    {"projected_area_m2", 4, [](const Row& r) { return at(r.traits, {"projected_area_m2"}); }},
-    {"convex_hull_volume_m3", 5, [](const Row& r) { return at(r.traits, {"convex_hull_volume_m3"}); }},
-    {"seconds", 1, [](const Row& r) {
+    {"views", "views", 0, [](const Row& r) { return at(r.report, {"views"}); }},
+    {"registered_views", "registered", 0, [](const Row& r) { return r.report.is_object() ? at(r.report, {"views"}) - double(r.report.value("unregistered_views", json::array()).size()) : NAN; }},
+    {"neighbour_angle_deg", "neighbours, &deg; apart", 0, [](const Row& r) { return at(r.report, {"neighbours", "angle_deg"}); }},
+    {"ate_mm", "ATE, mm", 2, [](const Row& r) { return at(r.report, {"evaluation", "trajectory", "ate_rmse_mm"}); }},
+    {"worst_view_deg", "worst view, &deg;", 3, [](const Row& r) { return at(r.report, {"evaluation", "trajectory", "max_rotation_error_deg"}); }},
+    {"worst_view_mm", "worst view, mm", 2, [](const Row& r) { return at(r.report, {"evaluation", "trajectory", "max_translation_error_mm"}); }},
+    {"mesh_f5", "mesh F@5mm", 3, [](const Row& r) { return at(r.report, {"evaluation", "mesh", "tau_5mm", "f_score"}); }},
+    {"ceiling_mesh_f5", "ceiling F@5mm", 3, [](const Row& r) { return at(r.report, {"evaluation", "ceiling_mesh", "tau_5mm", "f_score"}); }},
+    {"height_m", "height, m", 3, [](const Row& r) { return at(r.traits, {"height_m"}); }},
+    {"height_top10_m", "top 10 %, m", 3, [](const Row& r) { return at(r.traits, {"height_top10_m"}); }},
+    {"stem_diameter_m", "stem &empty;, m", 4, [](const Row& r) { return at(r.traits, {"stem_diameter_m"}); }},
+    {"leaf_count", "leaves", 0, [](const Row& r) { return at(r.traits, {"leaf_count"}); }},
+    {"leaf_area_m2", "leaf area, m&sup2;", 4, [](const Row& r) { return at(r.traits, {"leaf_area_m2"}); }},
+    {"projected_area_m2", "projected, m&sup2;", 4, [](const Row& r) { return at(r.traits, {"projected_area_m2"}); }},
+    {"convex_hull_volume_m3", "hull, m&sup3;", 5, [](const Row& r) { return at(r.traits, {"convex_hull_volume_m3"}); }},
+    {"seconds", "time, s", 1, [](const Row& r) {
        double s = r.report.is_object() ? 0 : NAN;
        const json times = r.report.is_object() ? r.report.value("times", json::object()) : json::object();
        for (const auto& [stage, v] : times.items()) s += v.is_number() ? v.get<double>() : 0;
@@ -121,18 +124,21 @@ std::string summaryCsv(const std::vector<Row>& rows) {
 std::string summaryHtml(const std::vector<Row>& rows, int models) {
   std::ostringstream s;
   s << html::pageStart("plantrec: batch summary") << "<h1>Batch summary</h1>\n<p><b data-key=\"models\">" << models << "</b> of <b data-key=\"scans\">"
-    << rows.size() << "</b> scans gave a model.</p>\n<table id=\"summary\">\n<tr><th class=\"text\">scan</th><th class=\"text\">outcome</th>";
-  for (const auto& c : kColumns) s << "<th>" << c.header << "</th>";
+    << rows.size() << "</b> scans gave a model.</p>\n<div style=\"overflow-x:auto\">\n<table id=\"summary\">\n"
+    << "<tr><th class=\"text\">scan</th><th>model</th><th class=\"text\">outcome</th>";
+  for (const auto& c : kColumns) s << "<th>" << c.label << "</th>";
   s << "<th class=\"text\">why</th></tr>\n";
   for (const auto& r : rows) {
     const bool has_report = r.outcome != RunOutcome::Failed;
     s << "<tr><td class=\"text\">" << (has_report ? "<a href=\"" + html::escape(r.name) + "/report.html\">" : "") << html::escape(r.name)
-      << (has_report ? "</a>" : "") << "</td><td class=\"text " << (r.outcome == RunOutcome::Model ? "good" : "bad") << "\">"
+      << (has_report ? "</a>" : "") << "</td><td>"
+      << (r.picture ? "<img alt=\"\" width=\"96\" height=\"96\" src=\"" + html::escape(r.name) + "/model.png\">" : "")
+      << "</td><td class=\"text " << (r.outcome == RunOutcome::Model ? "good" : "bad") << "\">"
       << runOutcomeName(r.outcome) << "</td>";
     for (const auto& c : kColumns) s << "<td>" << (std::isfinite(c.value(r)) ? html::number(c.value(r), c.decimals) : "") << "</td>";
     s << "<td class=\"text\">" << html::escape(r.why) << "</td></tr>\n";
   }
-  s << "</table>\n" << html::kPageEnd;
+  s << "</table>\n</div>\n" << html::kPageEnd;
   return s.str();
 }
 

@@ -67,11 +67,10 @@ std::string headline(const json& r) {
   return s.str();
 }
 
-std::string picturesSection(const TriangleMesh* mesh) {
+std::string picturesSection(const std::vector<ModelPicture>& pictures) {
   std::ostringstream s;
   s << "<h2>The fused model</h2>\n";
-  if (!mesh || mesh->triangles.empty()) return s.str() + "<p>No mesh was fused: nothing to picture.</p>\n";
-  const auto pictures = renderModelPictures(*mesh);
+  if (pictures.empty()) return s.str() + "<p>No mesh was fused: nothing to picture.</p>\n";
   for (const auto& p : pictures)
     s << "<figure><img alt=\"the model " << html::escape(p.view) << "\" width=\"420\" height=\"420\" src=\"data:image/png;base64,"
       << html::base64(p.png) << "\"><figcaption>" << html::escape(p.view) << "</figcaption></figure>\n";
@@ -244,11 +243,11 @@ std::string runSection(const json& r) {
 
 namespace {
 
-std::string reportPage(const ReportSources& src, const fs::path& folder) {
+std::string reportPage(const ReportSources& src, const std::vector<ModelPicture>& pictures, const fs::path& folder) {
   const json& r = src.report;
   std::string page = html::pageStart("plantrec: " + r.value("scan", folder.string()));
   page += headline(r);
-  page += picturesSection(src.mesh());
+  page += picturesSection(pictures);
   page += cameraSection(src);
   page += viewTable(r);
   page += edgeTable(r);
@@ -264,7 +263,10 @@ std::string reportPage(const ReportSources& src, const fs::path& folder) {
 void writeReconstructionReportHtml(const fs::path& folder, const TriangleMesh* mesh) {
   std::string page;
   try {
-    page = reportPage(readSources(folder, mesh), folder);
+    const ReportSources src = readSources(folder, mesh);
+    const std::vector<ModelPicture> pictures = src.mesh() ? renderModelPictures(*src.mesh()) : std::vector<ModelPicture>{};
+    if (!pictures.empty()) writeFileAtomic(folder / "model.png", std::string(pictures[0].png.begin(), pictures[0].png.end()));
+    page = reportPage(src, pictures, folder);
   } catch (const json::exception& e) {  // a field of the wrong type: the files were edited or are not ours
     throw InputError((folder / "report.json").string() + " or traits.json: " + e.what());
   }

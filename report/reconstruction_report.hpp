@@ -10,7 +10,8 @@
 
 namespace plantrec {
 
-// Writes `folder`/report.html from its report.json (required), trajectory.log, traits.json and
+// Writes `folder`/report.html (and model.png, the model from +x, for file browsers and the batch
+// summary; not where there is no mesh) from its report.json (required), trajectory.log, traits.json and
 // the fused mesh: `mesh` when the caller holds it (reconstruct), else the folder's mesh.ply.
 // Throws InputError naming the file when report.json is missing or not a reconstruction's.
 void writeReconstructionReportHtml(const std::filesystem::path& folder, const TriangleMesh* mesh = nullptr);

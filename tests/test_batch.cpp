@@ -77,6 +77,7 @@ TEST(Batch, AReconstructionEndsWithItsReportAndTheCompletionMarker) {
   const std::string page = readFileBytes(dir / "out" / "report.html");
   EXPECT_EQ(count(page, "src=\"data:image/png;base64,"), 5u);  // four sides and the top
   EXPECT_EQ(count(page, "<svg"), 1u);
+  EXPECT_FALSE(cv::imread((dir / "out" / "model.png").string()).empty());  // the model from +x, on its own
   EXPECT_EQ(count(page, "src=\"http"), 0u);  // nothing from the network (the SVG's xmlns is a name, not a fetch)
   EXPECT_EQ(count(page, "href=\"http"), 0u);
   const nlohmann::json report = readJson(dir / "out" / "report.json");
@@ -106,6 +107,7 @@ TEST(Batch, TheSummaryHasARowPerScanAndSaysWhyAFailedOneFailed) {
   EXPECT_NE(b.find("000003.png: cannot decode image"), std::string::npos) << b;
   const std::string page = readFileBytes(dir / "out" / "summary.html");
   EXPECT_NE(page.find("href=\"a/report.html\""), std::string::npos);
+  EXPECT_NE(page.find("src=\"a/model.png\""), std::string::npos);  // the model's picture, from its folder
   EXPECT_EQ(page.find("href=\"b/report.html\""), std::string::npos);  // a failed run has no report
 }
 

@@ -129,7 +129,7 @@ def check_reconstruction(folder, chrome, failures):
 
 def check_summary(page, chrome, failures):
     text, dom = load(page, chrome)
-    check_page(text, dom, 0, failures, "summary.html")
+    check_page(text, dom, text.count('/model.png"'), failures, "summary.html")  # a picture per model
     rows = dom.rows.get("summary", 0) - 1
     check(rows == int(dom.keys.get("scans", "-1")), f"summary.html: one row per scan ({rows})", failures)
     here = os.path.dirname(os.path.abspath(page))
