@@ -245,7 +245,9 @@ void runReconstruct(const ReconstructArgs& a) {
   if (!rec.cloud.empty()) files += ", cloud.ply";
   if (!rec.mesh.triangles.empty()) files += ", mesh.ply, mesh.glb";
   if (traits) files += ", traits.json, organs.ply";
-  std::printf("wrote %s/{%s, report.json, report.html, complete.json}\n", a.output.c_str(), files.c_str());
+  files += ", report.json, report.html";
+  if (!rec.mesh.triangles.empty()) files += ", model.png";
+  std::printf("wrote %s/{%s, complete.json}\n", a.output.c_str(), files.c_str());
   if (no_model) throw NoResultError(a.output + ": " + *no_model);
 }
 
