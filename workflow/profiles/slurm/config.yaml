@@ -1,7 +1,7 @@
 # snakemake --profile workflow/profiles/slurm: every reconstruction a Slurm job (Snakemake 7's
 # own --slurm executor: sbatch to submit, sacct or scontrol to follow). On a real cluster,
 # change slurm_partition (and add slurm_account=<account> where the site wants one), and the
-# per-job resources to what the scans need: a 24-view scan takes about 15 s and 3 GB on two cores.
+# per-job resources to what the scans need: a 24-view scan: about 15 s and 0.6 GB at its peak on two cores.
 slurm: true
 jobs: 50
 keep-going: true
@@ -13,5 +13,5 @@ latency-wait: 30
 max-status-checks-per-second: 1
 default-resources:
   - slurm_partition=debug
-  - mem_mb=6000
+  - mem_mb=2000
   - runtime=30
