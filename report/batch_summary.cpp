@@ -59,15 +59,6 @@ Row readRow(const fs::path& folder, const fs::path& page_dir, const BatchSummary
   return row;
 }
 
-double at(const json& j, std::initializer_list<const char*> path) {
-  const json* p = &j;
-  for (const char* k : path) {
-    if (!p->is_object() || !p->contains(k)) return NAN;
-    p = &(*p)[k];
-  }
-  return p->is_number() ? p->get<double>() : NAN;
-}
-
 struct Column {
   const char* header;  // the CSV's
   const char* label;   // the page's
@@ -76,21 +67,21 @@ struct Column {
 };
 
 const Column kColumns[] = {
-    {"views", "views", 0, [](const Row& r) { return at(r.report, {"views"}); }},
-    {"registered_views", "registered", 0, [](const Row& r) { return r.report.is_object() ? at(r.report, {"views"}) - double(r.report.value("unregistered_views", json::array()).size()) : NAN; }},
-    {"neighbour_angle_deg", "neighbours, &deg; apart", 0, [](const Row& r) { return at(r.report, {"neighbours", "angle_deg"}); }},
-    {"ate_mm", "ATE, mm", 2, [](const Row& r) { return at(r.report, {"evaluation", "trajectory", "ate_rmse_mm"}); }},
-    {"worst_view_deg", "worst view, &deg;", 3, [](const Row& r) { return at(r.report, {"evaluation", "trajectory", "max_rotation_error_deg"}); }},
-    {"worst_view_mm", "worst view, mm", 2, [](const Row& r) { return at(r.report, {"evaluation", "trajectory", "max_translation_error_mm"}); }},
-    {"mesh_f5", "mesh F@5mm", 3, [](const Row& r) { return at(r.report, {"evaluation", "mesh", "tau_5mm", "f_score"}); }},
-    {"ceiling_mesh_f5", "ceiling F@5mm", 3, [](const Row& r) { return at(r.report, {"evaluation", "ceiling_mesh", "tau_5mm", "f_score"}); }},
-    {"height_m", "height, m", 3, [](const Row& r) { return at(r.traits, {"height_m"}); }},
-    {"height_top10_m", "top 10 %, m", 3, [](const Row& r) { return at(r.traits, {"height_top10_m"}); }},
-    {"stem_diameter_m", "stem &empty;, m", 4, [](const Row& r) { return at(r.traits, {"stem_diameter_m"}); }},
-    {"leaf_count", "leaves", 0, [](const Row& r) { return at(r.traits, {"leaf_count"}); }},
-    {"leaf_area_m2", "leaf area, m&sup2;", 4, [](const Row& r) { return at(r.traits, {"leaf_area_m2"}); }},
-    {"projected_area_m2", "projected, m&sup2;", 4, [](const Row& r) { return at(r.traits, {"projected_area_m2"}); }},
-    {"convex_hull_volume_m3", "hull, m&sup3;", 5, [](const Row& r) { return at(r.traits, {"convex_hull_volume_m3"}); }},
+    {"views", "views", 0, [](const Row& r) { return numberAt(r.report, {"views"}); }},
+    {"registered_views", "registered", 0, [](const Row& r) { return r.report.is_object() ? double(registeredViewCount(r.report)) : NAN; }},
+    {"neighbour_angle_deg", "neighbours, &deg; apart", 0, [](const Row& r) { return numberAt(r.report, {"neighbours", "angle_deg"}); }},
+    {"ate_mm", "ATE, mm", 2, [](const Row& r) { return numberAt(r.report, {"evaluation", "trajectory", "ate_rmse_mm"}); }},
+    {"worst_view_deg", "worst view, &deg;", 3, [](const Row& r) { return numberAt(r.report, {"evaluation", "trajectory", "max_rotation_error_deg"}); }},
+    {"worst_view_mm", "worst view, mm", 2, [](const Row& r) { return numberAt(r.report, {"evaluation", "trajectory", "max_translation_error_mm"}); }},
+    {"mesh_f5", "mesh F@5mm", 3, [](const Row& r) { return numberAt(r.report, {"evaluation", "mesh", "tau_5mm", "f_score"}); }},
+    {"ceiling_mesh_f5", "ceiling F@5mm", 3, [](const Row& r) { return numberAt(r.report, {"evaluation", "ceiling_mesh", "tau_5mm", "f_score"}); }},
+    {"height_m", "height, m", 3, [](const Row& r) { return numberAt(r.traits, {"height_m"}); }},
+    {"height_top10_m", "top 10 %, m", 3, [](const Row& r) { return numberAt(r.traits, {"height_top10_m"}); }},
+    {"stem_diameter_m", "stem &empty;, m", 4, [](const Row& r) { return numberAt(r.traits, {"stem_diameter_m"}); }},
+    {"leaf_count", "leaves", 0, [](const Row& r) { return numberAt(r.traits, {"leaf_count"}); }},
+    {"leaf_area_m2", "leaf area, m&sup2;", 4, [](const Row& r) { return numberAt(r.traits, {"leaf_area_m2"}); }},
+    {"projected_area_m2", "projected, m&sup2;", 4, [](const Row& r) { return numberAt(r.traits, {"projected_area_m2"}); }},
+    {"convex_hull_volume_m3", "hull, m&sup3;", 5, [](const Row& r) { return numberAt(r.traits, {"convex_hull_volume_m3"}); }},
     {"seconds", "time, s", 1, [](const Row& r) {
        double s = r.report.is_object() ? 0 : NAN;
        const json times = r.report.is_object() ? r.report.value("times", json::object()) : json::object();

@@ -3,7 +3,6 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <optional>
-#include <set>
 #include <sstream>
 
 #include "capture/atomic_file.hpp"
@@ -20,13 +19,6 @@ namespace {
 
 using nlohmann::json;
 namespace fs = std::filesystem;
-
-// j[key] when j is an object that has it, else an empty object (so that .value() and member()
-// chain through a report that lacks a section).
-const json& member(const json& j, const char* key) {
-  static const json kEmpty = json::object();
-  return j.is_object() && j.contains(key) ? j[key] : kEmpty;
-}
 
 constexpr double kFlagRotationDeg = 1.0, kFlagTranslationMm = 5.0;  // the real-capture issue's "view off" bounds
 
@@ -54,7 +46,7 @@ ReportSources readSources(const fs::path& folder, const TriangleMesh* mesh) {
 
 std::string headline(const json& r) {
   const int views = r.value("views", 0);
-  const int registered = views - int(r.value("unregistered_views", json::array()).size());
+  const int registered = registeredViewCount(r);
   std::ostringstream s;
   s << "<h1>Reconstruction of " << html::escape(r.value("scan", "?")) << "</h1>\n<p>"
     << "<b data-key=\"registered_views\">" << registered << "</b> of <b data-key=\"views\">" << views << "</b> views registered ("
@@ -74,8 +66,7 @@ std::string picturesSection(const std::vector<ModelPicture>& pictures) {
   for (const auto& p : pictures)
     s << "<figure><img alt=\"the model " << html::escape(p.view) << "\" width=\"420\" height=\"420\" src=\"data:image/png;base64,"
       << html::base64(p.png) << "\"><figcaption>" << html::escape(p.view) << "</figcaption></figure>\n";
-  if (!pictures.empty())
-    s << "<p>Orthographic, all at one scale: each picture spans " << html::number(100 * pictures[0].metres_across, 1) << " cm.</p>\n";
+  s << "<p>Orthographic, all at one scale: each picture spans " << html::number(100 * pictures[0].metres_across, 1) << " cm.</p>\n";
   return s.str();
 }
 
@@ -186,8 +177,6 @@ std::string evaluationSection(const json& r) {
   return s.str();
 }
 
-double numberOr(const json& j, const char* key) { return j.contains(key) && j[key].is_number() ? j[key].get<double>() : NAN; }
-
 std::string traitRow(const char* name, const char* key, double value, double scale, int decimals, double truth = NAN) {
   return std::string("<tr><td class=\"text\">") + name + "</td><td data-key=\"" + key + "\">" + html::number(value * scale, decimals) +
          "</td><td>" + html::number(truth * scale, decimals) + "</td></tr>\n";
@@ -199,10 +188,10 @@ std::string leafTable(const json& leaves) {
        "<th>azimuth, &deg;</th><th>insertion height, cm</th></tr>\n";
   int i = 0;
   for (const auto& l : leaves)
-    s << "<tr><td>" << i++ << "</td><td>" << html::number(100 * numberOr(l, "length_m"), 1) << "</td><td>"
-      << html::number(100 * numberOr(l, "max_width_m"), 1) << "</td><td>" << html::number(1e4 * numberOr(l, "area_m2"), 1) << "</td><td>"
-      << html::number(numberOr(l, "inclination_deg"), 0) << "</td><td>" << html::number(numberOr(l, "azimuth_deg"), 0) << "</td><td>"
-      << html::number(100 * numberOr(l, "insertion_height_m"), 1) << "</td></tr>\n";
+    s << "<tr><td>" << i++ << "</td><td>" << html::number(100 * numberAt(l, {"length_m"}), 1) << "</td><td>"
+      << html::number(100 * numberAt(l, {"max_width_m"}), 1) << "</td><td>" << html::number(1e4 * numberAt(l, {"area_m2"}), 1) << "</td><td>"
+      << html::number(numberAt(l, {"inclination_deg"}), 0) << "</td><td>" << html::number(numberAt(l, {"azimuth_deg"}), 0) << "</td><td>"
+      << html::number(100 * numberAt(l, {"insertion_height_m"}), 1) << "</td></tr>\n";
   return s.str() + "</table>\n";
 }
 
@@ -211,14 +200,14 @@ std::string traitsSection(const json& t, const json& truth) {
   const json g = truth.is_object() ? truth : json::object();
   std::ostringstream s;
   s << "<h2>Traits</h2>\n<table><tr><th class=\"text\">trait</th><th>measured</th><th>true</th></tr>\n"
-    << traitRow("height, cm", "height_m", numberOr(t, "height_m"), 100, 1, numberOr(g, "height"))
-    << traitRow("height (mean of the top 10 %), cm", "height_top10_m", numberOr(t, "height_top10_m"), 100, 1)
-    << traitRow("stem diameter 5 cm up, mm", "stem_diameter_m", numberOr(t, "stem_diameter_m"), 1000, 1, numberOr(g, "stalk_diameter"))
-    << traitRow("stem height, cm", "stem_height_m", numberOr(t, "stem_height_m"), 100, 1)
-    << traitRow("leaf count", "leaf_count", numberOr(t, "leaf_count"), 1, 0, numberOr(g, "leaf_count"))
-    << traitRow("leaf area, cm²", "leaf_area_m2", numberOr(t, "leaf_area_m2"), 1e4, 1, numberOr(g, "total_leaf_area"))
-    << traitRow("projected area (top view), cm²", "projected_area_m2", numberOr(t, "projected_area_m2"), 1e4, 1)
-    << traitRow("convex hull volume, dm³", "convex_hull_volume_m3", numberOr(t, "convex_hull_volume_m3"), 1e3, 2) << "</table>\n";
+    << traitRow("height, cm", "height_m", numberAt(t, {"height_m"}), 100, 1, numberAt(g, {"height"}))
+    << traitRow("height (mean of the top 10 %), cm", "height_top10_m", numberAt(t, {"height_top10_m"}), 100, 1)
+    << traitRow("stem diameter 5 cm up, mm", "stem_diameter_m", numberAt(t, {"stem_diameter_m"}), 1000, 1, numberAt(g, {"stalk_diameter"}))
+    << traitRow("stem height, cm", "stem_height_m", numberAt(t, {"stem_height_m"}), 100, 1)
+    << traitRow("leaf count", "leaf_count", numberAt(t, {"leaf_count"}), 1, 0, numberAt(g, {"leaf_count"}))
+    << traitRow("leaf area, cm²", "leaf_area_m2", numberAt(t, {"leaf_area_m2"}), 1e4, 1, numberAt(g, {"total_leaf_area"}))
+    << traitRow("projected area (top view), cm²", "projected_area_m2", numberAt(t, {"projected_area_m2"}), 1e4, 1)
+    << traitRow("convex hull volume, dm³", "convex_hull_volume_m3", numberAt(t, {"convex_hull_volume_m3"}), 1e3, 2) << "</table>\n";
   if (t.contains("leaves") && !t["leaves"].empty()) s << "<h3>Leaves</h3>\n" << leafTable(t["leaves"]);
   return s.str();
 }
