@@ -25,8 +25,17 @@ find_package(Ceres REQUIRED)
 find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel FiltersCore)  # mesh decimation (fuse/)
 find_package(TinyGLTF REQUIRED)  # Debian ships the implementation as libtinygltf.so
 
-# Warnings for our code only; third-party headers come in as SYSTEM includes.
-set(PLANTREC_WARNINGS -Wall -Wextra -Wshadow -Wnon-virtual-dtor -Wno-unused-parameter)
+# Warnings for our code only; third-party headers come in as SYSTEM includes. The set KISS-ICP
+# builds with (its cmake/CompilerOptions.cmake: -Wall -Wextra -pedantic -Wcast-align -Wcast-qual
+# -Wconversion -Wdisabled-optimization -Woverloaded-virtual; sign conversions left out as there),
+# plus -Wshadow, and errors by default: the build machines are Debian 12's GCC 12, which the
+# code is kept clean on. -DPLANTREC_WERROR=OFF for another compiler whose warnings differ.
+option(PLANTREC_WERROR "Treat warnings in plantrec's own code as errors" ON)
+set(PLANTREC_WARNINGS -Wall -Wextra -pedantic -Wshadow -Wnon-virtual-dtor -Wcast-align -Wcast-qual -Wconversion
+    -Wno-sign-conversion -Wdisabled-optimization -Woverloaded-virtual -Wno-unused-parameter)
+if(PLANTREC_WERROR)
+  list(APPEND PLANTREC_WARNINGS -Werror)
+endif()
 
 # plantrec_add_module(<name> SOURCES ... DEPS ...): one static library per module,
 # headers beside sources, included from the repository root ("capture/camera.hpp").
@@ -42,6 +51,10 @@ endfunction()
 add_library(plantrec_pcl INTERFACE)
 target_include_directories(plantrec_pcl SYSTEM INTERFACE ${PCL_INCLUDE_DIRS})
 target_compile_definitions(plantrec_pcl INTERFACE ${PCL_DEFINITIONS})
+# GCC 12 reports Eigen's umeyama (instantiated by PCL's registration headers) as reading past a
+# Vector3f through its 4-float packet loads: inside Eigen, inlined into every file that includes
+# those headers, and not ours to fix.
+target_compile_options(plantrec_pcl INTERFACE $<$<CXX_COMPILER_ID:GNU>:-Wno-array-bounds>)
 target_link_libraries(plantrec_pcl INTERFACE ${PCL_LIBRARIES})
 
 add_subdirectory(capture)

@@ -58,10 +58,10 @@ void tallyPairs(const Scan& scan, int step, PairTally& t) {
   for (int i = 0; i < n; ++i) {
     const auto& s = ps.views[size_t(i)];
     const auto& g = ps.views[size_t((i - step + n) % n)];
-    RegistrationOptions ro = o.registration;
-    ro.source_up = s.up, ro.target_up = g.up;
-    ro.target_view = TargetView{scan.depth_intrinsics, g.raw_depth, scan.depth_scale};
-    const RegistrationResult r = registerPair(detail::registrationCloud(s), detail::registrationCloud(g), ro);
+    RegistrationInputs in;
+    in.source_up = s.up, in.target_up = g.up;
+    in.target_view = TargetView{scan.depth_intrinsics, g.raw_depth, scan.depth_scale};
+    const RegistrationResult r = registerPair(detail::registrationCloud(s), detail::registrationCloud(g), o.registration, in);
     const Eigen::Isometry3d truth =
         scan.frames[size_t((i - step + n) % n)].T_world_cam_truth->inverse() * *scan.frames[size_t(i)].T_world_cam_truth;
     const PoseError e = poseError(r.T_target_source, truth);

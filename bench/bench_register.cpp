@@ -97,11 +97,12 @@ Outcome runMethod(RegistrationMethod m, const View& src, const View& tgt, const 
   RegistrationOptions o;
   o.method = m;
   o.seed = seed;
-  o.target_view = TargetView{meta.depth_intrinsics, tgt.frame.depth, 1000.0};
-  o.source_up = src.up;
-  o.target_up = tgt.up;
-  o.turntable_axis = tgt.axis;
-  const RegistrationResult r = registerPair(src.cloud, tgt.cloud, o);
+  RegistrationInputs in;
+  in.target_view = TargetView{meta.depth_intrinsics, tgt.frame.depth, 1000.0};
+  in.source_up = src.up;
+  in.target_up = tgt.up;
+  in.turntable_axis = tgt.axis;
+  const RegistrationResult r = registerPair(src.cloud, tgt.cloud, o, in);
   const Eigen::Isometry3d truth = tgt.T_world_cam.inverse() * src.T_world_cam;
   return {poseError(r.T_target_source, truth), r.totalSeconds(), r.verdict};
 }
@@ -113,8 +114,8 @@ void paperTable(const BenchOptions& opt) {
   // (1024x848, same field of view) from 0.75 m: 77-79k points per view after preprocessing.
   const GeneratedPlant plant = generatePlant(plantSpecies("sugarcane"), 7, 2.0);
   RayScene scene;
-  scene.add(plant.model, false);
-  scene.add(makeSurroundings(Surroundings::Floor, plant.model.mesh.bounds().min().z(), 1), false);
+  scene.add(plant.model, SceneMount::Fixed);
+  scene.add(makeSurroundings(Surroundings::Floor, plant.model.mesh.bounds().min().z(), 1), SceneMount::Fixed);
   scene.commit();
   TofSensorModel model;
   CameraIntrinsics& K = model.depth;
@@ -138,15 +139,16 @@ void paperTable(const BenchOptions& opt) {
     RegistrationOptions o;
     o.method = m;
     o.seed = opt.seed;
-    o.target_view = TargetView{meta.depth_intrinsics, tgt.frame.depth, 1000.0};
-    o.source_up = src.up;
-    o.target_up = tgt.up;
-    RegistrationResult r = registerPair(src.cloud, tgt.cloud, o);
+    RegistrationInputs in;
+    in.target_view = TargetView{meta.depth_intrinsics, tgt.frame.depth, 1000.0};
+    in.source_up = src.up;
+    in.target_up = tgt.up;
+    RegistrationResult r = registerPair(src.cloud, tgt.cloud, o, in);
     if (m == RegistrationMethod::GncIcp) {
       // gnc-icp takes a fraction of a second, where a busy moment of the shared machine weighs:
       // the run of median time of five (the same result each time: it is deterministic).
       std::vector<RegistrationResult> runs{r};
-      for (int k = 0; k < 4; ++k) runs.push_back(registerPair(src.cloud, tgt.cloud, o));
+      for (int k = 0; k < 4; ++k) runs.push_back(registerPair(src.cloud, tgt.cloud, o, in));
       std::sort(runs.begin(), runs.end(), [](const auto& a, const auto& b) { return a.totalSeconds() < b.totalSeconds(); });
       r = runs[2];
     }
@@ -186,9 +188,9 @@ void suite(const BenchOptions& opt) {
       const bool turntable = kind == 1;
       for (double noise : {1.0, 2.0}) {
         RayScene scene;
-        scene.add(plant.model, turntable);
+        scene.add(plant.model, turntable ? SceneMount::Turntable : SceneMount::Fixed);
         scene.add(makeSurroundings(turntable ? Surroundings::Clutter : Surroundings::Floor,
-                                   plant.model.mesh.bounds().min().z(), uint64_t(p)), false);
+                                   plant.model.mesh.bounds().min().z(), uint64_t(p)), SceneMount::Fixed);
         scene.commit();
         TofSensorModel model;
         model.noise_scale = noise;

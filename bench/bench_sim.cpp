@@ -16,8 +16,8 @@ namespace plantrec::bench {
 void benchSimulator(const BenchOptions& opt) {
   const GeneratedPlant plant = generatePlant(plantSpecies("sugarcane"), 1, 5.0);
   RayScene scene;
-  scene.add(plant.model, false);
-  scene.add(makeSurroundings(Surroundings::Room, plant.model.mesh.bounds().min().z(), 1), false);
+  scene.add(plant.model, SceneMount::Fixed);
+  scene.add(makeSurroundings(Surroundings::Room, plant.model.mesh.bounds().min().z(), 1), SceneMount::Fixed);
   scene.commit();
   const TofSensor sensor{TofSensorModel{}};
   const auto& K = sensor.model().depth;

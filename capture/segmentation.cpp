@@ -114,7 +114,7 @@ PlaneRemovalResult removeDominantPlane(const PointCloud& cloud, double distance,
   pcl::PointIndices inliers;
   pcl::ModelCoefficients coeffs;
   seg.segment(inliers, coeffs);
-  if (inliers.indices.size() < min_share * finite.size() || coeffs.values.size() != 4) return result;
+  if (double(inliers.indices.size()) < min_share * double(finite.size()) || coeffs.values.size() != 4) return result;
   Eigen::Vector4f plane(coeffs.values[0], coeffs.values[1], coeffs.values[2], coeffs.values[3]);
   plane /= plane.head<3>().norm();
   if (plane[3] < 0) plane = -plane;  // the camera (the origin) on the positive side

@@ -52,7 +52,7 @@ cv::Mat keptDepth(const Frame& f, const PointCloud& cloud, const CameraIntrinsic
 
 FixedCameraViews preprocessFixedCameraViews(const std::vector<Frame>& frames, const Scan& scan,
                                             const ViewPreprocessingOptions& options, size_t views,
-                                            const std::function<void(int, int)>& progress, bool find_axis) {
+                                            const std::function<void(int, int)>& progress, TurntableAxisSearch axis_search) {
   FixedCameraViews out;
   out.views.resize(std::min(views, frames.size()));
   std::vector<cv::Mat> kept, moving;
@@ -70,7 +70,7 @@ FixedCameraViews preprocessFixedCameraViews(const std::vector<Frame>& frames, co
     const bool any = cv::countNonZero(frames[i].depth) > 0;
     const PointCloud first = any ? preprocessView(frames[i], scan, first_pass, &report) : PointCloud{};
     if (i < out.views.size()) out.views[i].up = report.up, out.views[i].floor = report.floor;
-    kept.push_back(keptDepth(frames[i], first, scan.depth_intrinsics));  // floor, range, outliers gone
+    kept.push_back(keptDepth(frames[i], first, scan.depth_intrinsics));  // floor and far range gone (outliers stay: see first_pass)
     moving.push_back(kept.back().clone());
     if (progress) progress(int(i) + 1, int(frames.size()));
   }
@@ -84,7 +84,7 @@ FixedCameraViews preprocessFixedCameraViews(const std::vector<Frame>& frames, co
     out.views[i].kept_depth = kept[i];
     out.views[i].moving_depth = keptDepth(f, out.views[i].cloud, scan.depth_intrinsics);
   }
-  if (find_axis && !frames.empty() && out.views[0].up) {
+  if (axis_search == TurntableAxisSearch::FromStaticPoints && !frames.empty() && out.views[0].up) {
     Frame still = frames[0];
     still.depth = kept[0].clone();
     still.depth.setTo(0, moving[0] > 0);

@@ -72,7 +72,7 @@ struct PreprocessedView {
 };
 
 // Views from a fixed camera (a turntable): each frame preprocessed whole first (the floor's
-// normal is its up; floor, far background and outliers go), then what stays in place from
+// normal is its up; floor and far background go), then what stays in place from
 // frame to frame goes (removeStaticBackground on the kept pixels), then the rest is
 // preprocessed again without plane removal — a plane fitted after the floor is gone would be
 // a leaf. The first `views` frames are the views returned; all frames teach the static
@@ -86,8 +86,10 @@ struct FixedCameraViews {
 };
 // `progress(done, total)` after each frame's first pass (the slow part); `find_axis` false
 // skips the axis (0.2-0.3 s).
+enum class TurntableAxisSearch { FromStaticPoints, Later };  // Later: the caller finds it (from the cameras)
 FixedCameraViews preprocessFixedCameraViews(const std::vector<Frame>& frames, const Scan& scan,
                                             const ViewPreprocessingOptions& options, size_t views = SIZE_MAX,
-                                            const std::function<void(int, int)>& progress = {}, bool find_axis = true);
+                                            const std::function<void(int, int)>& progress = {},
+                                            TurntableAxisSearch axis_search = TurntableAxisSearch::FromStaticPoints);
 
 }  // namespace plantrec

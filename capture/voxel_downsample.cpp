@@ -12,8 +12,11 @@
 namespace plantrec {
 namespace {
 
-// 21 bits per axis, offset so that negative voxel coordinates pack too.
-uint64_t voxelKey(const Eigen::Vector3f& p, float inv) {
+// 21 bits per axis, offset (not wrapped as packVoxelKey, capture/flat_hash_index.hpp, is): the
+// downsampled voxels come out in key order, and an offset key orders them as their coordinates
+// (x, then y, then z), which the output's point order — and every result downstream — keeps.
+// Coordinates beyond ±2²⁰ voxels (±2 km at 2 mm) clamp to the edge cells.
+uint64_t sortableVoxelKey(const Eigen::Vector3f& p, float inv) {
   constexpr int64_t kOffset = 1 << 20;
   auto q = [&](float x) { return uint64_t(std::clamp<int64_t>(int64_t(std::floor(x * inv)) + kOffset, 0, (1 << 21) - 1)); };
   return (q(p.x()) << 42) | (q(p.y()) << 21) | q(p.z());
@@ -37,7 +40,7 @@ PointCloud voxelDownsample(const PointCloud& cloud, double voxel_size) {
   std::vector<Sums> sums;
   for (size_t i = 0; i < cloud.size(); ++i) {
     if (!cloud.points[i].allFinite()) continue;
-    const uint64_t key = voxelKey(cloud.points[i], inv);
+    const uint64_t key = sortableVoxelKey(cloud.points[i], inv);
     const uint32_t v = index.insert(key, uint32_t(sums.size()));
     if (v == sums.size()) keys.push_back(key), sums.emplace_back(), sums.back().first = uint32_t(i);
     Sums& s = sums[v];

@@ -30,7 +30,7 @@ void runCloud(CloudArgs& a) {
   if (a.max_depth >= 0) o.max_depth = a.max_depth;
   if (!a.crop.empty()) {
     const auto v = parseNumberList(a.crop, 6, "--crop");
-    o.crop = Eigen::AlignedBox3f(Eigen::Vector3f(v[0], v[1], v[2]), Eigen::Vector3f(v[3], v[4], v[5]));
+    o.crop = Eigen::AlignedBox3f(Eigen::Vector3d(v[0], v[1], v[2]).cast<float>(), Eigen::Vector3d(v[3], v[4], v[5]).cast<float>());
   }
   o.remove_flying_pixels = !a.keep_flying;
   o.remove_outliers = !a.keep_outliers;

@@ -57,7 +57,7 @@ void runInfo(const ScanArgument& arg) {
   }
   if (valid) std::printf("depth range  %.3f-%.3f m measured\n", zmin, zmax);
   else std::printf("depth range  no valid depth in any frame\n");
-  std::printf("valid pixels %.1f %%\n", total ? 100.0 * valid / total : 0.0);
+  std::printf("valid pixels %.1f %%\n", total ? 100.0 * double(valid) / double(total) : 0.0);
   std::printf("known poses  %s\n", scan.hasKnownPoses() ? "yes (poses.txt)" : "no");
   size_t truth = 0;
   for (const auto& f : scan.frames) truth += f.T_world_cam_truth.has_value();

@@ -29,7 +29,7 @@ struct ReconstructArgs {
   // Defaults from the library: one source of truth.
   double voxel = ReconstructionOptions{}.registration.voxel, fine_voxel = ReconstructionOptions{}.registration.fine_voxel,
          tsdf_voxel = TsdfOptions{}.voxel, truncation = TsdfOptions{}.truncation, max_depth = ReconstructionOptions{}.max_depth;
-  uint64_t seed = 1;
+  uint64_t seed = RegistrationOptions{}.seed;
   int mesh_min_views = ReconstructionOptions{}.mesh_min_views;
   double decimate = ReconstructionOptions{}.mesh_decimation_cell;
   bool no_ceiling = false, no_isolate = false, static_background = false, keep_plane = false, no_axis_restore = false, no_floor = false;
@@ -91,7 +91,7 @@ void printReconstructionSummary(const std::string& folder, const Scan& scan, con
       const auto with = std::find_if(rec.disagreeing.begin(), rec.disagreeing.end(), [&](const ViewDisagreement& d) {
         return d.view == e.edge.source || d.view == e.edge.target;
       });
-      std::printf("    rejected     %d -> %d%s%s\n", e.edge.source, e.edge.target, e.injected ? " (injected)" : "",
+      std::printf("    rejected     %d -> %d%s%s\n", e.edge.source, e.edge.target, e.origin == EdgeOrigin::Given ? " (given)" : "",
                   with == rec.disagreeing.end() ? "" : (" (with view " + std::to_string(with->view) + ", left out)").c_str());
     }
   if (rec.diagnosis.neighbour_angle_deg)
@@ -211,7 +211,7 @@ void runReconstruct(const ReconstructArgs& a) {
   const std::optional<TriangleMesh> gt_mesh = truth.empty() ? std::nullopt : truthMesh(scan.groundtruth_dir);
   const bool with_ceiling = gt_mesh && !a.no_ceiling;
   const auto start = std::chrono::steady_clock::now();
-  const Reconstruction rec = reconstructScan(scan, o, {}, with_ceiling ? &truth : nullptr);
+  const Reconstruction rec = reconstructScan(scan, o, ReconstructionInputs{{}, with_ceiling ? std::optional(truth) : std::nullopt});
   const double reconstruction_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (terminal && !quiet()) std::fprintf(stderr, "\n");
   const std::optional<ReconstructionEvaluation> ev = evaluate(rec, truth, gt_mesh ? &*gt_mesh : nullptr);

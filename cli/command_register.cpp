@@ -10,6 +10,7 @@
 #include "capture/trajectory.hpp"
 #include "capture/view_preprocessing.hpp"
 #include "cli/commands.hpp"
+#include "fuse/pair_preparation.hpp"
 #include "fuse/reconstruction.hpp"
 #include "eval/pose_error.hpp"
 #include "register/registration.hpp"
@@ -24,7 +25,7 @@ struct RegisterArgs {
   double voxel = RegistrationOptions{}.voxel, fine_voxel = RegistrationOptions{}.fine_voxel,
          max_depth = ReconstructionOptions{}.max_depth;  // defaults from the library
   bool json = false, keep_plane = false, central_cluster = false, isolate_plant = false, static_background = false;
-  uint64_t seed = 1;
+  uint64_t seed = RegistrationOptions{}.seed;
 };
 
 Eigen::Isometry3d parseInit(const std::string& text) {
@@ -63,6 +64,7 @@ nlohmann::json resultJson(const RegistrationResult& r, const std::optional<PoseE
   j["free_space_violation"] = r.free_space_violation;
   j["inliers"] = r.inliers;
   j["iterations"] = r.iterations;
+  j["hypothesis"] = r.hypothesis ? nlohmann::json(hypothesisSourceName(*r.hypothesis)) : nlohmann::json();
   j["information"] = info;
   auto& times = j["times"] = nlohmann::json::object();
   for (const auto& t : r.times) times[t.stage] = t.seconds;
@@ -71,115 +73,92 @@ nlohmann::json resultJson(const RegistrationResult& r, const std::optional<PoseE
   return j;
 }
 
+// The central cluster of `--central-cluster`: points within 5 cm of each other belong together
+// (wider than preprocessing's default 2 cm, so that a pot and the leaves above it stay one).
+constexpr double kCentralClusterTolerance = 0.05;  // m
+
+ViewPreprocessingOptions preprocessingOf(const RegisterArgs& a) {
+  ViewPreprocessingOptions p;
+  p.max_depth = a.max_depth;
+  p.remove_plane = !a.keep_plane;
+  p.keep_central_cluster = a.central_cluster;
+  p.isolate_plant = a.isolate_plant;
+  if (a.isolate_plant) p.voxel_size = ReconstructionOptions{}.preprocessing.voxel_size;
+  p.cluster_tolerance = kCentralClusterTolerance;
+  return p;
+}
+
+// The two clouds and what is known of them: two PLY files, or two views of a scan.
+PreparedPair loadPair(const RegisterArgs& a) {
+  if (a.inputs.size() == 2) {
+    if (!a.pair.empty()) throw InputError("--pair goes with a scan folder, not with two PLY files");
+    PreparedPair p;
+    p.source = readPlyCloud(a.inputs[0]);
+    p.target = readPlyCloud(a.inputs[1]);
+    return p;
+  }
+  if (a.inputs.size() != 1) throw InputError("give a scan folder with --pair I J, or two PLY files (source first, then target)");
+  if (a.pair.size() != 2) throw InputError(a.inputs[0] + ": give the views to align with --pair I J");
+  const Scan scan = ScanArgument{a.inputs[0], a.intrinsics}.open();
+  return preparePair(scan, a.pair[0], a.pair[1], preprocessingOf(a),
+                     a.static_background ? PairBackground::RemoveStatic : PairBackground::Keep);
+}
+
+void printResult(const RegisterArgs& a, const PreparedPair& pair, const RegistrationResult& r, const std::optional<PoseError>& err) {
+  std::printf("method        %s (%zu source points, %zu target points)\n", r.method.c_str(), pair.source.size(), pair.target.size());
+  std::printf("T_target_source\n");
+  for (int i = 0; i < 4; ++i)
+    std::printf("  % .6f % .6f % .6f % .6f\n", r.T_target_source(i, 0), r.T_target_source(i, 1), r.T_target_source(i, 2),
+                r.T_target_source(i, 3));
+  std::printf("verdict       %s%s%s\n", verdictName(r.verdict), r.reason.empty() ? "" : ": ", r.reason.c_str());
+  std::printf("inlier ratio  %.3f of the overlap (%zu inliers), overlap %.3f, RMSE %.2f mm, normals agree %.2f\n",
+              r.inlier_ratio, r.inliers, r.overlap, 1000 * r.inlier_rmse, r.normal_agreement);
+  if (r.hypothesis) std::printf("refined from  %s\n", hypothesisSourceName(*r.hypothesis));
+  if (const auto& axis = pair.inputs.turntable_axis)
+    std::printf("turntable     axis through (%.3f, %.3f, %.3f) m, from a circle of radius %.3f m (%zu static points, rms %.1f mm)\n",
+                axis->point.x(), axis->point.y(), axis->point.z(), axis->radius, axis->support, 1e3 * axis->rms);
+  else if (a.static_background)
+    std::printf("turntable     no axis found in the static points (no pot rim or disc edge seen)\n");
+  if (r.free_space_violation >= 0) std::printf("free space    %.3f of the moved source seen through by the target camera\n", r.free_space_violation);
+  if (r.turn_sharpness)
+    std::printf("turn          %.2f of the inliers lost under a %.0f deg turn about the vertical\n", *r.turn_sharpness,
+                QualityOptions{}.turn_probe_deg);
+  std::printf("time          %.3f s (", r.totalSeconds());
+  for (size_t i = 0; i < r.times.size(); ++i) std::printf("%s%s %.3f", i ? ", " : "", r.times[i].stage.c_str(), r.times[i].seconds);
+  std::printf(")\n");
+  if (err) std::printf("ground truth  rotation error %.3f deg, translation error %.2f mm\n", err->rotation_deg, err->translation_mm);
+}
+
+void writeOutputs(const RegisterArgs& a, OutputFolder& out, const PreparedPair& pair, const RegistrationResult& r,
+                  const std::optional<PoseError>& err) {
+  PointCloud moved = pair.source;
+  moved.transform(r.T_target_source);
+  const char* frame = "the target's camera (x right, y down, z forward)";
+  writePlyCloud(out.path() / "source_aligned.ply", moved, frame);
+  writePlyCloud(out.path() / "target.ply", pair.target, frame);
+  writeFileAtomic(out.path() / "registration.json", resultJson(r, err).dump(2) + "\n");
+  out.commit();
+  if (!a.json) std::printf("wrote         %s/{source_aligned,target}.ply, registration.json\n", a.output.c_str());
+}
+
 void runRegister(const RegisterArgs& a) {
-  PointCloud source, target;
-  std::optional<Eigen::Isometry3d> truth;
-  std::optional<TargetView> target_view;
-  std::optional<Eigen::Vector3d> source_up, target_up;
-  std::optional<TurntableAxis> turntable_axis;
   for (const auto& in : a.inputs)
     if (!a.output.empty()) refuseOutputOverInput(a.output, in);
   std::optional<OutputFolder> out_folder;
   if (!a.output.empty()) out_folder.emplace(a.output, "registration.json");
-  if (a.inputs.size() == 2) {
-    if (!a.pair.empty()) throw InputError("--pair goes with a scan folder, not with two PLY files");
-    source = readPlyCloud(a.inputs[0]);
-    target = readPlyCloud(a.inputs[1]);
-  } else if (a.inputs.size() == 1) {
-    if (a.pair.size() != 2) throw InputError(a.inputs[0] + ": give the views to align with --pair I J");
-    if (a.pair[0] == a.pair[1]) throw InputError(a.inputs[0] + ": --pair needs two different views (got " +
-                                                         std::to_string(a.pair[0]) + " twice)");
-    ScanArgument sa{a.inputs[0], a.intrinsics};
-    const Scan scan = sa.open();
-    ViewPreprocessingOptions p;
-    p.max_depth = a.max_depth;
-    p.remove_plane = !a.keep_plane;
-    p.keep_central_cluster = a.central_cluster;
-    p.isolate_plant = a.isolate_plant;
-    if (a.isolate_plant) p.voxel_size = ReconstructionOptions{}.preprocessing.voxel_size;
-    p.cluster_tolerance = 0.05;
-    std::vector<Frame> frames;
-    for (int k = 0; k < 2; ++k) {
-      const int i = a.pair[size_t(k)];
-      if (i < 0 || size_t(i) >= scan.frames.size())
-        throw InputError(a.inputs[0] + ": frame " + std::to_string(i) + " does not exist (" +
-                                 std::to_string(scan.frames.size()) + " frames)");
-      frames.push_back(loadFrame(scan, size_t(i)));
-    }
-    if (a.static_background) {
-      // The static background is learnt from up to 12 frames of the scan, not from the pair alone.
-      std::vector<Frame> all = frames;
-      const size_t n = scan.frames.size(), step = std::max<size_t>(1, n / 12);
-      for (size_t i = 0; i < n; i += step)
-        if (int(i) != a.pair[0] && int(i) != a.pair[1]) all.push_back(loadFrame(scan, i));
-      const auto fixed = preprocessFixedCameraViews(all, scan, p, 2);
-      const auto& views = fixed.views;
-      turntable_axis = fixed.axis;
-      source = views[0].cloud, target = views[1].cloud;
-      if (views[0].up) source_up = views[0].up->cast<double>();
-      if (views[1].up) target_up = views[1].up->cast<double>();
-    } else {
-      for (int k = 0; k < 2; ++k) {
-        ViewPreprocessingReport report;
-        (k == 0 ? source : target) = preprocessView(frames[size_t(k)], scan, p, &report);
-        if (report.up) (k == 0 ? source_up : target_up) = report.up->cast<double>();
-      }
-    }
-    const auto& fs = scan.frames[size_t(a.pair[0])];
-    const auto& ft = scan.frames[size_t(a.pair[1])];
-    if (fs.T_world_cam_truth && ft.T_world_cam_truth) truth = ft.T_world_cam_truth->inverse() * *fs.T_world_cam_truth;
-    const Frame target_frame = loadFrame(scan, size_t(a.pair[1]));  // unmasked: the free-space test needs all it saw
-    target_view = TargetView{scan.depth_intrinsics, target_frame.depth, target_frame.depth_scale};
-  } else {
-    throw InputError("give a scan folder with --pair I J, or two PLY files (source first, then target)");
-  }
+  PreparedPair pair = loadPair(a);
   RegistrationOptions o;
   o.method = registrationMethodFromName(a.method);
   o.voxel = a.voxel;
   o.fine_voxel = a.fine_voxel;
   o.seed = a.seed;
-  o.target_view = target_view;
-  o.source_up = source_up;
-  o.target_up = target_up;
-  o.turntable_axis = turntable_axis;
-  if (!a.init.empty()) o.initial_guess = parseInit(a.init);
-  const RegistrationResult r = registerPair(source, target, o);
+  if (!a.init.empty()) pair.inputs.initial_guess = parseInit(a.init);
+  const RegistrationResult r = registerPair(pair.source, pair.target, o, pair.inputs);
   std::optional<PoseError> err;
-  if (truth) err = poseError(r.T_target_source, *truth);
-  if (a.json) {
-    std::cout << resultJson(r, err).dump(2) << "\n";
-  } else {
-    std::printf("method        %s (%zu source points, %zu target points)\n", r.method.c_str(), source.size(), target.size());
-    std::printf("T_target_source\n");
-    for (int i = 0; i < 4; ++i)
-      std::printf("  % .6f % .6f % .6f % .6f\n", r.T_target_source(i, 0), r.T_target_source(i, 1), r.T_target_source(i, 2),
-                  r.T_target_source(i, 3));
-    std::printf("verdict       %s%s%s\n", verdictName(r.verdict), r.reason.empty() ? "" : ": ", r.reason.c_str());
-    std::printf("inlier ratio  %.3f of the overlap (%zu inliers), overlap %.3f, RMSE %.2f mm, normals agree %.2f\n",
-                r.inlier_ratio, r.inliers, r.overlap, 1000 * r.inlier_rmse, r.normal_agreement);
-    if (turntable_axis)
-      std::printf("turntable     axis through (%.3f, %.3f, %.3f) m, from a circle of radius %.3f m (%zu static points, rms %.1f mm)\n",
-                  turntable_axis->point.x(), turntable_axis->point.y(), turntable_axis->point.z(), turntable_axis->radius,
-                  turntable_axis->support, 1e3 * turntable_axis->rms);
-    else if (a.static_background)
-      std::printf("turntable     no axis found in the static points (no pot rim or disc edge seen)\n");
-    if (r.free_space_violation >= 0) std::printf("free space    %.3f of the moved source seen through by the target camera\n", r.free_space_violation);
-    if (r.turn_sharpness) std::printf("turn          %.2f of the inliers lost under a 10 deg turn about the vertical\n", *r.turn_sharpness);
-    std::printf("time          %.3f s (", r.totalSeconds());
-    for (size_t i = 0; i < r.times.size(); ++i)
-      std::printf("%s%s %.3f", i ? ", " : "", r.times[i].stage.c_str(), r.times[i].seconds);
-    std::printf(")\n");
-    if (err) std::printf("ground truth  rotation error %.3f deg, translation error %.2f mm\n", err->rotation_deg, err->translation_mm);
-  }
-  if (!a.output.empty()) {
-    PointCloud moved = source;
-    moved.transform(r.T_target_source);
-    writePlyCloud(out_folder->path() / "source_aligned.ply", moved, "the target's camera (x right, y down, z forward)");
-    writePlyCloud(out_folder->path() / "target.ply", target, "the target's camera (x right, y down, z forward)");
-    writeFileAtomic(out_folder->path() / "registration.json", resultJson(r, err).dump(2) + "\n");
-    out_folder->commit();
-    if (!a.json) std::printf("wrote         %s/{source_aligned,target}.ply, registration.json\n", a.output.c_str());
-  }
+  if (pair.truth) err = poseError(r.T_target_source, *pair.truth);
+  if (a.json) std::cout << resultJson(r, err).dump(2) << "\n";
+  else printResult(a, pair, r, err);
+  if (out_folder) writeOutputs(a, *out_folder, pair, r, err);
   if (r.verdict == Verdict::Failed) throw NoResultError("registration failed: " + r.reason);
 }
 

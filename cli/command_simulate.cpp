@@ -15,9 +15,11 @@ namespace {
 
 struct SimulateArgs {
   std::string plant, species = "sugarcane", sensor, scene = "floor", output, rings = "0.6,1.2";
-  uint64_t seed = 1, plant_seed = 1;
-  int views = 12, turntable = 0;
-  double radius = 1.4, look_at = 0.45, camera_height = 0.8, jitter_position = 0, jitter_aim = 0;
+  // Defaults from the library: one source of truth.
+  uint64_t seed = ScanSimulationOptions{}.seed, plant_seed = 1;
+  int views = OrbitPlan{}.views_per_ring, turntable = 0;
+  double radius = OrbitPlan{}.radius, look_at = OrbitPlan{}.look_at.z(), camera_height = TurntablePlan{}.height,
+         jitter_position = OrbitPlan{}.jitter_position, jitter_aim = OrbitPlan{}.jitter_aim_deg;
   double noise_scale = -1, multipath = -1;
   std::string ambient, up, units;
   bool registered = false, known_poses = false, no_mixed = false;

@@ -43,13 +43,13 @@ ModelError modelError(const PointCloud& model_in, const TriangleMesh& truth, con
   double mp = 0, mr = 0;
   for (float x : dp) mp += x;
   for (float x : dr) mr += x;
-  out.chamfer_mm = 1000.0 * 0.5 * (mp / dp.size() + mr / dr.size());
+  out.chamfer_mm = 1000.0 * 0.5 * (mp / double(dp.size()) + mr / double(dr.size()));
   for (double t : taus) {
     const float tau = float(t / 1000.0);
     size_t p = 0, r = 0;
     for (float x : dp) p += x < tau;
     for (float x : dr) r += x < tau;
-    FScore s{t, double(p) / dp.size(), double(r) / dr.size(), 0};
+    FScore s{t, double(p) / double(dp.size()), double(r) / double(dr.size()), 0};
     s.f = s.precision + s.recall > 0 ? 2 * s.precision * s.recall / (s.precision + s.recall) : 0;
     out.scores.push_back(s);
   }

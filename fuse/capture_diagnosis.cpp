@@ -49,7 +49,7 @@ std::string whyLeftOut(const Reconstruction& rec, int g) {
 const ReconstructionEdge* neighbourPair(const Reconstruction& rec, int i) {
   for (const auto* list : {&rec.edges, &rec.rejected})
     for (const auto& e : *list)
-      if (!e.edge.loop_closure && !e.injected && e.edge.source == i && e.edge.target == i - 1) return &e;
+      if (!e.edge.loop_closure && e.origin == EdgeOrigin::Registered && e.edge.source == i && e.edge.target == i - 1) return &e;
   return nullptr;
 }
 

@@ -6,7 +6,7 @@
 
 #include "capture/input_error.hpp"
 #include "fuse/view_preparation.hpp"
-#include "register/stage_clock.hpp"
+#include "capture/stage_clock.hpp"
 
 namespace plantrec {
 
@@ -54,18 +54,19 @@ bool surroundingsMoved(const RegistrationResult& plant) {
 // are assessed at the result: when the plant moved against what stood near it (a turntable read
 // as an orbit, a pot turned by hand), every view's surroundings are dropped and the pair is
 // registered on the plants alone.
-RegistrationResult registerViewPair(PreparedScan& ps, size_t src, size_t tgt, const RegistrationOptions& ro, Reconstruction& rec) {
+RegistrationResult registerViewPair(PreparedScan& ps, size_t src, size_t tgt, const RegistrationOptions& ro,
+                                    const RegistrationInputs& in, Reconstruction& rec) {
   const PreparedView &s = ps.views[src], &t = ps.views[tgt];
   const bool on_surroundings = !s.surroundings.empty() || !t.surroundings.empty();
-  const RegistrationResult r = registerPair(detail::registrationCloud(s), detail::registrationCloud(t), ro);
+  const RegistrationResult r = registerPair(detail::registrationCloud(s), detail::registrationCloud(t), ro, in);
   if (!on_surroundings) return r;
   RegistrationResult plant = r;  // the plants as preprocessed (on the fine grid, with normals): no second grid
-  assessAlignment(s.cloud, t.cloud, ro.quality, plant, ro.target_view ? &*ro.target_view : nullptr);
+  assessAlignment(s.cloud, t.cloud, ro.quality, plant, in.target_view ? &*in.target_view : nullptr);
   if (!surroundingsMoved(plant)) return r;
   for (auto& v : ps.views) v.surroundings = PointCloud{};
   rec.warnings.push_back("views " + std::to_string(src) + " and " + std::to_string(tgt) +
                          ": the plant moved against what stands near it (a turntable?): pairs registered on the plant alone");
-  return registerPair(s.cloud, t.cloud, ro);
+  return registerPair(s.cloud, t.cloud, ro, in);
 }
 
 // What the pair registrations of one scan share: each pair's options, and where its result goes.
@@ -76,19 +77,20 @@ struct ScanRegistration {
   Reconstruction& rec;
 
   RegistrationResult registerViews(size_t src, size_t tgt, const std::optional<Eigen::Isometry3d>& guess) {
-    RegistrationOptions ro = o.registration;
-    ro.initial_guess = guess;
-    ro.source_up = ps.views[src].up;
-    ro.target_up = ps.views[tgt].up;
-    ro.target_view = TargetView{scan.depth_intrinsics, ps.views[tgt].raw_depth, scan.depth_scale};
-    return registerViewPair(ps, src, tgt, ro, rec);
+    RegistrationInputs in;
+    in.initial_guess = guess;
+    in.source_up = ps.views[src].up;
+    in.target_up = ps.views[tgt].up;
+    in.target_view = TargetView{scan.depth_intrinsics, ps.views[tgt].raw_depth, scan.depth_scale};
+    return registerViewPair(ps, src, tgt, o.registration, in, rec);
   }
   // Ok edges, and edges uncertain only through what noise lowers (fewer coinciding points,
   // noisier normals) while the free-space and overlap checks passed, go to the pose graph (which
   // still prunes the wrong ones); the others are kept as rejected. Returns whether it was an edge.
-  bool record(size_t src, size_t tgt, const RegistrationResult& r, bool loop) {
+  enum class Pair { Odometry, LoopClosure };
+  bool record(size_t src, size_t tgt, const RegistrationResult& r, Pair pair) {
     ReconstructionEdge e;
-    e.edge.source = int(src), e.edge.target = int(tgt), e.edge.loop_closure = loop;
+    e.edge.source = int(src), e.edge.target = int(tgt), e.edge.loop_closure = pair == Pair::LoopClosure;
     e.pairwise = r;
     const bool usable = r.verdict == Verdict::Ok || uncertainOnlyThroughNoise(r);
     if (!usable) {
@@ -119,7 +121,7 @@ Odometry runOdometry(ScanRegistration& sr, const Progress& progress) {
   std::optional<Eigen::Isometry3d> step;
   for (size_t i = 1; i < n; ++i) {
     const RegistrationResult r = sr.registerViews(i, i - 1, step);
-    if (sr.record(i, i - 1, r, false)) {
+    if (sr.record(i, i - 1, r, ScanRegistration::Pair::Odometry)) {
       od.chain[i] = od.chain[i - 1];
       step = r.T_target_source;
     } else {
@@ -157,14 +159,14 @@ constexpr int kViewCheckRounds = 2;
 // The pose graph over the edges between views not `left_out` (their floors left out too); the
 // results per edge of `all`, a left-out view's edges not kept.
 PoseGraphResult solveWithout(const std::vector<Eigen::Isometry3d>& T, const std::vector<ReconstructionEdge>& all,
-                             const std::vector<bool>& left_out, PoseGraphOptions go) {
+                             const std::vector<bool>& left_out, PoseGraphInputs gi, const PoseGraphOptions& go) {
   std::vector<PoseGraphEdge> edges;
   std::vector<size_t> index;
   for (size_t e = 0; e < all.size(); ++e)
     if (!left_out[size_t(all[e].edge.source)] && !left_out[size_t(all[e].edge.target)]) edges.push_back(all[e].edge), index.push_back(e);
-  for (size_t i = 0; i < go.floor_planes.size() && i < left_out.size(); ++i)
-    if (left_out[i]) go.floor_planes[i].reset();
-  const PoseGraphResult g = optimizePoseGraph(T, edges, go);
+  for (size_t i = 0; i < gi.floor_planes.size() && i < left_out.size(); ++i)
+    if (left_out[i]) gi.floor_planes[i].reset();
+  const PoseGraphResult g = optimizePoseGraph(T, edges, gi, go);
   PoseGraphResult out = g;
   out.edge_kept.assign(all.size(), false);
   out.edge_rotation_error_deg.assign(all.size(), 0.0);
@@ -209,7 +211,7 @@ void takeSolution(const PoseGraphResult& g, const Scan& scan, Reconstruction& re
 // The views placed: the pose graph, the multiview refinement, then each view against its
 // overlapping neighbours' depth (fuse/view_consistency.hpp); a view they contradict is left out
 // and the graph solved again without its edges.
-void placeViews(const std::vector<Eigen::Isometry3d>& T, const PreparedScan& ps, const Scan& scan, const PoseGraphOptions& go,
+void placeViews(const std::vector<Eigen::Isometry3d>& T, const PreparedScan& ps, const Scan& scan, const PoseGraphInputs& gi,
                 const ReconstructionOptions& o, Reconstruction& rec, StageClock& clock) {
   std::vector<bool> left_out(T.size(), false);
   std::vector<const PointCloud*> clouds;
@@ -217,7 +219,7 @@ void placeViews(const std::vector<Eigen::Isometry3d>& T, const PreparedScan& ps,
   for (const auto& v : ps.views) clouds.push_back(&v.cloud), depth.push_back(TargetView{scan.depth_intrinsics, v.raw_depth, scan.depth_scale});
   int not_applied = 0;
   for (int round = 0;; ++round) {
-    takeSolution(solveWithout(T, rec.edges, left_out, go), scan, rec);
+    takeSolution(solveWithout(T, rec.edges, left_out, gi, o.pose_graph), scan, rec);
     clock.lap("pose graph");
     if (o.refinement.rounds > 0) not_applied = refineViews(ps, scan, o, rec), clock.lap("multiview refinement");
     // Not for a turntable: measured on the bench's 24-step clutter scan, two views within 0.09° /
@@ -235,8 +237,8 @@ void placeViews(const std::vector<Eigen::Isometry3d>& T, const PreparedScan& ps,
 
 }  // namespace
 
-Reconstruction reconstructScan(const Scan& scan, const ReconstructionOptions& o, const std::vector<PoseGraphEdge>& extra,
-                               const std::vector<Eigen::Isometry3d>* ceiling_poses) {
+Reconstruction reconstructScan(const Scan& scan, const ReconstructionOptions& o, const ReconstructionInputs& in) {
+  const std::vector<Eigen::Isometry3d>* ceiling_poses = in.ceiling_poses ? &*in.ceiling_poses : nullptr;
   const size_t n = scan.frames.size();
   if (n < 2) throw InputError(scan.root.string() + ": a reconstruction needs at least two frames (the scan has " +
                                       std::to_string(n) + ")");
@@ -260,30 +262,30 @@ Reconstruction reconstructScan(const Scan& scan, const ReconstructionOptions& o,
   const auto candidates = loopClosureCandidates(odometry, o);
   for (size_t c = 0; c < candidates.size(); ++c) {
     const auto [i, j] = candidates[c];
-    sr.record(i, j, sr.registerViews(i, j, Eigen::Isometry3d(odometry.T[j].inverse() * odometry.T[i])), true);
+    sr.record(i, j, sr.registerViews(i, j, Eigen::Isometry3d(odometry.T[j].inverse() * odometry.T[i])), ScanRegistration::Pair::LoopClosure);
     progress("loop candidates", int(c) + 1, int(candidates.size()));  // tried; the summary counts those kept
   }
-  for (const auto& e : extra) {
+  for (const auto& e : in.given_edges) {
     ReconstructionEdge re;
     re.edge = e;
-    re.injected = true;
+    re.origin = EdgeOrigin::Given;
     rec.edges.push_back(re);
   }
   std::vector<Eigen::Isometry3d> T = odometry.T;
   clock.lap("loop closures");
 
   // 4. The pose graph, the multiview refinement, and the views checked against their neighbours.
-  PoseGraphOptions go;
+  PoseGraphInputs gi;
   // A turntable's camera does not move against its floor: no floor in its pose graph.
   if (o.floor_constraints && !ps.turntable)
-    for (const auto& v : views) go.floor_planes.push_back(v.floor);
+    for (const auto& v : views) gi.floor_planes.push_back(v.floor);
   if (scan.hasKnownPoses()) {
-    for (const auto& f : scan.frames) go.priors.push_back(f.T_world_cam_known);
+    for (const auto& f : scan.frames) gi.priors.push_back(f.T_world_cam_known);
     for (size_t i = 0; i < n; ++i) T[i] = *scan.frames[i].T_world_cam_known;
   }
   rec.registered_on_surroundings =
       std::any_of(views.begin(), views.end(), [](const PreparedView& v) { return !v.surroundings.empty(); });
-  placeViews(T, ps, scan, go, o, rec, clock);
+  placeViews(T, ps, scan, gi, o, rec, clock);
   for (auto& v : views) v.surroundings = PointCloud{};  // registered: only the plant is fused
 
   // 5. Fusion of the registered views (turntable: with what is round about the axis).

@@ -33,8 +33,8 @@ struct ReconstructionOptions {
     // 0.01–0.1° with its surroundings. Not for turntables (their background does not turn).
     preprocessing.keep_surroundings = true;
     // Finer than a single pair's default (4 mm): the rotation error of a view moves the plant
-    // by error × distance, and the pairwise errors carry a bias that grows with the grid (see
-    // the note of issue 5). Bench fuse, fine voxel 3 / 2 mm: ATE 0.70 / 0.53 mm (2x12 orbit),
+    // by error × distance, and the pairwise errors carry a bias that grows with the grid.
+    // Bench fuse, fine voxel 3 / 2 mm: ATE 0.70 / 0.53 mm (2x12 orbit),
     // 1.31 / 1.13 mm (2x noise; cloud F@5mm 0.915 / 0.922, ceiling 0.947), turntable 0.61 /
     // 0.55 mm; 2 mm costs +0.5 to +1.2 s per 24 views.
     registration.fine_voxel = 0.002;
@@ -62,6 +62,7 @@ struct ReconstructionOptions {
   // Bench fuse, 2x noise: F@5mm 0.922 -> 0.941 (ceiling 0.947). Orbit scans; a turntable's
   // camera does not move against its floor.
   bool floor_constraints = true;
+  PoseGraphOptions pose_graph;  // the solver, its pruning, the floor's weights
   // After the pose graph, each view against the overlapping others (fuse/view_consistency.hpp):
   // a view they contradict is left out and the graph solved again without its edges. Orbit scans
   // only (reconstruction.cpp says why not a turntable).
@@ -82,11 +83,16 @@ struct ReconstructionOptions {
   std::function<void(const std::string& stage, int done, int total)> progress;
 };
 
+// Where a pose-graph edge came from: a pairwise registration of the scan's views, or the caller
+// (ReconstructionInputs::given_edges: a relative pose known otherwise — a manual alignment, or
+// in the tests a wrong edge the graph must survive).
+enum class EdgeOrigin { Registered, Given };
+
 struct ReconstructionEdge {
   PoseGraphEdge edge;
-  RegistrationResult pairwise;
+  RegistrationResult pairwise;       // empty for given edges
   bool kept = false;                 // by the pose graph
-  bool injected = false;             // added by a caller (tests), not measured
+  EdgeOrigin origin = EdgeOrigin::Registered;
 };
 
 // The same fusion on given poses (the ground truth): what the sensor and the views allow.
@@ -109,6 +115,9 @@ struct Reconstruction {
   std::vector<std::vector<int>> components;
   int floor_views = 0;                         // registered views whose floor plane the pose graph used
   bool turntable = false;
+  // Turntable scans: the static pixels about the axis brought back for the fusion
+  // (ReconstructionOptions::restore_axis); empty when no axis was found or none was looked for.
+  std::optional<size_t> axis_pixels_restored;
   // Pairs were registered on the plant with what stood near it (ReconstructionOptions'
   // preprocessing.keep_surroundings) — false for turntables, and when the plant moved against it.
   bool registered_on_surroundings = false;
@@ -123,14 +132,17 @@ struct Reconstruction {
   std::vector<std::string> warnings;
 };
 
+// What a reconstruction may be given besides its scan.
+struct ReconstructionInputs {
+  std::vector<PoseGraphEdge> given_edges;  // added to the registered ones (EdgeOrigin::Given)
+  // One pose per frame (e.g. the truth): the views, once preprocessed, are fused on them too
+  // (Reconstruction::ceiling) — as fuseWithPoses, without preprocessing them again.
+  std::optional<std::vector<Eigen::Isometry3d>> ceiling_poses;
+};
+
 // Throws std::runtime_error with the scan's name for a scan that cannot be reconstructed (one
-// frame, no depth in any frame). `extra_edges` are added to the measured ones (for tests that
-// inject a wrong edge). With `ceiling_poses` (one per frame, e.g. the truth) the views, once
-// preprocessed, are fused on them too (Reconstruction::ceiling): as fuseWithPoses, without
-// preprocessing them again.
-Reconstruction reconstructScan(const Scan& scan, const ReconstructionOptions& options,
-                               const std::vector<PoseGraphEdge>& extra_edges = {},
-                               const std::vector<Eigen::Isometry3d>* ceiling_poses = nullptr);
+// frame, no depth in any frame), std::invalid_argument for ceiling poses not one per frame.
+Reconstruction reconstructScan(const Scan& scan, const ReconstructionOptions& options, const ReconstructionInputs& inputs = {});
 
 // The same preprocessing and fusion with given poses (e.g. the ground truth: the ceiling that
 // the sensor allows); no registration.

@@ -12,15 +12,17 @@ namespace {
 
 // Pairwise registrations: the pose graph's edges (`graph`: with `kept`) or the pairs rejected
 // before it.
-nlohmann::json edgesJson(const std::vector<ReconstructionEdge>& list, bool graph) {
+enum class EdgeList { PoseGraph, Rejected };
+nlohmann::json edgesJson(const std::vector<ReconstructionEdge>& list, EdgeList which) {
+  const bool graph = which == EdgeList::PoseGraph;
   auto edges = nlohmann::json::array();
   for (const auto& e : list) {
     nlohmann::json ej{{"source", e.edge.source},
                       {"target", e.edge.target},
                       {"loop_closure", e.edge.loop_closure},
-                      {"verdict", e.injected ? "injected" : verdictName(e.pairwise.verdict)}};
-    if (graph) ej["kept"] = e.kept, ej["injected"] = e.injected;
-    if (!e.injected) {
+                      {"verdict", e.origin == EdgeOrigin::Given ? "given" : verdictName(e.pairwise.verdict)}};
+    if (graph) ej["kept"] = e.kept, ej["given"] = e.origin == EdgeOrigin::Given;
+    if (e.origin == EdgeOrigin::Registered) {
       ej["cause"] = verdictReasonName(e.pairwise.cause);
       ej["reason"] = e.pairwise.reason;
       ej["rotation_deg"] = Eigen::AngleAxisd(e.pairwise.T_target_source.rotation()).angle() * 180 / M_PI;
@@ -87,8 +89,8 @@ nlohmann::json reconstructionReport(const Reconstruction& rec, const Scan& scan)
   j["advice"] = rec.diagnosis.advice;
   auto& times = j["times"] = nlohmann::json::object();
   for (const auto& t : rec.times) times[t.stage] = t.seconds;
-  j["edges"] = edgesJson(rec.edges, true);
-  j["rejected_pairs"] = edgesJson(rec.rejected, false);
+  j["edges"] = edgesJson(rec.edges, EdgeList::PoseGraph);
+  j["rejected_pairs"] = edgesJson(rec.rejected, EdgeList::Rejected);
   j["warnings"] = rec.warnings;
   j["cloud_points"] = rec.cloud.size();
   j["mesh_triangles"] = rec.mesh.triangles.size();

@@ -26,69 +26,74 @@ SurfaceCoverage TsdfVolume::surfaceCoverage() const {
   return c;
 }
 
-TriangleMesh TsdfVolume::extractMesh(int min_views) const {
-  const Impl& s = *impl_;
-  TriangleMesh mesh;
+namespace {
+
+// Marching tetrahedra (Doi & Koide 1991, "An efficient method of triangulating equi-valued
+// surfaces by using tetrahedral cells"): each cube cut into 6 tetrahedra around its 0-6
+// diagonal; a tetrahedron's zero crossing is a triangle (1-3 split) or a quad (2-2 split). No
+// case table and no ambiguous faces, unlike marching cubes.
+constexpr int kCorner[8][3] = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}};
+constexpr int kTetrahedra[6][4] = {{0, 5, 1, 6}, {0, 1, 2, 6}, {0, 2, 3, 6}, {0, 3, 7, 6}, {0, 7, 4, 6}, {0, 4, 5, 6}};
+constexpr float kWeldQuantum = 1e6f;  // 1/m: vertices equal to a micrometre are one
+
+// A cube's corners on one side: signed distances, positions, colours.
+struct Cube {
+  float sd[8];
+  Eigen::Vector3f pos[8], col[8];
+};
+
+// The cube at voxel g when every corner was seen near the surface by min_views views and the
+// surface crosses it.
+bool cubeAt(const TsdfVolume::Impl& s, const Eigen::Vector3i& g, int side, int min_views, Cube& c) {
   const float vox = float(s.o.voxel);
-  // Marching tetrahedra: each cube cut into 6 tetrahedra around its 0-6 diagonal.
-  static const int corner[8][3] = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}};
-  static const int tets[6][4] = {{0, 5, 1, 6}, {0, 1, 2, 6}, {0, 2, 3, 6}, {0, 3, 7, 6}, {0, 7, 4, 6}, {0, 4, 5, 6}};
-  for (int side = 0; side < (s.o.two_sided ? 2 : 1); ++side) {
-    for (const Eigen::Vector3i& b : s.order) {
-      for (int i = 0; i < kVoxels; ++i) {
-        const Eigen::Vector3i g = b * kB + voxelInBlock(i);
-        float sd[8];
-        Eigen::Vector3f pos[8], col[8];
-        bool ok = true;
-        for (int c = 0; c < 8 && ok; ++c) {
-          const Voxel* x = s.voxel(g + Eigen::Vector3i(corner[c][0], corner[c][1], corner[c][2]));
-          if (!x || x->weight[side] == 0.f || x->views[side] < min_views) ok = false;
-          else {
-            sd[c] = x->tsdf[side];
-            pos[c] = ((g + Eigen::Vector3i(corner[c][0], corner[c][1], corner[c][2])).cast<float>() + Eigen::Vector3f::Constant(0.5f)) * vox;
-            col[c] = Eigen::Vector3f(x->rgb[0], x->rgb[1], x->rgb[2]) / 256.f;
-          }
-        }
-        if (!ok) continue;
-        bool pos_any = false, neg_any = false;
-        for (float v : sd) pos_any |= v >= 0, neg_any |= v < 0;
-        if (!pos_any || !neg_any) continue;
-        for (const auto& tet : tets) {
-          std::vector<Eigen::Vector3f> pts, cols;
-          const int* t = tet;
-          for (int a = 0; a < 4; ++a)
-            for (int bb = a + 1; bb < 4; ++bb) {
-              const float sa = sd[t[a]], sb = sd[t[bb]];
-              if ((sa < 0) == (sb < 0)) continue;
-              const float f = sa / (sa - sb);
-              pts.push_back(pos[t[a]] + f * (pos[t[bb]] - pos[t[a]]));
-              cols.push_back(col[t[a]] + f * (col[t[bb]] - col[t[a]]));
-            }
-          if (pts.size() < 3) continue;
-          // Outward (towards free space): along the tetrahedron's sdf gradient.
-          Eigen::Vector3f grad = Eigen::Vector3f::Zero(), centre = Eigen::Vector3f::Zero();
-          for (int a = 0; a < 4; ++a) centre += pos[t[a]] / 4;
-          for (int a = 0; a < 4; ++a) grad += sd[t[a]] * (pos[t[a]] - centre);
-          auto emit = [&](int a, int c, int d) {
-            Eigen::Vector3f n = (pts[size_t(c)] - pts[size_t(a)]).cross(pts[size_t(d)] - pts[size_t(a)]);
-            if (n.dot(grad) < 0) std::swap(c, d);
-            const int base = int(mesh.vertices.size());
-            for (int k : {a, c, d}) {
-              mesh.vertices.push_back(pts[size_t(k)]);
-              const Eigen::Vector3f cc = cols[size_t(k)];
-              mesh.colors.push_back({uint8_t(std::clamp(cc.x(), 0.f, 255.f)), uint8_t(std::clamp(cc.y(), 0.f, 255.f)),
-                                     uint8_t(std::clamp(cc.z(), 0.f, 255.f))});
-            }
-            mesh.triangles.emplace_back(base, base + 1, base + 2);
-          };
-          emit(0, 1, 2);
-          if (pts.size() == 4) emit(1, 3, 2);  // the quad of a 2-2 split: edges (01,02,03,12,13,23) order
-        }
-      }
-    }
+  bool pos_any = false, neg_any = false;
+  for (int k = 0; k < 8; ++k) {
+    const Eigen::Vector3i at = g + Eigen::Vector3i(kCorner[k][0], kCorner[k][1], kCorner[k][2]);
+    const Voxel* x = s.voxel(at);
+    if (!x || x->weight[side] == 0.f || x->views[side] < min_views) return false;
+    c.sd[k] = x->tsdf[side];
+    c.pos[k] = (at.cast<float>() + Eigen::Vector3f::Constant(0.5f)) * vox;
+    c.col[k] = Eigen::Vector3f(x->rgb[0], x->rgb[1], x->rgb[2]) / 256.f;
+    pos_any |= c.sd[k] >= 0, neg_any |= c.sd[k] < 0;
   }
-  // Welding: the tetrahedra emit each crossing once per triangle; merge equal vertices
-  // (quantised to a micrometre) so the mesh is connected and a third of the size.
+  return pos_any && neg_any;
+}
+
+// The zero crossing of one tetrahedron into `mesh` (unwelded), facing free space.
+void emitTetrahedron(const Cube& c, const int* t, TriangleMesh& mesh) {
+  std::vector<Eigen::Vector3f> pts, cols;
+  for (int a = 0; a < 4; ++a)
+    for (int b = a + 1; b < 4; ++b) {
+      const float sa = c.sd[t[a]], sb = c.sd[t[b]];
+      if ((sa < 0) == (sb < 0)) continue;
+      const float f = sa / (sa - sb);
+      pts.push_back(c.pos[t[a]] + f * (c.pos[t[b]] - c.pos[t[a]]));
+      cols.push_back(c.col[t[a]] + f * (c.col[t[b]] - c.col[t[a]]));
+    }
+  if (pts.size() < 3) return;
+  // Outward (towards free space): along the tetrahedron's sdf gradient.
+  Eigen::Vector3f grad = Eigen::Vector3f::Zero(), centre = Eigen::Vector3f::Zero();
+  for (int a = 0; a < 4; ++a) centre += c.pos[t[a]] / 4;
+  for (int a = 0; a < 4; ++a) grad += c.sd[t[a]] * (c.pos[t[a]] - centre);
+  auto emit = [&](int a, int b, int d) {
+    const Eigen::Vector3f n = (pts[size_t(b)] - pts[size_t(a)]).cross(pts[size_t(d)] - pts[size_t(a)]);
+    if (n.dot(grad) < 0) std::swap(b, d);
+    const int base = int(mesh.vertices.size());
+    for (int k : {a, b, d}) {
+      mesh.vertices.push_back(pts[size_t(k)]);
+      const Eigen::Vector3f cc = cols[size_t(k)];
+      mesh.colors.push_back({uint8_t(std::clamp(cc.x(), 0.f, 255.f)), uint8_t(std::clamp(cc.y(), 0.f, 255.f)),
+                             uint8_t(std::clamp(cc.z(), 0.f, 255.f))});
+    }
+    mesh.triangles.emplace_back(base, base + 1, base + 2);
+  };
+  emit(0, 1, 2);
+  if (pts.size() == 4) emit(1, 3, 2);  // the quad of a 2-2 split: edges (01,02,03,12,13,23) order
+}
+
+// Welding: the tetrahedra emit each crossing once per triangle; equal vertices (quantised by
+// kWeldQuantum) merge, so the mesh is connected and a third of the size.
+TriangleMesh weld(const TriangleMesh& mesh) {
   struct QuantisedHash {
     size_t operator()(const Eigen::Vector3i& q) const {
       return size_t(uint32_t(q.x())) * 73856093u ^ size_t(uint32_t(q.y())) * 19349663u ^ size_t(uint32_t(q.z())) * 83492791u;
@@ -98,7 +103,7 @@ TriangleMesh TsdfVolume::extractMesh(int min_views) const {
   TriangleMesh welded;
   std::vector<int> remap(mesh.vertices.size());
   for (size_t i = 0; i < mesh.vertices.size(); ++i) {
-    const Eigen::Vector3i q = (mesh.vertices[i] * 1e6f).array().round().cast<int>();
+    const Eigen::Vector3i q = (mesh.vertices[i] * kWeldQuantum).array().round().cast<int>();
     auto [it, fresh] = index.emplace(q, int(welded.vertices.size()));
     if (fresh) welded.vertices.push_back(mesh.vertices[i]), welded.colors.push_back(mesh.colors[i]);
     remap[i] = it->second;
@@ -109,6 +114,20 @@ TriangleMesh TsdfVolume::extractMesh(int min_views) const {
   }
   welded.computeVertexNormals();
   return welded;
+}
+
+}  // namespace
+
+TriangleMesh TsdfVolume::extractMesh(int min_views) const {
+  const Impl& s = *impl_;
+  TriangleMesh mesh;
+  Cube c;
+  for (int side = 0; side < (s.o.two_sided ? 2 : 1); ++side)
+    for (const Eigen::Vector3i& b : s.order)
+      for (int i = 0; i < kVoxels; ++i)
+        if (cubeAt(s, b * kB + voxelInBlock(i), side, min_views, c))
+          for (const auto& tet : kTetrahedra) emitTetrahedron(c, tet, mesh);
+  return weld(mesh);
 }
 
 }  // namespace plantrec

@@ -100,9 +100,10 @@ struct VoxelProjector {
   }
 };
 
-// One measurement into a voxel: the running weighted means of t = min(1, sdf / trunc) (weights
-// w = 1/d²) and of the colour within the band, on the side its first view set: two-sided, a thin
-// leaf seen from the back does not cancel what its front left. `view`: voxel -> camera.
+// One measurement into a voxel: the running weighted means of t = min(1, sdf / trunc), weights
+// w = 1/d² (Curless & Levoy 1996's cumulative update D ← (W D + w d) / (W + w), W ← W + w, with
+// W capped), and of the colour within the band, on the side its first view set: two-sided, a
+// thin leaf seen from the back does not cancel what its front left. `view`: voxel -> camera.
 void updateVoxel(Voxel& x, float sdf, float w, float trunc, const Eigen::Vector3f& view, const int8_t* view_q,
                  bool two_sided, const cv::Vec3b* bgr) {
   if (x.reference[0] == 0 && x.reference[1] == 0 && x.reference[2] == 0)
@@ -136,39 +137,37 @@ TsdfVolume::~TsdfVolume() = default;
 TsdfVolume::TsdfVolume(TsdfVolume&&) noexcept = default;
 size_t TsdfVolume::blockCount() const { return impl_->storage.size(); }
 
-void TsdfVolume::integrate(const cv::Mat& depth, double depth_scale, const CameraIntrinsics& K,
-                           const Eigen::Isometry3d& T_world_cam, const cv::Mat& color) {
-  Impl& s = *impl_;
-  const float vox = float(s.o.voxel), trunc = float(s.o.truncation), block_size = vox * kB;
-  const auto rays_table = sharedPixelRays(K);
-  const std::vector<Eigen::Vector3f>& rays = *rays_table;
-  const VoxelProjector project(K, rays);
-  const Eigen::Isometry3f T = T_world_cam.cast<float>(), T_inv = T_world_cam.inverse().cast<float>();
-  const Eigen::Vector3f cam = T.translation();
-  // Per pixel the depth in metres and its weight 1/d², together (the voxel loop reads both
-  // from one random pixel); 0, 0 where invalid or beyond max_depth.
-  struct DepthPixel {
-    float depth, weight;
-  };
-  const int width = K.width;
-  std::vector<DepthPixel> px(size_t(width) * K.height, DepthPixel{0.f, 0.f});
-  const float to_m = float(1.0 / depth_scale), max_depth = float(s.o.max_depth);
+namespace {
+
+// Per pixel the depth in metres and its weight 1/d², together (the voxel loop reads both
+// from one random pixel); 0, 0 where invalid or beyond max_depth.
+struct DepthPixel {
+  float depth, weight;
+};
+std::vector<DepthPixel> depthPixels(const cv::Mat& depth, double depth_scale, const CameraIntrinsics& K, double max_depth_m) {
+  std::vector<DepthPixel> px(size_t(K.width) * size_t(K.height), DepthPixel{0.f, 0.f});
+  const float to_m = float(1.0 / depth_scale), max_depth = float(max_depth_m);
   for (int v = 0; v < K.height; ++v) {
     const uint16_t* row = depth.ptr<uint16_t>(v);
-    for (int u = 0; u < width; ++u) {
+    for (int u = 0; u < K.width; ++u) {
       const float z = float(row[u]) * to_m;
-      if (z > 0 && z <= max_depth) px[size_t(v) * width + u] = {z, 1.f / (z * z)};
+      if (z > 0 && z <= max_depth) px[size_t(v) * size_t(K.width) + size_t(u)] = {z, 1.f / (z * z)};
     }
   }
-  // 1. The blocks that the truncation band around each measurement touches (every second
-  //    pixel: 2 px are < 6 mm at 1 m, a block 12 mm; five samples across the band), created
-  //    where new, each listed once, in pixel order (deterministic). Bands of rows look their
-  //    blocks up side by side (the volume's hash table is only read); a small direct-mapped
-  //    table of a band's keys answers the repeats first (neighbouring samples mostly share a
-  //    block). Then, in band order, the new blocks are created and each block is listed once
-  //    by a per-frame stamp. (The random probes of the hash table were a third of the frame.)
+  return px;
+}
+
+// 1. The blocks that the truncation band around each measurement touches (every second pixel:
+//    2 px are < 6 mm at 1 m, a block 12 mm; five samples across the band), created where new,
+//    each listed once, in pixel order (deterministic). Bands of rows look their blocks up side
+//    by side (the volume's hash table is only read); a small direct-mapped table of a band's
+//    keys answers the repeats first (neighbouring samples mostly share a block). Then, in band
+//    order, the new blocks are created and each block is listed once by a per-frame stamp.
+//    (The random probes of the hash table were a third of the frame.)
+std::vector<uint32_t> touchedBlocks(TsdfVolume::Impl& s, const std::vector<DepthPixel>& px, const std::vector<Eigen::Vector3f>& rays,
+                                    const CameraIntrinsics& K, const Eigen::Isometry3f& T) {
   const uint32_t frame = ++s.frames;
-  const float inv_block = 1.f / block_size;
+  const float trunc = float(s.o.truncation), inv_block = 1.f / (float(s.o.voxel) * kB);
   struct Sample {
     uint64_t key;
     uint32_t block;  // FlatHashIndex::kNone: not in the volume yet
@@ -176,17 +175,19 @@ void TsdfVolume::integrate(const cv::Mat& depth, double depth_scale, const Camer
   };
   constexpr int kBands = 8;  // fixed: the same listing for any thread count
   std::array<std::vector<Sample>, kBands> bands;
+  const size_t width = size_t(K.width);
 #pragma omp parallel for schedule(dynamic, 1)
   for (int band = 0; band < kBands; ++band) {
     std::vector<uint64_t> recent(1024, UINT64_MAX);
     std::vector<Sample>& out = bands[size_t(band)];
     const int v0 = 2 * (band * ((K.height + 1) / 2) / kBands), v1 = 2 * ((band + 1) * ((K.height + 1) / 2) / kBands);
     for (int v = v0; v < v1; v += 2)
-      for (int u = 0; u < width; u += 2) {
-        const float z = px[size_t(v) * width + u].depth;
+      for (size_t u = 0; u < width; u += 2) {
+        const size_t k = size_t(v) * width + u;
+        const float z = px[k].depth;
         if (z == 0) continue;
         for (float dz : {-trunc, -0.5f * trunc, 0.f, 0.5f * trunc, trunc}) {
-          const Eigen::Vector3f p = T * (rays[size_t(v) * width + u] * (z + dz)) * inv_block;
+          const Eigen::Vector3f p = T * (rays[k] * (z + dz)) * inv_block;
           const Eigen::Vector3i b(floorToInt(p.x()), floorToInt(p.y()), floorToInt(p.z()));
           const uint64_t key = blockKey(b.x(), b.y(), b.z());
           uint64_t& seen = recent[size_t((key * 0x9E3779B97F4A7C15ull) >> 54)];
@@ -206,6 +207,21 @@ void TsdfVolume::integrate(const cv::Mat& depth, double depth_scale, const Camer
       }
       if (s.stamp[i] != frame) s.stamp[i] = frame, touched.push_back(i);
     }
+  return touched;
+}
+
+}  // namespace
+
+void TsdfVolume::integrate(const cv::Mat& depth, double depth_scale, const CameraIntrinsics& K,
+                           const Eigen::Isometry3d& T_world_cam, const cv::Mat& color) {
+  Impl& s = *impl_;
+  const float vox = float(s.o.voxel), trunc = float(s.o.truncation);
+  const auto rays_table = sharedPixelRays(K);
+  const VoxelProjector project(K, *rays_table);
+  const Eigen::Isometry3f T = T_world_cam.cast<float>(), T_inv = T_world_cam.inverse().cast<float>();
+  const Eigen::Vector3f cam = T.translation();
+  const std::vector<DepthPixel> px = depthPixels(depth, depth_scale, K, s.o.max_depth);
+  const std::vector<uint32_t> touched = touchedBlocks(s, px, *rays_table, K, T);
   // 2. Every voxel of those blocks from the pixel it projects to (projective distance
   //    sdf = d(u,v) - z_cam, truncated to [-trunc, trunc], weight 1/d²). The camera-frame
   //    position steps by the columns of R_cam_world · voxel along the block's axes. What the

@@ -1,5 +1,8 @@
 // A truncated signed distance volume on a sparse voxel hash (blocks of 4³ voxels allocated
-// where depth is seen), integrated frame by frame and meshed by marching tetrahedra.
+// where depth is seen), integrated frame by frame — the running weighted average of Curless &
+// Levoy 1996 ("A volumetric method for building complex models from range images") over the
+// projective distance along the ray, as KinectFusion (Newcombe et al. 2011) — and meshed by
+// marching tetrahedra (Doi & Koide 1991; tsdf_mesh.cpp).
 // Two-sided: each voxel keeps two TSDFs, one for the views on the side it was first seen from
 // and one for the opposite side, so that a leaf thinner than a voxel, seen from both sides,
 // is not averaged away (the two sides' signed distances would cancel in one TSDF).
@@ -43,9 +46,9 @@ class TsdfVolume {
   TriangleMesh extractMesh(int min_views = 1) const;
   SurfaceCoverage surfaceCoverage() const;
   size_t blockCount() const;
+  struct Impl;  // the blocks and their index (fuse/tsdf_blocks.hpp, internal to fuse/)
 
  private:
-  struct Impl;
   std::unique_ptr<Impl> impl_;
 };
 

@@ -20,6 +20,21 @@ namespace {
 // the plant's points. Measured: on a bare floor isolation takes only speckle (0-0.2 %), a box
 // beside the plant adds 5 % to a view, clutter and greenhouse views 15-235 %.
 constexpr double kMinSurroundingsShare = 0.01;
+
+// The turntable axis from the registered camera centres is trusted when their circle is wider
+// than this and fits it this well (a camera turned about a point, or centres off any circle,
+// give no axis).
+constexpr double kMinCameraCircleRadius = 0.1, kMaxCameraCircleRms = 0.05;  // m
+// The turntable's top: a low percentile (1/kTopPercentileDivisor) of the static points in a ring
+// kTopRingWidth wide just outside axis_radius, raised by kAboveTop; with fewer than
+// kMinRingPoints the top is unknown and every candidate comes back.
+constexpr double kTopRingWidth = 0.05, kAboveTop = 0.01;  // m
+constexpr size_t kTopPercentileDivisor = 50, kMinRingPoints = 50;
+// The fused cloud's statistical outlier removal: k = 20, α = 2.0, looser than the paper's per-view
+// 50 / 1.0 (ViewPreprocessingOptions) — each view's outliers are gone already; this catches
+// the stray points the merged views leave. Set with the first fusion; not tuned since.
+constexpr int kFusedOutlierK = 20;
+constexpr double kFusedOutlierAlpha = 2.0;
 }  // namespace
 
 PreparedScan prepareViews(const Scan& scan, const ReconstructionOptions& o, Reconstruction& rec) {
@@ -46,7 +61,7 @@ PreparedScan prepareViews(const Scan& scan, const ReconstructionOptions& o, Reco
     for (const auto& v : views) frames.push_back(v.frame);
     const FixedCameraViews fixed =
         preprocessFixedCameraViews(frames, scan, p, n, [&](int done, int total) { progress("preprocess", done, total); },
-                                   false);  // the axis comes later, from the registered cameras
+                                   TurntableAxisSearch::Later);  // from the registered cameras
     for (size_t i = 0; i < n; ++i) {
       const PreprocessedView& f = fixed.views[i];
       views[i].cloud = f.cloud;
@@ -85,15 +100,14 @@ void restoreAxisPixels(const Scan& scan, PreparedScan& ps, const std::vector<Eig
     if (registered[i]) c.push_back(T_world_cam[i].translation());
   if (!ps.views[0].up) return;
   const auto axis = axisFromCameraCentres(c, T_world_cam[0].linear() * *ps.views[0].up);
-  if (!axis || !(axis->radius > 0.1) || axis->rms > 0.05) {
+  if (!axis || !(axis->radius > kMinCameraCircleRadius) || axis->rms > kMaxCameraCircleRms) {
     rec.warnings.push_back("turntable axis not found from the camera centres: pot and stalk base stay removed");
     return;
   }
   const Eigen::Vector3d axis_point = axis->point, n = axis->direction;
   const double radius = axis->radius;
   const auto rays = pixelRays(scan.depth_intrinsics);
-  // Candidates per view; the turntable's top is the lowest 2nd percentile of the static points
-  // in the ring just outside `axis_radius`.
+  // Candidates per view, and the ring that gives the turntable's top.
   std::vector<std::vector<std::pair<int, double>>> cand(ps.views.size());  // pixel, height
   std::vector<double> ring;
   for (size_t i = 0; i < ps.views.size(); ++i) {
@@ -105,13 +119,14 @@ void restoreAxisPixels(const Scan& scan, PreparedScan& ps, const std::vector<Eig
       const Eigen::Vector3d p = T_world_cam[i] * (rays[size_t(k)].cast<double>() * (d / scan.depth_scale)) - axis_point;
       const double h = p.dot(n), r = (p - h * n).norm();
       if (r < o.axis_radius) cand[i].emplace_back(k, h);
-      else if (r < o.axis_radius + 0.05) ring.push_back(h);
+      else if (r < o.axis_radius + kTopRingWidth) ring.push_back(h);
     }
   }
   double top = -1e9;
-  if (ring.size() > 50) {
-    std::nth_element(ring.begin(), ring.begin() + long(ring.size() / 50), ring.end());
-    top = ring[ring.size() / 50] + 0.01;
+  if (ring.size() > kMinRingPoints) {
+    const size_t k = ring.size() / kTopPercentileDivisor;
+    std::nth_element(ring.begin(), ring.begin() + long(k), ring.end());
+    top = ring[k] + kAboveTop;
   }
   size_t restored = 0;
   for (size_t i = 0; i < ps.views.size(); ++i) {
@@ -128,6 +143,7 @@ void restoreAxisPixels(const Scan& scan, PreparedScan& ps, const std::vector<Eig
     v.cloud = preprocessView(f, scan, p);
     v.frame.depth = keptDepth(f, v.cloud, scan.depth_intrinsics);
   }
+  rec.axis_pixels_restored = restored;
   rec.warnings.push_back("turntable axis found (camera circle radius " + std::to_string(radius) + " m): " +
                          std::to_string(restored) + " static pixels near it restored for fusion");
 }
@@ -192,7 +208,7 @@ void fuseViews(const Scan& scan, const std::vector<PreparedView>& views, const R
   if (o.mesh_decimation_cell > 0) rec.mesh = decimateMesh(rec.mesh, o.mesh_decimation_cell);
   clock.lap("tsdf + mesh");
   // The views' normals face their own cameras; moved with the points they stay outward-facing.
-  rec.cloud = removeStatisticalOutliers(voxelDownsample(merged, o.cloud_voxel), 20, 2.0);
+  rec.cloud = removeStatisticalOutliers(voxelDownsample(merged, o.cloud_voxel), kFusedOutlierK, kFusedOutlierAlpha);
   clock.lap("fused cloud");
 }
 

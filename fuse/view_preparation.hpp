@@ -1,7 +1,7 @@
 // The views of a scan made ready for registration and fusion: frames loaded and preprocessed,
 // the static background of a turntable removed (and, once registered, the pot and stalk base
 // about its axis brought back), then the registered views fused into mesh and cloud.
-// Internal to fuse/: reconstruction.cpp is its one user.
+// Internal to fuse/ (reconstruction.cpp; the capture benchmark measures its stages too).
 #pragma once
 
 #include <optional>
@@ -11,7 +11,7 @@
 #include "capture/point_cloud.hpp"
 #include "fuse/plant_isolation.hpp"
 #include "fuse/reconstruction.hpp"
-#include "register/stage_clock.hpp"
+#include "capture/stage_clock.hpp"
 
 namespace plantrec::detail {
 

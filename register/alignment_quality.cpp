@@ -97,28 +97,22 @@ bool uncertainOnlyThroughNoise(const RegistrationResult& r) {
   return true;
 }
 
-void assessAlignment(const PointCloud& source, const PointCloud& target, const QualityOptions& o, RegistrationResult& r,
-                     const TargetView* view, const FreeSpaceTest* free_space) {
-  r.inliers = 0;
-  r.doubts.clear();
-  r.inlier_ratio = r.overlap = r.inlier_rmse = r.normal_agreement = 0;
-  r.information.setZero();
-  auto fail = [&](Verdict v, VerdictReason cause, const std::string& why) {
-    r.verdict = v;
-    r.cause = cause;
-    r.reason = why;
-  };
-  if (source.size() < o.min_inliers || target.size() < o.min_inliers) return fail(Verdict::Failed, VerdictReason::TooFewPoints, "too few points to register");
+namespace {
+
+// The figures that need the correspondences: inliers, overlap, RMSE, normal agreement, the
+// information matrix and stability.
+void measureCorrespondences(const PointCloud& source, const PointCloud& target, const QualityOptions& o, RegistrationResult& r) {
   const VoxelHashMap map(target.points, o.overlap_distance);
   const Eigen::Isometry3f T = r.T_target_source.cast<float>();
   const Eigen::Matrix3f R = T.linear();
+  const bool normals = source.hasNormals() && target.hasNormals();
+  const double cos_agree = std::cos(o.normal_agreement_deg * M_PI / 180);
   size_t in_overlap = 0, agree = 0;
   double se = 0;
   std::vector<Eigen::Vector3f> inlier_targets, inlier_normals;
   for (size_t i = 0; i < source.size(); ++i) {
-    const Eigen::Vector3f p = T * source.points[i];
     float d2 = 0;
-    const int j = map.nearest(p, &d2);
+    const int j = map.nearest(T * source.points[i], &d2);
     if (j < 0) continue;
     ++in_overlap;
     if (d2 > o.inlier_distance * o.inlier_distance) continue;
@@ -127,47 +121,72 @@ void assessAlignment(const PointCloud& source, const PointCloud& target, const Q
     inlier_targets.push_back(target.points[size_t(j)]);
     if (target.hasNormals()) inlier_normals.push_back(target.normals[size_t(j)]);
     // Unoriented: a leaf seen from its two sides has opposite camera-facing normals.
-    if (source.hasNormals() && target.hasNormals() &&
-        std::abs((R * source.normals[i]).dot(target.normals[size_t(j)])) > std::cos(30.0 * M_PI / 180))
-      ++agree;
+    if (normals && std::abs((R * source.normals[i]).dot(target.normals[size_t(j)])) > cos_agree) ++agree;
   }
-  r.overlap = double(in_overlap) / source.size();
-  r.free_space_violation = -1;
-  if (view && !view->depth.empty()) {
-    std::vector<Eigen::Vector3f> moved(source.size());
-    for (size_t i = 0; i < source.size(); ++i) moved[i] = T * source.points[i];
-    r.free_space_violation =
-        free_space ? free_space->violation(moved) : FreeSpaceTest(*view, o.free_space_margin).violation(moved);
-  }
-  r.inlier_ratio = in_overlap ? double(r.inliers) / in_overlap : 0.0;
-  r.inlier_rmse = r.inliers ? std::sqrt(se / r.inliers) : 0.0;
-  r.normal_agreement = r.inliers ? double(agree) / r.inliers : 0.0;
-  if (!source.hasNormals() || !target.hasNormals()) r.normal_agreement = 1.0;  // not measurable
+  r.overlap = double(in_overlap) / double(source.size());
+  r.inlier_ratio = in_overlap ? double(r.inliers) / double(in_overlap) : 0.0;
+  r.inlier_rmse = r.inliers ? std::sqrt(se / double(r.inliers)) : 0.0;
+  r.normal_agreement = !normals ? 1.0 : r.inliers ? double(agree) / double(r.inliers) : 0.0;  // 1: not measurable
   r.information = informationMatrix(inlier_targets);
   r.stability = target.hasNormals() ? pointToPlaneStability(inlier_targets, inlier_normals) : -1;
+}
+
+double freeSpaceViolation(const PointCloud& source, const Eigen::Isometry3d& T_target_source, const QualityOptions& o,
+                          const TargetView* view, const FreeSpaceTest* free_space) {
+  if (!view || view->depth.empty()) return -1;
+  const Eigen::Isometry3f T = T_target_source.cast<float>();
+  std::vector<Eigen::Vector3f> moved(source.size());
+  for (size_t i = 0; i < source.size(); ++i) moved[i] = T * source.points[i];
+  return free_space ? free_space->violation(moved) : FreeSpaceTest(*view, o.free_space_margin).violation(moved);
+}
+
+void setVerdict(RegistrationResult& r, Verdict v, VerdictReason cause, const std::string& why) {
+  r.verdict = v;
+  r.cause = cause;
+  r.reason = why;
+}
+
+// The verdict from the figures: failed at the first hard limit missed, else uncertain with every
+// doubt raised (a low inlier ratio may hide a free-space violation), else ok.
+void judge(const QualityOptions& o, RegistrationResult& r) {
   // Degenerate geometry (a plane, a line) leaves directions of the pose unconstrained.
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> eig(r.information);
   const double lmin = eig.eigenvalues().minCoeff(), lmax = eig.eigenvalues().maxCoeff();
-  if (r.inliers < o.min_inliers) return fail(Verdict::Failed, VerdictReason::TooFewInliers, "too few inliers (" + std::to_string(r.inliers) + ")");
-  if (r.overlap < o.min_overlap) return fail(Verdict::Failed, VerdictReason::BarelyOverlap, "the clouds barely overlap");
-  if (r.inlier_ratio < o.min_inlier_ratio) return fail(Verdict::Failed, VerdictReason::FewPointsCoincide, "few points of the overlap coincide");
-  if (r.normal_agreement < o.min_normal_agreement) return fail(Verdict::Failed, VerdictReason::NormalsDisagree, "surface orientations disagree");
-  if (!(lmax > 0) || lmin < 1e-9 * lmax) return fail(Verdict::Failed, VerdictReason::Degenerate, "degenerate geometry: the pose is not constrained");
+  using VR = VerdictReason;
+  const Verdict F = Verdict::Failed;
+  if (r.inliers < o.min_inliers) return setVerdict(r, F, VR::TooFewInliers, "too few inliers (" + std::to_string(r.inliers) + ")");
+  if (r.overlap < o.min_overlap) return setVerdict(r, F, VR::BarelyOverlap, "the clouds barely overlap");
+  if (r.inlier_ratio < o.min_inlier_ratio) return setVerdict(r, F, VR::FewPointsCoincide, "few points of the overlap coincide");
+  if (r.normal_agreement < o.min_normal_agreement) return setVerdict(r, F, VR::NormalsDisagree, "surface orientations disagree");
+  if (!(lmax > 0) || lmin < o.degenerate_eigen_ratio * lmax)
+    return setVerdict(r, F, VR::Degenerate, "degenerate geometry: the pose is not constrained");
   if (r.free_space_violation > o.max_free_space)
-    return fail(Verdict::Failed, VerdictReason::SeenThrough, "the target camera saw through the moved source (free-space violation)");
-  // Uncertain: every doubt counts (a low inlier ratio may hide a free-space violation).
+    return setVerdict(r, F, VR::SeenThrough, "the target camera saw through the moved source (free-space violation)");
   auto doubt = [&](bool raised, VerdictReason why) {
     if (raised) r.doubts.push_back(why);
   };
-  doubt(r.inlier_ratio < o.ok_inlier_ratio, VerdictReason::LowInlierRatio);
-  doubt(r.overlap < o.ok_overlap, VerdictReason::SmallOverlap);
-  doubt(r.normal_agreement < o.ok_normal_agreement, VerdictReason::NormalsPartlyDisagree);
-  doubt(lmin < 1e-4 * lmax, VerdictReason::WeaklyConstrained);
-  doubt(r.free_space_violation > o.ok_free_space, VerdictReason::SomeFreeSpaceViolation);
-  if (!r.doubts.empty()) return fail(Verdict::Uncertain, r.doubts.front(), doubtText(r.doubts));
-  r.verdict = Verdict::Ok;
-  r.cause = VerdictReason::None;
-  r.reason.clear();
+  doubt(r.inlier_ratio < o.ok_inlier_ratio, VR::LowInlierRatio);
+  doubt(r.overlap < o.ok_overlap, VR::SmallOverlap);
+  doubt(r.normal_agreement < o.ok_normal_agreement, VR::NormalsPartlyDisagree);
+  doubt(lmin < o.weak_eigen_ratio * lmax, VR::WeaklyConstrained);
+  doubt(r.free_space_violation > o.ok_free_space, VR::SomeFreeSpaceViolation);
+  if (!r.doubts.empty()) return setVerdict(r, Verdict::Uncertain, r.doubts.front(), doubtText(r.doubts));
+  setVerdict(r, Verdict::Ok, VR::None, "");
+}
+
+}  // namespace
+
+void assessAlignment(const PointCloud& source, const PointCloud& target, const QualityOptions& o, RegistrationResult& r,
+                     const TargetView* view, const FreeSpaceTest* free_space) {
+  r.inliers = 0;
+  r.doubts.clear();
+  r.inlier_ratio = r.overlap = r.inlier_rmse = r.normal_agreement = 0;
+  r.information.setZero();
+  if (source.size() < o.min_inliers || target.size() < o.min_inliers)
+    return setVerdict(r, Verdict::Failed, VerdictReason::TooFewPoints, "too few points to register");
+  measureCorrespondences(source, target, o, r);
+  r.free_space_violation = freeSpaceViolation(source, r.T_target_source, o, view, free_space);
+  judge(o, r);
 }
 
 }  // namespace plantrec

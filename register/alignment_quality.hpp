@@ -20,9 +20,13 @@ struct QualityOptions {
   double ok_inlier_ratio = 0.6, min_inlier_ratio = 0.35;
   double ok_overlap = 0.15, min_overlap = 0.05;
   double ok_normal_agreement = 0.7, min_normal_agreement = 0.5;
+  double normal_agreement_deg = 30;  // an inlier's normals agree within this (unoriented)
   size_t min_inliers = 60;
   double free_space_margin = 0.03;  // m: the target's depth this far behind a point = seen through
   double ok_free_space = 0.12, max_free_space = 0.25;
+  // λ_min / λ_max of the information matrix below these: degenerate (failed: a plane, a line)
+  // or weakly constrained (uncertain).
+  double degenerate_eigen_ratio = 1e-9, weak_eigen_ratio = 1e-4;
   // The turn-about-the-vertical check (register/turn_constraint.hpp), where the up is known.
   // Measured at the true poses of simulated neighbouring views 30–90° apart (8–12-view rings;
   // indoor, 2x noise, greenhouse daylight): sugarcane and maize pairs lose 0.32–0.78 of their

@@ -62,7 +62,8 @@ std::vector<Fpfh> pclFpfh(const PointCloud& keypoints, const PointCloud& surface
 }
 
 std::vector<std::pair<int, int>> matchFeatures(const std::vector<Fpfh>& source, const std::vector<Fpfh>& target,
-                                               bool mutual, double max_ratio) {
+                                               FeatureMatching matching, double max_ratio) {
+  const bool mutual = matching == FeatureMatching::Mutual;
   std::vector<int> s2t, t2s;
   std::vector<float> ratio, unused;
   nearestFeatures(source, target, s2t, ratio);

@@ -15,9 +15,10 @@ namespace plantrec {
 // (with normals); pass the same cloud twice to describe every point.
 std::vector<Fpfh> pclFpfh(const PointCloud& keypoints, const PointCloud& surface, double radius);
 
-// Pairs (source index, target index) of nearest features; `mutual` keeps only pairs that are
+// Pairs (source index, target index) of nearest features; Mutual keeps only pairs that are
 // each other's nearest; `max_ratio` < 1 applies Lowe's ratio test in the source direction.
+enum class FeatureMatching { SourceToTarget, Mutual };
 std::vector<std::pair<int, int>> matchFeatures(const std::vector<Fpfh>& source, const std::vector<Fpfh>& target,
-                                               bool mutual, double max_ratio = 1.0);
+                                               FeatureMatching matching, double max_ratio = 1.0);
 
 }  // namespace plantrec

@@ -1,14 +1,15 @@
-// The default method: global alignment from FPFH matches with a robust estimator, the initial
-// guess tested beside it, then robust point-to-plane ICP coarse to fine.
+// The default method in stages: the pair on its grids; the initial guess tried first; else
+// hypotheses from every source (pose_hypotheses.hpp), one ranking (hypothesis_ranking.hpp),
+// coarse refinement of the best few; the winner refined on the fine grid and assessed. Every
+// tuning number is a GncIcpSettings field.
 #include <algorithm>
 
 #include "capture/preprocess.hpp"
-#include "register/fpfh_matching.hpp"
+#include "capture/stage_clock.hpp"
+#include "register/hypothesis_ranking.hpp"
 #include "register/point_to_plane_icp.hpp"
-#include "register/registration.hpp"
-#include "register/robust_pose.hpp"
-#include "register/stage_clock.hpp"
-#include "register/voxel_hash_map.hpp"
+#include "register/pose_hypotheses.hpp"
+#include "register/registration_methods.hpp"
 
 namespace plantrec {
 namespace {
@@ -25,182 +26,178 @@ void bothClouds(F&& f, G&& g) {
   }
 }
 
+// A cloud on a grid with normals: those the cloud brings (preprocessing estimates them at full
+// resolution) averaged per voxel by the downsampling, PCA normals only where it brings none.
+// Suite: orbit pairs 90° apart register 100 % with the averaged normals, 80 % with PCA normals
+// on the 1 cm grid.
+PointCloud onGrid(const PointCloud& cloud, double grid, const GncIcpSettings& s) {
+  PointCloud g = voxelDownsample(cloud, grid);
+  if (!g.hasNormals()) estimateNormals(g, s.normal_radius_in_grids * grid, Eigen::Vector3f::Zero());
+  return g;
+}
+
+IcpScale scaleOf(const IcpScaleSettings& s, double unit) {
+  const double grid = s.grid_factor * unit;
+  return IcpScale{grid, s.radius_in_grids * grid, s.max_iterations};
+}
+
+bool coincide(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b, double deg, double m) {
+  const Eigen::Isometry3d d = a.inverse() * b;
+  return Eigen::AngleAxisd(d.linear()).angle() < deg * M_PI / 180 && d.translation().norm() < m;
+}
+
+// One registration's state, shared by its stages.
+struct GncIcpRun {
+  const PointCloud &source, &target;
+  const RegistrationOptions& o;
+  const RegistrationInputs& in;
+  RegistrationResult& r;
+  StageClock& clock;
+  PointCloud src, tgt;            // on the 1-voxel grid
+  PointCloud src_fine, tgt_fine;  // on the fine grid, made when first needed
+  std::optional<FreeSpaceTest> free_space;  // the target camera's, built once for every score and assessment
+
+  const TargetView* view() const { return in.target_view ? &*in.target_view : nullptr; }
+  const FreeSpaceTest* freeSpace() const { return free_space ? &*free_space : nullptr; }
+};
+
+void prepareGrids(GncIcpRun& run) {
+  const double v = run.o.voxel;
+  bothClouds([&] { run.src = onGrid(run.source, v, run.o.gnc); }, [&] { run.tgt = onGrid(run.target, v, run.o.gnc); });
+  if (run.in.target_view && !run.in.target_view->depth.empty())
+    run.free_space.emplace(*run.in.target_view, run.o.quality.free_space_margin);
+  run.clock.lap("downsample + normals");
+}
+
+// A turntable moves the plant by a turn about its axis: the best turn near the free fit replaces
+// it when its robust cost is within GncIcpSettings::turn_cost_factor of the free one's.
+Eigen::Isometry3d preferTurn(GncIcpRun& run, const TurntableAxis& ax, const Eigen::Isometry3d& free_fit,
+                             const IcpScale& scale) {
+  const Eigen::AngleAxisd aa(free_fit.linear());
+  const double theta0 = aa.angle() * (aa.axis().dot(ax.direction) >= 0 ? 1 : -1);
+  const IcpOutcome turn = pointToPlaneAboutAxis(run.src_fine, run.tgt_fine, ax.point, ax.direction, theta0, scale);
+  run.r.iterations += turn.iterations;
+  const double turn_cost = pointToPlaneCost(run.src_fine, run.tgt_fine, turn.T_target_source, scale);
+  const double free_cost = pointToPlaneCost(run.src_fine, run.tgt_fine, free_fit, scale);
+  return turn_cost <= run.o.gnc.turn_cost_factor * free_cost ? turn.T_target_source : free_fit;
+}
+
+// The last stage: robust point-to-plane ICP on the fine grid from `from`, then the figures.
+void refineOnFineGrid(GncIcpRun& run, const Eigen::Isometry3d& from, HypothesisSource source) {
+  const double f = run.o.fine_voxel;
+  if (run.src_fine.empty())
+    bothClouds([&] { run.src_fine = onGrid(run.source, f, run.o.gnc); },
+               [&] { run.tgt_fine = onGrid(run.target, f, run.o.gnc); });
+  const IcpScale scale = scaleOf(run.o.gnc.fine_scale, f);
+  const IcpOutcome fine = pointToPlaneScale(run.src_fine, run.tgt_fine, from, scale);
+  run.r.iterations += fine.iterations;
+  run.r.T_target_source = fine.T_target_source;
+  run.r.hypothesis = source;
+  if (run.in.turntable_axis) run.r.T_target_source = preferTurn(run, *run.in.turntable_axis, fine.T_target_source, scale);
+  run.clock.lap("refinement");
+  assessAlignment(run.src_fine, run.tgt_fine, run.o.quality, run.r, run.view(), run.freeSpace());
+  run.clock.lap("assessment");
+}
+
+// The initial guess first: when ICP from it fits well, the global search is not needed — nor
+// when the fine verdict is lowered only by noise: the search would converge into the same basin.
+// Returns whether the guess was taken; if not, `run.r` is as before but for its times.
+bool takeInitialGuess(GncIcpRun& run, const Eigen::Isometry3d& guess) {
+  const GncIcpSettings& s = run.o.gnc;
+  const IcpOutcome c = pointToPlaneScale(run.src, run.tgt, guess, scaleOf(s.guess_scale, run.o.voxel));
+  RegistrationResult trial;
+  trial.T_target_source = c.T_target_source;
+  QualityOptions q = run.o.quality;
+  q.inlier_distance = s.guess_inlier_in_voxels * run.o.voxel;
+  assessAlignment(run.src, run.tgt, q, trial, run.view(), run.freeSpace());
+  run.clock.lap("initial guess");
+  if (trial.verdict != Verdict::Ok || !(trial.inlier_ratio > s.guess_min_inlier_ratio)) return false;
+  run.r.iterations = c.iterations;
+  refineOnFineGrid(run, c.T_target_source, HypothesisSource::InitialGuess);
+  if (run.r.verdict == Verdict::Ok || uncertainOnlyThroughNoise(run.r)) return true;
+  const std::vector<StageTime> times = run.r.times;  // not good enough after all
+  run.r = RegistrationResult{};
+  run.r.times = times;
+  return false;
+}
+
+// Every source's hypotheses, in a fixed order (ties in the ranking keep it).
+std::vector<PoseHypothesis> proposeHypotheses(GncIcpRun& run, const OverlapScore& score, const PointCloud& coarse_src) {
+  const double v = run.o.voxel;
+  const GncIcpSettings& s = run.o.gnc;
+  auto append = [](std::vector<PoseHypothesis>& to, const std::vector<PoseHypothesis>& from) {
+    to.insert(to.end(), from.begin(), from.end());
+  };
+  const std::vector<PointPair> matches = featureMatches(run.src, run.tgt, v, s);
+  std::vector<PoseHypothesis> h = robustFeatureHypotheses(matches, v, run.o.seed, s);
+  run.clock.lap("features + gnc");
+  if (run.in.initial_guess) h.push_back({*run.in.initial_guess, HypothesisSource::InitialGuess});
+  // With both ups known (or assumed: upright cameras, the image's up), the 4-DOF RANSAC.
+  const Eigen::Vector3d image_up(0, -1, 0);
+  append(h, gravityHypotheses(matches, run.in.source_up.value_or(image_up).normalized(),
+                              run.in.target_up.value_or(image_up).normalized(), v, run.o.seed, s));
+  h.push_back({Eigen::Isometry3d::Identity(), HypothesisSource::Identity});  // no motion: frames of a sequence
+  run.clock.lap("gravity-aligned ransac");
+  if (run.in.turntable_axis) {
+    append(h, axisSweepHypotheses(*run.in.turntable_axis, [&](const Eigen::Isometry3d& T) { return score(coarse_src, T); }, s));
+    run.clock.lap("turntable sweep");
+  }
+  return h;
+}
+
+// The best hypotheses in rank order through ICP on the coarse grid (wide reach), then the
+// 1-voxel grid; returns the one that scores best after both.
+PoseHypothesis refineBest(GncIcpRun& run, const std::vector<PoseHypothesis>& h, const std::vector<size_t>& order,
+                          const OverlapScore& score, const PointCloud& coarse_src, const PointCloud& coarse_tgt) {
+  const GncIcpSettings& s = run.o.gnc;
+  const IcpScale wide = scaleOf(s.wide_scale, run.o.voxel), coarse = scaleOf(s.coarse_scale, run.o.voxel);
+  PoseHypothesis best = h[order[0]];
+  double best_score = -1;
+  std::vector<Eigen::Isometry3d> tried, converged;
+  for (size_t k = 0; k < order.size() && tried.size() < s.max_refined; ++k) {
+    const PoseHypothesis& cand = h[order[k]];
+    auto same_start = [&](const auto& t) { return coincide(t, cand.T_target_source, s.same_hypothesis_deg, s.same_hypothesis_m); };
+    if (std::any_of(tried.begin(), tried.end(), same_start)) continue;
+    tried.push_back(cand.T_target_source);
+    const IcpOutcome w = pointToPlaneScale(coarse_src, coarse_tgt, cand.T_target_source, wide);
+    run.r.iterations += w.iterations;
+    auto same_end = [&](const auto& t) { return coincide(t, w.T_target_source, s.same_optimum_deg, s.same_optimum_m); };
+    if (std::any_of(converged.begin(), converged.end(), same_end)) continue;
+    converged.push_back(w.T_target_source);
+    if (best_score > 0 && score(run.src, w.T_target_source) < s.min_score_share * best_score) continue;
+    const IcpOutcome c = pointToPlaneScale(run.src, run.tgt, w.T_target_source, coarse);
+    run.r.iterations += c.iterations;
+    const double sc = score(run.src, c.T_target_source);
+    if (sc > best_score) best_score = sc, best = {c.T_target_source, cand.source};
+  }
+  run.clock.lap("coarse icp");
+  return best;
+}
+
+void searchGlobally(GncIcpRun& run) {
+  const double v = run.o.voxel;
+  const GncIcpSettings& s = run.o.gnc;
+  const OverlapScore score(run.tgt, s.score_radius_in_voxels * v, run.freeSpace());
+  const double coarse_grid = s.coarse_grid_in_voxels * v;
+  const PointCloud coarse_src = voxelDownsample(run.src, coarse_grid);
+  PointCloud coarse_tgt = voxelDownsample(run.tgt, coarse_grid);
+  const std::vector<PoseHypothesis> h = proposeHypotheses(run, score, coarse_src);
+  const std::vector<size_t> order = rankHypotheses(h, score, coarse_src, run.src, s.ranked_on_fine_grid);
+  estimateNormals(coarse_tgt, s.normal_radius_in_grids * coarse_grid, Eigen::Vector3f::Zero());
+  const PoseHypothesis best = refineBest(run, h, order, score, coarse_src, coarse_tgt);
+  refineOnFineGrid(run, best.T_target_source, best.source);
+}
+
 }  // namespace
 
-RegistrationResult detail::registerGncIcp(const PointCloud& source, const PointCloud& target, const RegistrationOptions& o) {
+RegistrationResult registerGncIcp(const PointCloud& source, const PointCloud& target, const RegistrationOptions& o,
+                                  const RegistrationInputs& in) {
   RegistrationResult r;
   StageClock clock(r.times);
-  const double v = o.voxel;
-  PointCloud src, tgt;
-  bothClouds([&] { src = voxelDownsample(source, v); }, [&] { tgt = voxelDownsample(target, v); });
-  // Normals the clouds bring (preprocessing estimates them at full resolution) are averaged per
-  // voxel by the downsampling; only clouds without them get new ones. Suite: orbit pairs 90°
-  // apart register 100 % with the averaged normals, 80 % with PCA normals on the 1 cm grid.
-  if (!src.hasNormals()) estimateNormals(src, 2.5 * v, Eigen::Vector3f::Zero());
-  if (!tgt.hasNormals()) estimateNormals(tgt, 2.5 * v, Eigen::Vector3f::Zero());
-  clock.lap("downsample + normals");
-
-  // The target camera's free-space test, built once for every score and assessment.
-  std::optional<FreeSpaceTest> free_space;
-  if (o.target_view && !o.target_view->depth.empty()) free_space.emplace(*o.target_view, o.quality.free_space_margin);
-  const TargetView* view = o.target_view ? &*o.target_view : nullptr;
-  const FreeSpaceTest* fst = free_space ? &*free_space : nullptr;
-
-  // The fine grid with normals, built once: the last ICP scale and the figures are taken on it.
-  PointCloud src_fine, tgt_fine;
-  auto finish = [&](const Eigen::Isometry3d& from, int iterations_so_far) {
-    if (src_fine.empty()) {  // normals as on the 1-voxel grid: averaged where the clouds bring them
-      bothClouds([&] { src_fine = voxelDownsample(source, o.fine_voxel); },
-                 [&] { tgt_fine = voxelDownsample(target, o.fine_voxel); });
-      if (!source.hasNormals()) estimateNormals(src_fine, 2.5 * o.fine_voxel, Eigen::Vector3f::Zero());
-      if (!target.hasNormals()) estimateNormals(tgt_fine, 2.5 * o.fine_voxel, Eigen::Vector3f::Zero());
-    }
-    const IcpScale fine_scale{o.fine_voxel, 3 * o.fine_voxel, 30};
-    const IcpOutcome fine = pointToPlaneScale(src_fine, tgt_fine, from, fine_scale);
-    r.iterations = iterations_so_far + fine.iterations;
-    r.T_target_source = fine.T_target_source;
-    // A turntable moves the plant by a turn about its axis: one degree of freedom where the
-    // free fit has six to spend on noise. The turn that fits best replaces the free pose when
-    // its robust cost is within 2 % of the free one's; an axis found off (a few pairs of the
-    // suite: up to 4 cm) fits worse and the free pose stays. Suite, turntable pairs 45° apart:
-    // median 0.122° / 2.74 mm -> 0.075° / 1.40 mm (always the turn: 70-90 % registered; within
-    // 0.5 %: 0.117° / 2.74 mm; within 5 %: as 2 %).
-    if (o.turntable_axis) {
-      const TurntableAxis& ax = *o.turntable_axis;
-      const Eigen::AngleAxisd aa(fine.T_target_source.linear());
-      const double theta0 = aa.angle() * (aa.axis().dot(ax.direction) >= 0 ? 1 : -1);
-      const IcpOutcome turn = pointToPlaneAboutAxis(src_fine, tgt_fine, ax.point, ax.direction, theta0, fine_scale);
-      r.iterations += turn.iterations;
-      if (pointToPlaneCost(src_fine, tgt_fine, turn.T_target_source, fine_scale) <=
-          1.02 * pointToPlaneCost(src_fine, tgt_fine, fine.T_target_source, fine_scale))
-        r.T_target_source = turn.T_target_source;
-    }
-    clock.lap("refinement");
-    assessAlignment(src_fine, tgt_fine, o.quality, r, view, fst);
-    clock.lap("assessment");
-  };
-
-  // A given guess first: when ICP from it fits well, the global search is not needed.
-  if (o.initial_guess) {
-    const IcpOutcome c = pointToPlaneScale(src, tgt, *o.initial_guess, IcpScale{v, 3 * v, 30});
-    RegistrationResult trial;
-    trial.T_target_source = c.T_target_source;
-    QualityOptions q = o.quality;
-    q.inlier_distance = 1.5 * v;
-    assessAlignment(src, tgt, q, trial, view, fst);
-    clock.lap("initial guess");
-    if (trial.verdict == Verdict::Ok && trial.inlier_ratio > 0.8) {
-      finish(c.T_target_source, c.iterations);
-      // The coarse fit was good; a fine verdict lowered only by noise would come out the same
-      // from the global search (it converges into this basin), so that is not run either.
-      if (r.verdict == Verdict::Ok || uncertainOnlyThroughNoise(r)) return r;
-      const std::vector<StageTime> times = r.times;  // not good enough after all: search globally
-      r = RegistrationResult{};
-      r.times = times;
-    }
-  }
-
-  // Global hypothesis from features (Rusu's FPFH at radius 5 voxels, as Open3D's pipeline).
-  std::vector<Eigen::Isometry3d> hypotheses;
-  std::vector<PointPair> pairs;
-  if (src.size() >= 10 && tgt.size() >= 10) {
-    const auto fs = fpfhFeatures(src, 5 * v), ft = fpfhFeatures(tgt, 5 * v);
-    clock.lap("fpfh");
-    const auto matches = matchFeatures(fs, ft, true);
-    for (const auto& [i, j] : matches)
-      pairs.push_back({src.points[size_t(i)].cast<double>(), tgt.points[size_t(j)].cast<double>()});
-    const std::vector<int> kept = tupleTest(pairs, o.seed);
-    std::vector<PointPair> consistent;
-    for (int k : kept) consistent.push_back(pairs[size_t(k)]);
-    const RobustPose pose = gncTruncatedLeastSquares(consistent, 1.5 * v);
-    if (pose.inliers >= 3) hypotheses.push_back(pose.T_target_source);
-    clock.lap("matching + gnc");
-  }
-  if (o.initial_guess) hypotheses.push_back(*o.initial_guess);
-  // With both ups known (or assumed: upright cameras), the 4-DOF gravity-aligned RANSAC.
-  const Eigen::Vector3d up = o.target_up.value_or(Eigen::Vector3d(0, -1, 0)).normalized();
-  const Eigen::Vector3d source_up = o.source_up.value_or(Eigen::Vector3d(0, -1, 0)).normalized();
-  for (const auto& h : gravityAlignedRansac(pairs, source_up, up, 2 * v, o.seed)) hypotheses.push_back(h);
-  hypotheses.push_back(Eigen::Isometry3d::Identity());  // no motion: frames of a sequence
-  const std::vector<Eigen::Isometry3d>& candidates = hypotheses;
-  clock.lap("gravity-aligned ransac");
-
-  // Quick score of every candidate: source points within 5 voxels of the target (wide, so that
-  // a candidate a few centimetres off still scores), discounted by the share the target camera
-  // saw through. The best few go through coarse ICP, first at twice the voxel size.
-  const VoxelHashMap near(tgt.points, 5 * v);
-  auto scoreOf = [&](const PointCloud& points, const Eigen::Isometry3d& T) {
-    const Eigen::Isometry3f Tf = T.cast<float>();
-    std::vector<Eigen::Vector3f> moved(points.size());
-    size_t inliers = 0;
-    for (size_t i = 0; i < points.size(); ++i) moved[i] = Tf * points.points[i], inliers += near.hasNeighbour(moved[i]);
-    const double fsv = free_space ? std::max(0.0, free_space->violation(moved)) : 0.0;
-    return double(inliers) * (1.0 - fsv) * (1.0 - fsv);
-  };
-  auto score = [&](const Eigen::Isometry3d& T) { return scoreOf(src, T); };
-  // The turntable sweep (360 scores) takes the grid twice as coarse, a third of the points.
-  PointCloud src2 = voxelDownsample(src, 2 * v), tgt2 = voxelDownsample(tgt, 2 * v);
-  // A turntable: the motion is a turn about its axis. The best turns of a 1° sweep (local maxima
-  // at least 10° apart) join the hypotheses: features on thin leaves are often too few for them.
-  if (o.turntable_axis) {
-    std::vector<double> sweep(360);
-    for (int d = 0; d < 360; ++d) sweep[size_t(d)] = scoreOf(src2, o.turntable_axis->turn(d * M_PI / 180));
-    std::vector<std::pair<double, int>> peaks;
-    for (int d = 0; d < 360; ++d)
-      if (sweep[size_t(d)] >= sweep[size_t((d + 359) % 360)] && sweep[size_t(d)] >= sweep[size_t((d + 1) % 360)])
-        peaks.emplace_back(-sweep[size_t(d)], d);
-    std::sort(peaks.begin(), peaks.end());
-    std::vector<int> taken;
-    for (const auto& [neg, d] : peaks) {
-      if (taken.size() == 3) break;
-      if (std::any_of(taken.begin(), taken.end(), [&](int t) { return std::min(std::abs(t - d), 360 - std::abs(t - d)) < 10; }))
-        continue;
-      taken.push_back(d);
-      hypotheses.push_back(o.turntable_axis->turn(d * M_PI / 180));
-    }
-    clock.lap("turntable sweep");
-  }
-  // Ranking in two rounds: every hypothesis on the 2-voxel grid, then the best 8 again on the
-  // 1-voxel grid, which orders them (ranked on the coarse grid alone, one turntable pair of the
-  // suite put a wrong candidate first and failed).
-  std::vector<std::pair<double, size_t>> ranked;
-  for (size_t i = 0; i < candidates.size(); ++i) ranked.emplace_back(-scoreOf(src2, candidates[i]), i);
-  std::stable_sort(ranked.begin(), ranked.end());
-  const size_t finals = std::min<size_t>(8, ranked.size());
-  for (size_t k = 0; k < finals; ++k) ranked[k].first = -scoreOf(src, candidates[ranked[k].second]);
-  std::stable_sort(ranked.begin(), ranked.begin() + long(finals));
-
-  const IcpScale wide{2 * v, 6 * v, 20}, coarse{v, 3 * v, 30};
-  estimateNormals(tgt2, 5 * v, Eigen::Vector3f::Zero());
-  Eigen::Isometry3d best = candidates[ranked[0].second];
-  double best_score = -1;
-  // Candidates that coincide (within 2° and 2 cm) with one already refined are skipped: the
-  // RANSAC hypotheses come in clusters around the same pose.
-  auto coincide = [](const Eigen::Isometry3d& a, const Eigen::Isometry3d& b, double deg, double m) {
-    const Eigen::Isometry3d d = a.inverse() * b;
-    return Eigen::AngleAxisd(d.linear()).angle() < deg * M_PI / 180 && d.translation().norm() < m;
-  };
-  std::vector<Eigen::Isometry3d> tried, converged;
-  for (size_t k = 0; k < ranked.size() && tried.size() < 6; ++k) {
-    const Eigen::Isometry3d& cand = candidates[ranked[k].second];
-    if (std::any_of(tried.begin(), tried.end(), [&](const auto& t) { return coincide(t, cand, 2.0, 0.02); })) continue;
-    tried.push_back(cand);
-    const IcpOutcome w = pointToPlaneScale(src2, tgt2, cand, wide);
-    r.iterations += w.iterations;
-    if (std::any_of(converged.begin(), converged.end(), [&](const auto& t) { return coincide(t, w.T_target_source, 0.5, 0.005); }))
-      continue;  // converged to a pose already found
-    converged.push_back(w.T_target_source);
-    // The coarse scale refines within 3 voxels: it does not double a candidate's score, so one
-    // that scores under half the best so far after the wide scale is not refined further.
-    if (best_score > 0 && score(w.T_target_source) < 0.5 * best_score) continue;
-    const IcpOutcome c = pointToPlaneScale(src, tgt, w.T_target_source, coarse);
-    r.iterations += c.iterations;
-    const double s = score(c.T_target_source);
-    if (s > best_score) best_score = s, best = c.T_target_source;
-  }
-  clock.lap("coarse icp");
-
-  finish(best, r.iterations);
+  GncIcpRun run{source, target, o, in, r, clock, {}, {}, {}, {}, {}};
+  prepareGrids(run);
+  if (in.initial_guess && takeInitialGuess(run, *in.initial_guess)) return r;
+  searchGlobally(run);
   return r;
 }
 

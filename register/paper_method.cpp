@@ -2,7 +2,8 @@
 // NARF keypoints on each view's range image, FPFH at the keypoints with the whole cloud as the
 // search surface, SAC-IA, then ICP. The paper gives none of the stages' parameters, and PCL's
 // tutorials' (NARF support 0.2 m, SAC-IA 500 iterations, minimum sample distance 5 cm, maximum
-// correspondence distance 0.01²) fail on a plant 1 m away (issue 14: 10.6° off on a 30° pair).
+// correspondence distance 0.01²) fail on a plant 1 m away (10.6° off on a simulated pair 30° apart, when
+// this was set; 151° on the bench's Table 2 pair).
 // Here each follows the clouds (paperParameters): what was measured to work on a ~1 m plant
 // (NARF support 5 cm, normals 2 cm, FPFH 5 cm, minimum sample distance 2 cm, correspondences
 // 5 cm, 5,000 iterations) scaled with the source's extent, no finer than its point spacing allows.
@@ -23,16 +24,18 @@
 
 #include "capture/median.hpp"
 #include "capture/pcl_bridge.hpp"
-#include "register/registration.hpp"
-#include "register/stage_clock.hpp"
+#include "register/registration_methods.hpp"
+#include "capture/stage_clock.hpp"
 
 namespace plantrec {
-namespace detail {
+
+using detail::isometryFromPcl;
+using detail::toPclXYZ;
 
 namespace {
 
 // Fractions of the plant's extent (the robust diagonal of the source) that give, on a 1 m
-// plant, the values measured to work (issue 14), and the least multiple of the point spacing
+// plant, the values measured to work (above), and the least multiple of the point spacing
 // each must span to see structure rather than noise.
 constexpr double kSupportPerExtent = 0.05, kMinSupportSpacings = 10;  // NARF support: 5 cm
 constexpr double kNormalPerExtent = 0.02, kMinNormalSpacings = 4;     // normals: 2 cm
@@ -137,7 +140,8 @@ pcl::PointCloud<pcl::FPFHSignature33>::Ptr fpfhAtKeypoints(const pcl::PointCloud
 
 }  // namespace
 
-RegistrationResult registerPaper(const PointCloud& source, const PointCloud& target, const RegistrationOptions& o) {
+RegistrationResult registerPaper(const PointCloud& source, const PointCloud& target, const RegistrationOptions& o,
+                                 const RegistrationInputs& in) {
   RegistrationResult r;
   StageClock clock(r.times);
   const auto src = toPclXYZ(source), tgt = toPclXYZ(target);
@@ -165,11 +169,11 @@ RegistrationResult registerPaper(const PointCloud& source, const PointCloud& tar
   const Eigen::Isometry3d coarse = isometryFromPcl(sac.getFinalTransformation());
   clock.lap("sac-ia");
   r.T_target_source = pclIcp(source, target, coarse, r.iterations);
+  r.hypothesis = HypothesisSource::FeatureMatches;
   clock.lap("icp");
-  assessOnGrid(source, target, o.fine_voxel, o, r);
+  assessOnFineGrid(source, target, o, in, r);
   clock.lap("assessment");
   return r;
 }
 
-}  // namespace detail
 }  // namespace plantrec

@@ -4,12 +4,13 @@
 #include <pcl/console/print.h>
 
 #include "capture/pcl_bridge.hpp"
-#include "register/registration.hpp"
-#include "register/stage_clock.hpp"
+#include "register/registration_methods.hpp"
+#include "capture/stage_clock.hpp"
 
 namespace plantrec {
 
-namespace detail {
+using detail::isometryFromPcl;
+using detail::toPclXYZ;
 
 Eigen::Isometry3d pclIcp(const PointCloud& source, const PointCloud& target, const Eigen::Isometry3d& init, int& iterations) {
   // PCL prints "not enough correspondences" to the console; the verdict reports it instead.
@@ -17,8 +18,8 @@ Eigen::Isometry3d pclIcp(const PointCloud& source, const PointCloud& target, con
   pcl::IterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ> icp;
   icp.setInputSource(toPclXYZ(source));
   icp.setInputTarget(toPclXYZ(target));
-  icp.setMaximumIterations(50);
-  icp.setMaxCorrespondenceDistance(0.05);
+  icp.setMaximumIterations(kBaselineIcpIterations);
+  icp.setMaxCorrespondenceDistance(kBaselineIcpDistance);
   icp.setTransformationEpsilon(1e-8);
   icp.setEuclideanFitnessEpsilon(1e-8);
   pcl::PointCloud<pcl::PointXYZ> aligned;
@@ -27,15 +28,16 @@ Eigen::Isometry3d pclIcp(const PointCloud& source, const PointCloud& target, con
   return isometryFromPcl(icp.getFinalTransformation());
 }
 
-RegistrationResult registerPlainIcp(const PointCloud& source, const PointCloud& target, const RegistrationOptions& o) {
+RegistrationResult registerPlainIcp(const PointCloud& source, const PointCloud& target, const RegistrationOptions& o,
+                                    const RegistrationInputs& in) {
   RegistrationResult r;
   StageClock clock(r.times);
-  r.T_target_source = pclIcp(source, target, o.initial_guess.value_or(Eigen::Isometry3d::Identity()), r.iterations);
+  r.T_target_source = pclIcp(source, target, in.initial_guess.value_or(Eigen::Isometry3d::Identity()), r.iterations);
+  r.hypothesis = in.initial_guess ? HypothesisSource::InitialGuess : HypothesisSource::Identity;
   clock.lap("icp");
-  assessOnGrid(source, target, o.fine_voxel, o, r);
+  assessOnFineGrid(source, target, o, in, r);
   clock.lap("assessment");
   return r;
 }
 
-}  // namespace detail
 }  // namespace plantrec

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "capture/preprocess.hpp"
+#include "register/registration_methods.hpp"
 #include "register/turn_constraint.hpp"
 
 namespace plantrec {
@@ -25,12 +26,13 @@ const char* registrationMethodName(RegistrationMethod m) {
   return "?";
 }
 
-void detail::assessOnGrid(const PointCloud& source, const PointCloud& target, double voxel, const RegistrationOptions& o,
-                          RegistrationResult& r) {
-  PointCloud s = voxelDownsample(source, voxel), t = voxelDownsample(target, voxel);
-  estimateNormals(s, 2.5 * voxel, Eigen::Vector3f::Zero());
-  estimateNormals(t, 2.5 * voxel, Eigen::Vector3f::Zero());
-  assessAlignment(s, t, o.quality, r, o.target_view ? &*o.target_view : nullptr);
+void assessOnFineGrid(const PointCloud& source, const PointCloud& target, const RegistrationOptions& o,
+                      const RegistrationInputs& in, RegistrationResult& r) {
+  const double f = o.fine_voxel, radius = o.gnc.normal_radius_in_grids * f;
+  PointCloud s = voxelDownsample(source, f), t = voxelDownsample(target, f);
+  estimateNormals(s, radius, Eigen::Vector3f::Zero());
+  estimateNormals(t, radius, Eigen::Vector3f::Zero());
+  assessAlignment(s, t, o.quality, r, in.target_view ? &*in.target_view : nullptr);
 }
 
 namespace {
@@ -45,7 +47,8 @@ void checkOptions(const RegistrationOptions& o) {
 }
 }  // namespace
 
-RegistrationResult registerPair(const PointCloud& source_in, const PointCloud& target_in, const RegistrationOptions& o) {
+RegistrationResult registerPair(const PointCloud& source_in, const PointCloud& target_in, const RegistrationOptions& o,
+                                const RegistrationInputs& in) {
   checkOptions(o);
   RegistrationResult r;
   r.method = registrationMethodName(o.method);
@@ -55,18 +58,18 @@ RegistrationResult registerPair(const PointCloud& source_in, const PointCloud& t
     r.reason = source.empty() ? "the source cloud is empty" : "the target cloud is empty";
     return r;
   }
-  if (o.initial_guess && !o.initial_guess->matrix().allFinite()) {
+  if (in.initial_guess && !in.initial_guess->matrix().allFinite()) {
     r.cause = VerdictReason::NonFiniteGuess;
     r.reason = "the initial guess is not finite";
     return r;
   }
   switch (o.method) {
-    case RegistrationMethod::Icp: r = detail::registerPlainIcp(source, target, o); break;
-    case RegistrationMethod::Paper: r = detail::registerPaper(source, target, o); break;
-    case RegistrationMethod::GncIcp: r = detail::registerGncIcp(source, target, o); break;
+    case RegistrationMethod::Icp: r = registerPlainIcp(source, target, o, in); break;
+    case RegistrationMethod::Paper: r = registerPaper(source, target, o, in); break;
+    case RegistrationMethod::GncIcp: r = registerGncIcp(source, target, o, in); break;
   }
   r.method = registrationMethodName(o.method);
-  if (o.target_up) checkTurnConstraint(source, target, *o.target_up, o.quality, r);
+  if (in.target_up) checkTurnConstraint(source, target, *in.target_up, o.quality, r);
   return r;
 }
 

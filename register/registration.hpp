@@ -2,12 +2,12 @@
 //  - icp:      plain point-to-point ICP (PCL) from the identity or a given guess: the baseline.
 //  - paper:    the sugarcane paper (Wang, Li, Zhou 2020): NARF keypoints on the range image,
 //              FPFH at the keypoints over the whole cloud, SAC-IA, then ICP (all PCL).
-//  - gnc-icp:  the default: a given guess first (ICP from it; accepted when it fits); else
-//              FPFH on a voxel grid, mutual matches, FGR tuple test, GNC-TLS robust pose, plus
-//              gravity-aligned 2-point RANSAC hypotheses (about the floor normals), the guess
-//              and the identity, all scored by inliers and the free-space test; the best few
-//              distinct ones through coarse ICP, the winner refined by robust point-to-plane
-//              ICP on the fine grid; figures and a verdict from the result.
+//  - gnc-icp:  the default, in stages (register/gnc_icp.cpp): a given guess first (ICP from it;
+//              taken when it fits); else hypotheses from every source (register/pose_hypotheses.hpp:
+//              FPFH matches + GNC-TLS, gravity-aligned 2-point RANSAC, a turntable sweep, the
+//              guess, the identity) ranked by overlap and free space, the best few through
+//              coarse ICP, the winner refined by robust point-to-plane ICP on the fine grid;
+//              figures and a verdict from the result.
 // Clouds are each in their own camera frame (the viewpoint at the origin); the result maps the
 // source onto the target (T_target_source), source first as in PCL and Open3D.
 #pragma once
@@ -18,6 +18,7 @@
 #include "capture/point_cloud.hpp"
 #include "capture/turntable_axis.hpp"
 #include "register/alignment_quality.hpp"
+#include "register/gnc_icp_settings.hpp"
 #include "register/registration_result.hpp"
 
 namespace plantrec {
@@ -27,38 +28,34 @@ enum class RegistrationMethod { Icp, Paper, GncIcp };
 RegistrationMethod registrationMethodFromName(const std::string& name);
 const char* registrationMethodName(RegistrationMethod m);
 
+// How to register: the same for every pair of a scan.
 struct RegistrationOptions {
   RegistrationMethod method = RegistrationMethod::GncIcp;
-  std::optional<Eigen::Isometry3d> initial_guess;  // e.g. the previous relative pose, a turntable step
   double voxel = 0.01;        // gnc-icp: feature grid and coarse ICP scale, m
-  double fine_voxel = 0.004;  // gnc-icp: finest ICP scale, m
+  double fine_voxel = 0.004;  // finest ICP scale and the assessment grid, m
   uint64_t seed = 1;
-  QualityOptions quality;
-  std::optional<TargetView> target_view;  // enables the free-space test (views of a scan)
+  QualityOptions quality;     // the verdict's thresholds
+  GncIcpSettings gnc;         // gnc-icp's tuning numbers
+};
+
+// What is known about one pair besides its clouds: it differs from pair to pair.
+struct RegistrationInputs {
+  std::optional<Eigen::Isometry3d> initial_guess;  // e.g. the previous relative pose, a turntable step
+  std::optional<TargetView> target_view;           // enables the free-space test (views of a scan)
   // The world's up direction in each camera's frame (e.g. the floor normal). gnc-icp adds
   // hypotheses that bring the ups together and turn about them (a potted plant is nearly
-  // symmetric about its axis; upright rigs differ mostly by a turn about it). Default: the
-  // image's up (−y).
+  // symmetric about its axis; upright rigs differ mostly by a turn about it), and with
+  // target_up the turn check (register/turn_constraint.hpp) runs. Default: the image's up (−y),
+  // no turn check.
   std::optional<Eigen::Vector3d> source_up, target_up;
   // A fixed camera before a turntable (capture/turntable_axis.hpp): the motion is a turn about
-  // this axis; gnc-icp adds the best turns of a 1° sweep to its hypotheses.
+  // this axis; gnc-icp adds the best turns of a sweep to its hypotheses.
   std::optional<TurntableAxis> turntable_axis;
 };
 
 // Never throws for bad geometry: empty, degenerate or unrelated clouds come back with the
 // verdict `failed` and a reason. Throws std::invalid_argument for impossible options (grids).
-RegistrationResult registerPair(const PointCloud& source, const PointCloud& target, const RegistrationOptions& options);
-
-namespace detail {
-RegistrationResult registerGncIcp(const PointCloud& source, const PointCloud& target, const RegistrationOptions& o);
-RegistrationResult registerPlainIcp(const PointCloud& source, const PointCloud& target, const RegistrationOptions& o);
-RegistrationResult registerPaper(const PointCloud& source, const PointCloud& target, const RegistrationOptions& o);
-// PCL point-to-point ICP with the settings both baselines use (the paper states none):
-// 50 iterations, 5 cm correspondence distance.
-Eigen::Isometry3d pclIcp(const PointCloud& source, const PointCloud& target, const Eigen::Isometry3d& init, int& iterations);
-// Assesses `r.T_target_source` on clouds downsampled at `voxel` with normals.
-void assessOnGrid(const PointCloud& source, const PointCloud& target, double voxel, const RegistrationOptions& o,
-                  RegistrationResult& r);
-}  // namespace detail
+RegistrationResult registerPair(const PointCloud& source, const PointCloud& target, const RegistrationOptions& options,
+                                const RegistrationInputs& inputs = {});
 
 }  // namespace plantrec

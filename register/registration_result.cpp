@@ -34,6 +34,17 @@ const char* verdictReasonName(VerdictReason r) {
   return "?";
 }
 
+const char* hypothesisSourceName(HypothesisSource s) {
+  switch (s) {
+    case HypothesisSource::InitialGuess: return "initial_guess";
+    case HypothesisSource::FeatureMatches: return "feature_matches";
+    case HypothesisSource::GravityRansac: return "gravity_ransac";
+    case HypothesisSource::AxisSweep: return "axis_sweep";
+    case HypothesisSource::Identity: return "identity";
+  }
+  return "?";
+}
+
 double RegistrationResult::totalSeconds() const {
   double s = 0;
   for (const auto& t : times) s += t.seconds;

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "capture/stage_clock.hpp"
+
 namespace plantrec {
 
 enum class Verdict { Ok, Uncertain, Failed };
@@ -35,10 +37,17 @@ enum class VerdictReason {
 // A short stable name (report.json): "low_inlier_ratio", ...
 const char* verdictReasonName(VerdictReason r);
 
-struct StageTime {
-  std::string stage;
-  double seconds = 0;
+// Where the pose a registration returns came from (before refinement): gnc-icp proposes
+// hypotheses from several sources and refines the best; the baselines have one each.
+enum class HypothesisSource {
+  InitialGuess,    // the caller's guess (RegistrationInputs::initial_guess)
+  FeatureMatches,  // FPFH matches through a robust estimator (GNC-TLS; the paper: SAC-IA)
+  GravityRansac,   // 2-point RANSAC about the known up directions
+  AxisSweep,       // a turn about the turntable axis, from a sweep over 360°
+  Identity,        // no motion
 };
+// A short stable name (report.json): "initial_guess", ...
+const char* hypothesisSourceName(HypothesisSource s);
 
 struct RegistrationResult {
   Eigen::Isometry3d T_target_source = Eigen::Isometry3d::Identity();  // maps source points onto the target
@@ -65,6 +74,9 @@ struct RegistrationResult {
   std::vector<VerdictReason> doubts;          // every reason an uncertain result has (cause among them)
   std::string reason;        // the same in words, with figures where they help
   std::string method;
+  // The source of the hypothesis the returned pose was refined from; empty when none was
+  // refined (an empty cloud, a non-finite guess).
+  std::optional<HypothesisSource> hypothesis;
   std::vector<StageTime> times;
   double totalSeconds() const;
 };

@@ -20,7 +20,6 @@ class VoxelHashMap {
   int nearest(const Eigen::Vector3f& q, float* d2 = nullptr) const;
   // Whether any point lies within max_distance of q (stops at the first one found).
   bool hasNeighbour(const Eigen::Vector3f& q) const;
-  double maxDistance() const { return max_distance_; }
 
  private:
   static uint64_t key(int x, int y, int z) { return packVoxelKey(x, y, z); }

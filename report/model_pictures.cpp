@@ -58,7 +58,7 @@ std::vector<ModelPicture> renderModelPictures(const TriangleMesh& mesh, const Mo
   SurfaceModel model;
   model.addPart("model", mesh, {});
   RayScene scene;
-  scene.add(model, false);
+  scene.add(model, SceneMount::Fixed);
   scene.commit();
   const Eigen::AlignedBox3f box = mesh.bounds();
   const float extent = box.sizes().maxCoeff();

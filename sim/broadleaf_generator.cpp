@@ -123,7 +123,7 @@ GeneratedPlant generateBroadleafPlant(const PlantSpecies& sp, uint64_t seed, dou
   int leaf = 0;
   for (size_t i = size_t(std::max(0, sp.first_leaf_node - 1)); i < nodes.size(); ++i) {
     const bool on_branch = int(i) >= main_nodes;
-    const double f = on_branch ? 0.4 + 0.6 * ((i - main_nodes) % size_t(b.branch_internodes)) / std::max(1, b.branch_internodes - 1)
+    const double f = on_branch ? 0.4 + 0.6 * double((i - main_nodes) % size_t(b.branch_internodes)) / std::max(1, b.branch_internodes - 1)
                                : double(i) / std::max(1, main_nodes - 1);
     nodes[i].leaf_scale = std::clamp(on_branch ? 1.0 - 0.6 * f : 0.5 + 0.5 * f, 0.0, 1.0);
     azimuth += (sp.phyllotaxy_deg + rng.uniform(-1, 1) * sp.phyllotaxy_jitter_deg) * kDeg;

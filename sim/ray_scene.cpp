@@ -60,7 +60,8 @@ RayScene::RayScene() : impl_(std::make_unique<Impl>()) {
 
 RayScene::~RayScene() = default;
 
-int RayScene::add(const SurfaceModel& model, bool on_turntable) {
+int RayScene::add(const SurfaceModel& model, SceneMount mount) {
+  const bool on_turntable = mount == SceneMount::Turntable;
   const TriangleMesh& m = model.mesh;
   if (m.triangles.empty()) throw std::invalid_argument("RayScene: a model without triangles");
   ModelData data;

@@ -20,6 +20,9 @@ struct SurfaceHit {
   bool hit() const { return object >= 0; }
 };
 
+// Where a model stands: still in the room, or on the turntable (it turns with the plant).
+enum class SceneMount { Fixed, Turntable };
+
 class RayScene {
  public:
   RayScene();
@@ -28,8 +31,8 @@ class RayScene {
   RayScene& operator=(const RayScene&) = delete;
 
   // Adds a model; its parts get consecutive scene-wide object ids, starting at the returned one.
-  // Models `on_turntable` turn with setTurntableAngle(). Call commit() after the last add.
-  int add(const SurfaceModel& model, bool on_turntable);
+  // Models on the turntable turn with setTurntableAngle(). Call commit() after the last add.
+  int add(const SurfaceModel& model, SceneMount mount);
   void commit();
   // Rotates the turntable models by `radians` about the world z axis (and commits).
   void setTurntableAngle(double radians);

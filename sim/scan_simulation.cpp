@@ -38,15 +38,15 @@ SimulationScene buildSimulationScene(const SurfaceModel& plant, const ScanSimula
   const bool turntable = o.turntable.has_value();
   const Eigen::AlignedBox3f bounds = plant.mesh.bounds();
   const double floor_z = bounds.min().z() - (turntable ? 0.03 : 0.0);
-  s.plant_first = s.scene->add(plant, turntable);
+  s.plant_first = s.scene->add(plant, turntable ? SceneMount::Turntable : SceneMount::Fixed);
   s.plant_end = s.plant_first + int(std::max<size_t>(1, plant.part_names.size()));
   if (turntable) {
     SurfaceModel disc;
     disc.addPart("turntable", makeTurntableDisc(0.2, bounds.min().z(), 0.03), {{0.1f, 0.1f, 0.1f}, 0.4f});
-    s.scene->add(disc, true);
+    s.scene->add(disc, SceneMount::Turntable);
   }
   const SurfaceModel room = makeSurroundings(o.surroundings, floor_z, o.seed);
-  if (!room.mesh.triangles.empty()) s.scene->add(room, false);
+  if (!room.mesh.triangles.empty()) s.scene->add(room, SceneMount::Fixed);
   s.scene->commit();
   return s;
 }
@@ -96,20 +96,20 @@ Scan simulateScan(const SurfaceModel& plant, const PlantTraits* traits, const Sc
   for (size_t i = 0; i < views.size(); ++i) {
     const PlannedView& view = views[i];
     scene.setTurntableAngle(view.turntable_angle);
-    const DepthRender r = sensor.render(scene, view.T_world_cam, o.seed, i, true);
+    const DepthRender r = sensor.render(scene, view.T_world_cam, o.seed, i, RenderTruth::With);
     int plant_pixels = 0;
     for (int v = 0; v < r.object_id.rows; ++v)
       for (int u = 0; u < r.object_id.cols; ++u) {
         const int id = r.object_id.at<int>(v, u);
         plant_pixels += id >= plant_first && id < plant_end && r.depth.at<uint16_t>(v, u) != 0;
       }
-    if (plant_pixels < kMinPlantShare * r.object_id.total())
+    if (double(plant_pixels) < kMinPlantShare * double(r.object_id.total()))
       throw std::runtime_error("view " + std::to_string(i) + " sees almost none of the plant (" +
                                std::to_string(plant_pixels) + " pixels): the camera is inside the mesh, too close, "
                                "or facing away; check the plan's radius, heights and look-at point");
     Frame f;
     f.index = int(i);
-    f.timestamp = i / 30.0;
+    f.timestamp = double(i) / 30.0;
     f.depth = r.depth;
     if (o.registered_color) f.color = renderColor(scene, m.depth, view.T_world_cam);
     else f.color = renderColor(scene, m.color, view.T_world_cam * m.T_color_depth.inverse());

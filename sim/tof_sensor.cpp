@@ -89,8 +89,13 @@ bool keepPixel(const Mixture& mix, const TofSensorModel& m, const CounterRng& rn
   return mix.cos_theta >= cos_grazing;
 }
 
-// Multipath: light bounced off nearby surfaces arrives late. Two cosine-distributed probe rays
-// from the hit; the nearer and brighter what they find, the larger the exposure (0..1).
+// Multipath: light bounced off nearby surfaces arrives late and adds a second, longer path to
+// the pixel's phasor, so the measured depth grows (Fuchs 2010, "Multipath interference
+// compensation in time-of-flight camera images"; Freedman et al. 2014, "SRA: fast removal of
+// general multipath for ToF sensors"). Not their light transport: a Monte-Carlo estimate of how
+// much bright surface the point sees nearby — two cosine-distributed probe rays from the hit
+// (the diffuse bounce's distribution), each adding half its hit's reflectivity times
+// (1 − distance / range) — the exposure (0..1) that scales multipath_bias.
 double multipathExposure(const RayScene& scene, const Eigen::Vector3f& at, const Eigen::Vector3f& normal,
                          const CounterRng& rng, double range) {
   const Eigen::Vector3f o = at + 1e-3f * normal;
@@ -338,7 +343,8 @@ TofSensor::TofSensor(TofSensorModel model) : model_(std::move(model)) {
 }
 
 DepthRender TofSensor::render(const RayScene& scene, const Eigen::Isometry3d& T_world_cam, uint64_t seed,
-                              uint64_t frame, bool with_truth) const {
+                              uint64_t frame, RenderTruth truth) const {
+  const bool with_truth = truth == RenderTruth::With;
   const TofSensorModel& m = model_;
   const int W = m.depth.width, H = m.depth.height;
   const FramePass f{scene, m, centre_rays_, corner_rays_, W, H, T_world_cam.rotation().cast<float>(),

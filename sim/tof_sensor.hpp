@@ -19,15 +19,17 @@ struct DepthRender {
   cv::Mat amplitude;  // CV_32FC1, IR amplitude of the pixel
 };
 
+enum class RenderTruth { Without, With };
+
 class TofSensor {
  public:
   explicit TofSensor(TofSensorModel model);
   const TofSensorModel& model() const { return model_; }
 
   // Renders one frame from T_world_cam. Noise depends only on (seed, frame, pixel), so the
-  // result is the same for any thread count. truth/object_id/amplitude only if `with_truth`.
+  // result is the same for any thread count. truth/object_id/amplitude only with RenderTruth::With.
   DepthRender render(const RayScene& scene, const Eigen::Isometry3d& T_world_cam, uint64_t seed, uint64_t frame,
-                     bool with_truth = false) const;
+                     RenderTruth truth = RenderTruth::Without) const;
 
 
  private:

@@ -28,7 +28,7 @@ std::vector<Eigen::Isometry3d> planOrbit(const OrbitPlan& p, uint64_t seed) {
   std::vector<Eigen::Isometry3d> views;
   for (size_t r = 0; r < p.ring_heights.size(); ++r) {
     for (int k = 0; k < p.views_per_ring; ++k) {
-      const double az = (p.start_azimuth_deg + r * p.ring_offset_deg) * M_PI / 180.0 + 2 * M_PI * k / p.views_per_ring;
+      const double az = (p.start_azimuth_deg + double(r) * p.ring_offset_deg) * M_PI / 180.0 + 2 * M_PI * double(k) / p.views_per_ring;
       Eigen::Vector3d eye(p.radius * std::cos(az), p.radius * std::sin(az), p.ring_heights[r]);
       Eigen::Vector3d target = p.look_at;
       if (p.jitter_position > 0)

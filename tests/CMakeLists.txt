@@ -38,3 +38,7 @@ add_test(NAME workflow.local_batch COMMAND bash ${PROJECT_SOURCE_DIR}/tests/work
 add_test(NAME workflow.slurm_batch COMMAND bash ${PROJECT_SOURCE_DIR}/tests/workflow/batch_test.sh slurm $<TARGET_FILE:plantrec>)
 add_test(NAME report.in_browser COMMAND bash ${PROJECT_SOURCE_DIR}/tests/report/browser_test.sh $<TARGET_FILE:plantrec>)
 set_tests_properties(workflow.local_batch workflow.slurm_batch report.in_browser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
+
+# What the compiler cannot check: internal headers stay in their module, modules include only
+# what is upstream of them, no header pulls in PCL.
+add_test(NAME layout.includes COMMAND python3 ${PROJECT_SOURCE_DIR}/tests/layout/check_includes.py ${PROJECT_SOURCE_DIR})

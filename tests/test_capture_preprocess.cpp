@@ -19,7 +19,7 @@ PointCloud noisyPlane(int outliers, unsigned seed = 1) {
   std::mt19937 rng(seed);
   std::normal_distribution<float> noise(0, 0.001f);
   for (int i = 0; i < 200; ++i)
-    for (int j = 0; j < 200; ++j) c.points.emplace_back(-0.5f + i * 0.005f, -0.5f + j * 0.005f, 1.0f + noise(rng));
+    for (int j = 0; j < 200; ++j) c.points.emplace_back(-0.5f + float(i) * 0.005f, -0.5f + float(j) * 0.005f, 1.0f + noise(rng));
   std::uniform_real_distribution<float> u(-0.5f, 0.5f), off(0.05f, 0.2f);
   for (int k = 0; k < outliers; ++k) c.points.emplace_back(u(rng), u(rng), 1.0f - off(rng));
   return c;
@@ -110,7 +110,7 @@ TEST(Normals, PlaneNormalsAreUnitAndFaceTheCamera) {
 
 TEST(PlaneRemoval, TheFloorGoesAndTheObjectOnItStays) {
   PointCloud c = noisyPlane(0);
-  for (int i = 0; i < 2000; ++i) c.points.emplace_back(0.01f * (i % 20), 0.01f * ((i / 20) % 10), 0.7f + 0.001f * (i / 200));
+  for (int i = 0; i < 2000; ++i) c.points.emplace_back(0.01f * float(i % 20), 0.01f * float((i / 20) % 10), 0.7f + 0.001f * float(i / 200));
   const auto r = removeDominantPlane(c, 0.01);
   ASSERT_TRUE(r.plane.has_value());
   EXPECT_NEAR(std::abs((*r.plane)[2]), 1.0f, 1e-2f);
@@ -168,7 +168,7 @@ TEST(CentralCluster, KeepsTheClusterAtTheCentreAndDropsTheClutter) {
   PointCloud c;
   auto blob = [&](Eigen::Vector3f centre, int n) {
     for (int i = 0; i < n; ++i)
-      c.points.push_back(centre + Eigen::Vector3f(0.002f * (i % 10), 0.002f * ((i / 10) % 10), 0.002f * (i / 100)));
+      c.points.push_back(centre + Eigen::Vector3f(0.002f * float(i % 10), 0.002f * float((i / 10) % 10), 0.002f * float(i / 100)));
   };
   blob({0, 0, 1}, 500);        // the plant, at the centre
   blob({0.5f, 0, 1}, 2000);    // a bigger box to the side

@@ -223,7 +223,7 @@ double maxRotationError(const std::vector<Eigen::Isometry3d>& est, const std::ve
 TEST(PoseGraph, TheFloorEveryViewSawHoldsTheTiltThatRelativePosesShareUnseen) {
   const auto truth = ringCameras(12, 1.4, 0.6, 0.45);
   const auto edges = tiltedRingEdges(truth, 0.3);
-  PoseGraphOptions o;
+  PoseGraphInputs o;
   const PoseGraphResult without = optimizePoseGraph(truth, edges, o);
   for (const auto& T : truth) o.floor_planes.push_back(planeSeenBy(T, Eigen::Vector4d(0, 0, 1, 0)));
   const PoseGraphResult with = optimizePoseGraph(truth, edges, o);
@@ -239,7 +239,7 @@ TEST(PoseGraph, TheFloorEveryViewSawHoldsTheTiltThatRelativePosesShareUnseen) {
 TEST(PoseGraph, AViewThatTookAWallForTheFloorIsLeftOutOfIt) {
   const auto truth = ringCameras(12, 1.4, 0.6, 0.45);
   const auto edges = tiltedRingEdges(truth, 0.0);  // exact edges
-  PoseGraphOptions o;
+  PoseGraphInputs o;
   for (const auto& T : truth) o.floor_planes.push_back(planeSeenBy(T, Eigen::Vector4d(0, 0, 1, 0)));
   o.floor_planes[0] = planeSeenBy(truth[0], Eigen::Vector4d(-1, 0, 0, 2.0));  // view 0: the wall x = 2
   o.floor_planes[5] = std::nullopt;                                            // view 5: no plane at all
@@ -252,7 +252,7 @@ TEST(PoseGraph, AViewThatTookAWallForTheFloorIsLeftOutOfIt) {
 
 TEST(PoseGraph, TwoViewsOfAFloorAreNotEnoughToUseIt) {
   const auto truth = ringCameras(12, 1.4, 0.6, 0.45);
-  PoseGraphOptions o;
+  PoseGraphInputs o;
   o.floor_planes.assign(12, std::nullopt);
   for (size_t i : {3, 7}) o.floor_planes[i] = planeSeenBy(truth[i], Eigen::Vector4d(0, 0, 1, 0));
   const PoseGraphResult r = optimizePoseGraph(truth, tiltedRingEdges(truth, 0.0), o);
@@ -489,7 +489,7 @@ TEST(MeshDecimation, AFineSphereKeepsItsShapeAndColoursWithFewerTriangles) {
 TEST(Reconstruction, ASimulatedOrbitScanComesOutWithEveryViewWithinHalfADegreeAnd3Millimetres) {
   const Scan scan = openScan(orbitScan());
   const auto truth = truthOf(scan);
-  const Reconstruction rec = reconstructScan(scan, ReconstructionOptions{}, {}, &truth);
+  const Reconstruction rec = reconstructScan(scan, ReconstructionOptions{}, ReconstructionInputs{{}, truth});
   for (bool r : rec.registered) EXPECT_TRUE(r);
   const auto ev = evaluateReconstruction(rec.T_world_cam, truth, rec.registered, &rec.mesh, &rec.cloud,
                                          loadSurfaceModel(orbitScan() / "groundtruth/mesh.glb").mesh);
@@ -554,9 +554,9 @@ TEST(Reconstruction, ATurntableScanKeepsThePotAndStalkThatLookStaticAboutTheAxis
   EXPECT_GT(after.recall, before.recall + 0.15) << "recall at 10 mm: " << before.recall << " -> " << after.recall;
   EXPECT_GT(after.precision, 0.85) << "the turntable disc must stay out";
   EXPECT_GT(after.f, before.f);
-  bool found = false;
-  for (const auto& w : restored.warnings) found |= w.find("turntable axis found") != std::string::npos;
-  EXPECT_TRUE(found);
+  ASSERT_TRUE(restored.axis_pixels_restored.has_value()) << "no turntable axis found";
+  EXPECT_GT(*restored.axis_pixels_restored, 0u);
+  EXPECT_FALSE(removed.axis_pixels_restored.has_value());
 }
 
 TEST(Reconstruction, ATurntableModelStandsUprightOnItsDisc) {
@@ -578,10 +578,10 @@ TEST(Reconstruction, AnInjectedWrongEdgeIsRejectedAndTheResultStaysRight) {
   wrong.source = 4, wrong.target = 0;
   wrong.T_target_source = pose(1.0, 0.3, 0.1);
   wrong.information = Eigen::Matrix<double, 6, 6>::Identity() * 5000;
-  const Reconstruction rec = reconstructScan(scan, ReconstructionOptions{}, {wrong});
+  const Reconstruction rec = reconstructScan(scan, ReconstructionOptions{}, ReconstructionInputs{{wrong}, std::nullopt});
   bool found = false;
   for (const auto& e : rec.edges)
-    if (e.injected) {
+    if (e.origin == EdgeOrigin::Given) {
       found = true;
       EXPECT_FALSE(e.kept) << "the wrong edge was kept";
     }

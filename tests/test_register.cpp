@@ -41,8 +41,8 @@ class SimulatedPlant {
   explicit SimulatedPlant(uint64_t seed, const std::string& species = "sugarcane")
       : plant_(generatePlant(plantSpecies(species), seed)), sensor_(TofSensorModel{}),
         meta_(simulatedScanMetadata(sensor_.model(), true)) {
-    scene_.add(plant_.model, false);
-    scene_.add(makeSurroundings(Surroundings::Floor, plant_.model.mesh.bounds().min().z(), 1), false);
+    scene_.add(plant_.model, SceneMount::Fixed);
+    scene_.add(makeSurroundings(Surroundings::Floor, plant_.model.mesh.bounds().min().z(), 1), SceneMount::Fixed);
     scene_.commit();
   }
   SimView view(double deg, uint64_t seed = 1) const {
@@ -60,12 +60,12 @@ class SimulatedPlant {
     if (report.up) v.up = report.up->cast<double>();
     return v;
   }
-  RegistrationOptions options(const SimView& src, const SimView& tgt) const {
-    RegistrationOptions o;
-    o.target_view = TargetView{meta_.depth_intrinsics, tgt.depth, 1000.0};
-    o.source_up = src.up;
-    o.target_up = tgt.up;
-    return o;
+  RegistrationInputs inputs(const SimView& src, const SimView& tgt) const {
+    RegistrationInputs in;
+    in.target_view = TargetView{meta_.depth_intrinsics, tgt.depth, 1000.0};
+    in.source_up = src.up;
+    in.target_up = tgt.up;
+    return in;
   }
 
  private:
@@ -97,7 +97,7 @@ TEST(GncIcp, RecoversTheRelativePoseOfSimulatedSugarcaneViewsUpTo60DegreesApart)
   const SimView target = plant.view(0);
   for (double sep : {15.0, 30.0, 45.0, 60.0}) {
     const SimView source = plant.view(sep);
-    const RegistrationResult r = registerPair(source.cloud, target.cloud, plant.options(source, target));
+    const RegistrationResult r = registerPair(source.cloud, target.cloud, {}, plant.inputs(source, target));
     const PoseError e = poseError(r.T_target_source, truthOf(source, target));
     EXPECT_LT(e.rotation_deg, 0.5) << sep << " deg apart";
     EXPECT_LT(e.translation_mm, 5.0) << sep << " deg apart";
@@ -132,12 +132,12 @@ TEST(GncIcp, TurntablePairsRegisterAboutTheAxisFoundInTheStaticPot) {
   EXPECT_LT((d - d.dot(n) * n).norm(), 0.01) << "axis off the truth by " << (d - d.dot(n) * n).transpose();
   EXPECT_GT(fixed.axis->direction.dot(n), std::cos(2 * M_PI / 180));
   for (size_t j : {1, 2}) {
-    RegistrationOptions o;
-    o.target_view = TargetView{scan.depth_intrinsics, frames[0].depth, scan.depth_scale};
-    o.source_up = fixed.views[j].up->cast<double>();
-    o.target_up = fixed.views[0].up->cast<double>();
-    o.turntable_axis = fixed.axis;
-    const RegistrationResult r = registerPair(fixed.views[j].cloud, fixed.views[0].cloud, o);
+    RegistrationInputs in;
+    in.target_view = TargetView{scan.depth_intrinsics, frames[0].depth, scan.depth_scale};
+    in.source_up = fixed.views[j].up->cast<double>();
+    in.target_up = fixed.views[0].up->cast<double>();
+    in.turntable_axis = fixed.axis;
+    const RegistrationResult r = registerPair(fixed.views[j].cloud, fixed.views[0].cloud, {}, in);
     const PoseError e = poseError(r.T_target_source, scan.frames[0].T_world_cam_truth->inverse() * *scan.frames[j].T_world_cam_truth);
     EXPECT_LT(e.rotation_deg, 1.0) << 30 * j << " deg apart";
     EXPECT_LT(e.translation_mm, 10.0) << 30 * j << " deg apart";
@@ -150,9 +150,9 @@ TEST(Registration, AWrongAlignmentIsFlagged) {
   // must not call it ok.
   const SimulatedPlant plant(12);
   const SimView target = plant.view(0), source = plant.view(120);
-  RegistrationOptions o = plant.options(source, target);
+  RegistrationOptions o;
   o.method = RegistrationMethod::Icp;
-  const RegistrationResult r = registerPair(source.cloud, target.cloud, o);
+  const RegistrationResult r = registerPair(source.cloud, target.cloud, o, plant.inputs(source, target));
   const PoseError e = poseError(r.T_target_source, truthOf(source, target));
   ASSERT_FALSE(e.within(kSuccessRotationDeg, kSuccessTranslationMm)) << "the test needs a failed alignment";
   EXPECT_NE(r.verdict, Verdict::Ok) << "a wrong alignment was called ok";
@@ -179,22 +179,22 @@ TEST(TurnConstraint, APotFitsTurnedAndIsFlaggedWhileAPlantWithLeavesIsNot) {
   // A sugarcane pair 30 degrees apart registers with its turn well fixed.
   const SimulatedPlant plant(11);
   const SimView target = plant.view(0), source = plant.view(30);
-  const RegistrationResult p = registerPair(source.cloud, target.cloud, plant.options(source, target));
+  const RegistrationResult p = registerPair(source.cloud, target.cloud, {}, plant.inputs(source, target));
   ASSERT_TRUE(p.turn_sharpness.has_value());
   EXPECT_GT(*p.turn_sharpness, QualityOptions{}.min_turn_sharpness);
   EXPECT_EQ(p.verdict, Verdict::Ok) << p.reason;
   // Without an up direction the check is not made.
-  RegistrationOptions no_up = plant.options(source, target);
+  RegistrationInputs no_up = plant.inputs(source, target);
   no_up.target_up.reset();
-  EXPECT_FALSE(registerPair(source.cloud, target.cloud, no_up).turn_sharpness.has_value());
+  EXPECT_FALSE(registerPair(source.cloud, target.cloud, {}, no_up).turn_sharpness.has_value());
 }
 
 TEST(Registration, PlainIcpRecoversASmallMotion) {
   const SimulatedPlant plant(13);
   const SimView target = plant.view(0), source = plant.view(3);
-  RegistrationOptions o = plant.options(source, target);
+  RegistrationOptions o;
   o.method = RegistrationMethod::Icp;
-  const RegistrationResult r = registerPair(source.cloud, target.cloud, o);
+  const RegistrationResult r = registerPair(source.cloud, target.cloud, o, plant.inputs(source, target));
   EXPECT_LT(poseError(r.T_target_source, truthOf(source, target)).rotation_deg, 1.0);
   EXPECT_FALSE(r.times.empty());
 }
@@ -204,9 +204,9 @@ TEST(Registration, ThePaperMethodRunsItsFourStagesAndItsVerdictMatchesItsError) 
   // benchmark); what must hold is that it runs its stages and does not call a wrong result ok.
   const SimulatedPlant plant(13);
   const SimView target = plant.view(0), source = plant.view(10);
-  RegistrationOptions o = plant.options(source, target);
+  RegistrationOptions o;
   o.method = RegistrationMethod::Paper;
-  const RegistrationResult r = registerPair(source.cloud, target.cloud, o);
+  const RegistrationResult r = registerPair(source.cloud, target.cloud, o, plant.inputs(source, target));
   ASSERT_GE(r.times.size(), 4u) << r.reason;
   EXPECT_EQ(r.times[0].stage, "narf keypoints");
   EXPECT_EQ(r.times[2].stage, "sac-ia");
@@ -256,16 +256,31 @@ TEST(Registration, ThePaperMethodRegistersTheRealBunnyPairWithin2DegreesAnd5Mill
 TEST(GncIcp, AGoodInitialGuessIsUsed) {
   const SimulatedPlant plant(14);
   const SimView target = plant.view(0), source = plant.view(80);
-  RegistrationOptions o = plant.options(source, target);
+  RegistrationInputs in = plant.inputs(source, target);
   Eigen::Isometry3d guess = truthOf(source, target);
   guess.translation() += Eigen::Vector3d(0.02, -0.01, 0.015);
   guess.linear() = guess.linear() * Eigen::AngleAxisd(0.05, Eigen::Vector3d::UnitY()).toRotationMatrix();
-  o.initial_guess = guess;
-  const RegistrationResult r = registerPair(source.cloud, target.cloud, o);
+  in.initial_guess = guess;
+  const RegistrationResult r = registerPair(source.cloud, target.cloud, {}, in);
   const PoseError e = poseError(r.T_target_source, truthOf(source, target));
-  // 80 degrees apart the views share little: the guess brings it within a degree and 2 cm.
+  // 80 degrees apart the views share little: the guess brings it within a degree and 2 cm —
+  // refined from the guess, not from a hypothesis of the global search.
   EXPECT_LT(e.rotation_deg, 1.0);
   EXPECT_LT(e.translation_mm, 20.0);
+  ASSERT_TRUE(r.hypothesis.has_value());
+  EXPECT_EQ(*r.hypothesis, HypothesisSource::InitialGuess) << hypothesisSourceName(*r.hypothesis);
+}
+
+TEST(GncIcp, AWrongInitialGuessLosesToTheGlobalSearch) {
+  // 30° apart, a guess 60° the wrong way about the vertical: the search's hypotheses win.
+  const SimulatedPlant plant(14);
+  const SimView target = plant.view(0), source = plant.view(30);
+  RegistrationInputs in = plant.inputs(source, target);
+  in.initial_guess = truthOf(source, target) * Eigen::Isometry3d(Eigen::AngleAxisd(M_PI / 3, Eigen::Vector3d::UnitY()));
+  const RegistrationResult r = registerPair(source.cloud, target.cloud, {}, in);
+  EXPECT_TRUE(poseError(r.T_target_source, truthOf(source, target)).within(kSuccessRotationDeg, kSuccessTranslationMm));
+  ASSERT_TRUE(r.hypothesis.has_value());
+  EXPECT_NE(*r.hypothesis, HypothesisSource::InitialGuess);
 }
 
 TEST(GncIcp, TheRealBunnyPairIsWithin1DegreeAnd5Millimetres) {
@@ -291,9 +306,9 @@ TEST(Registration, HopelessInputsFailWithoutThrowingOrHanging) {
   far_cube.transform(away);
   PointCloud plane;
   for (int i = 0; i < 60; ++i)
-    for (int j = 0; j < 60; ++j) plane.points.emplace_back(0.01f * i, 0.01f * j, 1.0f);
+    for (int j = 0; j < 60; ++j) plane.points.emplace_back(0.01f * float(i), 0.01f * float(j), 1.0f);
   PointCloud line;
-  for (int i = 0; i < 3000; ++i) line.points.emplace_back(0.0005f * i, 0.f, 1.f);
+  for (int i = 0; i < 3000; ++i) line.points.emplace_back(0.0005f * float(i), 0.f, 1.f);
   const SimulatedPlant plant(15);
   const PointCloud leaves = plant.view(0).cloud;
   struct Case {
@@ -316,12 +331,12 @@ TEST(Registration, HopelessInputsFailWithoutThrowingOrHanging) {
 TEST(GncIcp, SameSeedSameTransformWithOneAndTwoThreads) {
   const SimulatedPlant plant(16);
   const SimView target = plant.view(0), source = plant.view(35);
-  const RegistrationOptions o = plant.options(source, target);
+  const RegistrationInputs in = plant.inputs(source, target);
   const int saved = omp_get_max_threads();
   omp_set_num_threads(1);
-  const RegistrationResult a = registerPair(source.cloud, target.cloud, o);
+  const RegistrationResult a = registerPair(source.cloud, target.cloud, {}, in);
   omp_set_num_threads(2);
-  const RegistrationResult b = registerPair(source.cloud, target.cloud, o);
+  const RegistrationResult b = registerPair(source.cloud, target.cloud, {}, in);
   omp_set_num_threads(saved);
   EXPECT_TRUE(a.T_target_source.matrix() == b.T_target_source.matrix()) << "not bit-identical";
 }

@@ -59,9 +59,9 @@ Patch patch(const DepthRender& r, int u_centre) {
 
 DepthRender renderWall(const TofSensorModel& m, double distance, float left, float right) {
   RayScene scene;
-  scene.add(twoToneWall(distance, left, right), false);
+  scene.add(twoToneWall(distance, left, right), SceneMount::Fixed);
   scene.commit();
-  return TofSensor(m).render(scene, lookAt(Eigen::Vector3d::Zero(), Eigen::Vector3d(1, 0, 0)), 3, 0, true);
+  return TofSensor(m).render(scene, lookAt(Eigen::Vector3d::Zero(), Eigen::Vector3d(1, 0, 0)), 3, 0, RenderTruth::With);
 }
 
 TofSensorModel daylightSensor() {
@@ -112,7 +112,7 @@ TEST(DaylightSensor, CrosstalkTrailsFlyingPixelsBehindANearEdgeAndLeavesAWallAlo
   plate.triangles = {{0, 1, 2}, {0, 2, 3}};
   s.addPart("plate", plate, {{0.5f, 0.5f, 0.5f}, 0.6f});
   RayScene scene;
-  scene.add(s, false);
+  scene.add(s, SceneMount::Fixed);
   scene.commit();
   const auto T = lookAt(Eigen::Vector3d::Zero(), Eigen::Vector3d(1, 0, 0));
   TofSensorModel m;  // indoor: no speckle, so only the edge model differs
@@ -134,7 +134,7 @@ TEST(DaylightSensor, FramesAreTheSameForAnyThreadCount) {
   const TofSensorModel m = daylightSensor();
   RayScene scene;
   const auto plant = generatePlant(plantSpecies("pepper"), 3);
-  scene.add(plant.model, false);
+  scene.add(plant.model, SceneMount::Fixed);
   scene.commit();
   const TofSensor sensor(m);
   const auto T = lookAt({1.1, 0, 0.3}, {0, 0, 0.1});
@@ -225,7 +225,7 @@ TEST(Greenhouse, ThePreprocessedViewHoldsThePlantAndPotNotThePersonOrThePoles) {
   const auto views = planViews(o);
   size_t person_seen = 0;
   for (size_t i = 0; i < views.size(); ++i) {
-    const DepthRender r = sensor.render(*s.scene, views[i].T_world_cam, o.seed, i, true);
+    const DepthRender r = sensor.render(*s.scene, views[i].T_world_cam, o.seed, i, RenderTruth::With);
     Frame f;
     f.depth = r.depth;
     const PointCloud cloud = preprocessView(f, meta, p);
@@ -242,8 +242,8 @@ TEST(Greenhouse, ThePreprocessedViewHoldsThePlantAndPotNotThePersonOrThePoles) {
       }
     // The kept mask is dilated by a pixel: the floor right below the pot and a rim of background
     // around leaves count as "other"; a pole or the person would be thousands of pixels.
-    EXPECT_GT(plant_px, 0.6 * plant_valid) << "view " << i << ": the plant lost";
-    EXPECT_LT(other, 0.35 * plant_px) << "view " << i << ": " << other << " pixels of something else kept";
+    EXPECT_GT(double(plant_px), 0.6 * double(plant_valid)) << "view " << i << ": the plant lost";
+    EXPECT_LT(double(other), 0.35 * double(plant_px)) << "view " << i << ": " << other << " pixels of something else kept";
   }
   EXPECT_GT(person_seen, 500u) << "the scene must put the person in range of some view";
 }

@@ -30,7 +30,7 @@ TEST(PlantGenerator, SugarcaneHasTheStructureItsTraitsDescribe) {
   // The mesh's blade area is the traits' leaf area (one side), to discretisation accuracy.
   EXPECT_NEAR(p.model.partArea("leaf_"), t.totalLeafArea(), 0.02 * t.totalLeafArea());
   for (size_t i = 0; i < t.leaves.size(); ++i) {
-    char name[16];
+    char name[32];
     std::snprintf(name, sizeof name, "leaf_%02zu", i);
     EXPECT_NEAR(p.model.partArea(name), t.leaves[i].area, 0.03 * t.leaves[i].area) << name;
   }
@@ -48,8 +48,8 @@ TEST(PlantGenerator, SameSeedSamePlantOtherSeedOtherPlant) {
 TEST(PlantGenerator, MaizeIsAnotherShapeFromTheSameGenerator) {
   const auto cane = generatePlant(plantSpecies("sugarcane"), 2), maize = generatePlant(plantSpecies("maize"), 2);
   double cane_w = 0, maize_w = 0;
-  for (const auto& l : cane.traits.leaves) cane_w += l.width / cane.traits.leaves.size();
-  for (const auto& l : maize.traits.leaves) maize_w += l.width / maize.traits.leaves.size();
+  for (const auto& l : cane.traits.leaves) cane_w += l.width / double(cane.traits.leaves.size());
+  for (const auto& l : maize.traits.leaves) maize_w += l.width / double(maize.traits.leaves.size());
   EXPECT_GT(maize_w, 1.5 * cane_w) << "maize leaves are wider";
   EXPECT_THROW(plantSpecies("oak"), std::invalid_argument);
 }

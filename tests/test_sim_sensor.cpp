@@ -49,8 +49,8 @@ Residuals residuals(const DepthRender& r, int half = 60) {
       const double e = d - 1000.0 * r.truth.at<float>(v, u);
       s += e, s2 += e * e, ++out.n;
     }
-  out.mean = s / out.n;
-  out.std = std::sqrt(std::max(0.0, s2 / out.n - out.mean * out.mean));
+  out.mean = s / double(out.n);
+  out.std = std::sqrt(std::max(0.0, s2 / double(out.n) - out.mean * out.mean));
   return out;
 }
 
@@ -60,15 +60,15 @@ TEST(TofSensor, AxialNoiseOnAFrontalWallMatchesTheFankhauserModelAt1To3Metres) {
   const TofSensor sensor{TofSensorModel{}};
   for (double z : {1.0, 2.0, 3.0}) {
     RayScene scene;
-    scene.add(wall(z, 0), false);
+    scene.add(wall(z, 0), SceneMount::Fixed);
     scene.commit();
-    const DepthRender r = sensor.render(scene, cameraLookingAlongX(), 7, 0, true);
+    const DepthRender r = sensor.render(scene, cameraLookingAlongX(), 7, 0, RenderTruth::With);
     const Residuals e = residuals(r);
     // 1 mm quantisation adds a variance of 1/12 mm².
     const double model = std::sqrt(std::pow(1000 * sensor.model().axialSigma(z, 0.0), 2) + 1.0 / 12);
     EXPECT_NEAR(e.std, model, 0.15 * model) << "at " << z << " m";
     EXPECT_LT(std::abs(e.mean), 0.1 * model + 0.05) << "biased at " << z << " m";
-    EXPECT_GT(e.valid, 0.99 * e.total);
+    EXPECT_GT(double(e.valid), 0.99 * double(e.total));
   }
 }
 
@@ -77,9 +77,9 @@ TEST(TofSensor, NoiseGrowsWithIncidenceAsTheModelSaysAndGrazingPixelsDrop) {
   double previous = 0;
   for (double yaw : {0.0, 45.0, 70.0}) {
     RayScene scene;
-    scene.add(wall(2.0, yaw), false);
+    scene.add(wall(2.0, yaw), SceneMount::Fixed);
     scene.commit();
-    const DepthRender r = sensor.render(scene, cameraLookingAlongX(), 11, 0, true);
+    const DepthRender r = sensor.render(scene, cameraLookingAlongX(), 11, 0, RenderTruth::With);
     const Residuals e = residuals(r, 20);  // near the centre the incidence is the wall's yaw
     const double model = std::sqrt(std::pow(1000 * sensor.model().axialSigma(2.0, yaw * M_PI / 180), 2) + 1.0 / 12);
     EXPECT_NEAR(e.std, model, 0.15 * model) << "at " << yaw << " degrees";
@@ -87,21 +87,21 @@ TEST(TofSensor, NoiseGrowsWithIncidenceAsTheModelSaysAndGrazingPixelsDrop) {
     previous = e.std;
   }
   RayScene grazing;
-  grazing.add(wall(2.0, 85.0), false);
+  grazing.add(wall(2.0, 85.0), SceneMount::Fixed);
   grazing.commit();
-  const DepthRender r = sensor.render(grazing, cameraLookingAlongX(), 11, 0, true);
+  const DepthRender r = sensor.render(grazing, cameraLookingAlongX(), 11, 0, RenderTruth::With);
   EXPECT_LT(residuals(r, 20).valid, 0.02 * 1600) << "beyond the grazing limit the pixels drop";
 }
 
 TEST(TofSensor, FlyingPixelsLieBetweenABoxAndTheWallBehindItAndNowhereElse) {
   RayScene scene;
-  scene.add(wall(2.0, 0), false);
+  scene.add(wall(2.0, 0), SceneMount::Fixed);
   SurfaceModel box;
   box.addPart("box", makeBox({0.9, -0.2, -0.2}, {1.1, 0.2, 0.2}), {{0.5f, 0.5f, 0.5f}, 0.6f});
-  scene.add(box, false);
+  scene.add(box, SceneMount::Fixed);
   scene.commit();
   const TofSensor sensor{TofSensorModel{}};
-  const DepthRender r = sensor.render(scene, cameraLookingAlongX(), 3, 0, true);
+  const DepthRender r = sensor.render(scene, cameraLookingAlongX(), 3, 0, RenderTruth::With);
   int between = 0, between_far_from_edge = 0;
   for (int v = 1; v + 1 < r.depth.rows; ++v)
     for (int u = 1; u + 1 < r.depth.cols; ++u) {
@@ -123,7 +123,7 @@ TEST(TofSensor, FlyingPixelsLieBetweenABoxAndTheWallBehindItAndNowhereElse) {
   // With one ray per pixel there are none.
   TofSensorModel single;
   single.mixed_pixels = false;
-  const DepthRender r1 = TofSensor(single).render(scene, cameraLookingAlongX(), 3, 0, true);
+  const DepthRender r1 = TofSensor(single).render(scene, cameraLookingAlongX(), 3, 0, RenderTruth::With);
   int between1 = 0;
   for (int v = 0; v < r1.depth.rows; ++v)
     for (int u = 0; u < r1.depth.cols; ++u) {
@@ -138,26 +138,26 @@ TEST(TofSensor, DarkFarSurfacesDropOutAndBrightNearOnesDoNot) {
   RayScene dark;
   SurfaceModel w = wall(4.2, 0);
   w.materials[0].ir_reflectivity = 0.02f;  // amplitude 1500 * 0.02 / 4.2² = 1.7 < 3
-  dark.add(w, false);
+  dark.add(w, SceneMount::Fixed);
   dark.commit();
   const TofSensor sensor{m};
-  EXPECT_LT(residuals(sensor.render(dark, cameraLookingAlongX(), 1, 0, true)).valid, 10u);
+  EXPECT_LT(residuals(sensor.render(dark, cameraLookingAlongX(), 1, 0, RenderTruth::With)).valid, 10u);
   RayScene bright;
-  bright.add(wall(1.0, 0), false);
+  bright.add(wall(1.0, 0), SceneMount::Fixed);
   bright.commit();
-  EXPECT_GT(residuals(sensor.render(bright, cameraLookingAlongX(), 1, 0, true)).valid, 14000u);
+  EXPECT_GT(residuals(sensor.render(bright, cameraLookingAlongX(), 1, 0, RenderTruth::With)).valid, 14000u);
 }
 
 TEST(TofSensor, MultipathAddsAPositiveBiasInACorner) {
   TofSensorModel m;
   m.multipath_bias = 0.01;
   RayScene scene;
-  scene.add(wall(1.5, 0), false);
+  scene.add(wall(1.5, 0), SceneMount::Fixed);
   SurfaceModel side;  // a second wall meeting the first at a right angle, just beside the view centre
   side.addPart("side", makeBox({0.8, 0.02, -1}, {1.5, 0.03, 1}), {{0.8f, 0.8f, 0.8f}, 0.9f});
-  scene.add(side, false);
+  scene.add(side, SceneMount::Fixed);
   scene.commit();
-  const DepthRender r = TofSensor(m).render(scene, cameraLookingAlongX(), 5, 0, true);
+  const DepthRender r = TofSensor(m).render(scene, cameraLookingAlongX(), 5, 0, RenderTruth::With);
   // Main-wall pixels 3-9 cm beside the side wall (image left of it, u < 239) see it closely;
   // main-wall pixels far from it (u > 400) see nothing within 25 cm.
   auto meanBias = [&](int u0, int u1) {
@@ -177,10 +177,10 @@ TEST(TofSensor, MultipathAddsAPositiveBiasInACorner) {
 
 TEST(TofSensor, SameSeedGivesIdenticalFramesWithOneAndTwoThreads) {
   RayScene scene;
-  scene.add(wall(2.0, 30), false);
+  scene.add(wall(2.0, 30), SceneMount::Fixed);
   SurfaceModel box;
   box.addPart("box", makeBox({1.0, -0.2, -0.2}, {1.2, 0.2, 0.2}), {});
-  scene.add(box, false);
+  scene.add(box, SceneMount::Fixed);
   scene.commit();
   const TofSensor sensor{TofSensorModel{}};
   const int saved = omp_get_max_threads();

@@ -1,13 +1,17 @@
-// Times consecutive stages into RegistrationResult::times.
+// Times consecutive stages of a computation (a registration, a reconstruction) into a list of
+// named stage times: what the results report as `times`.
 #pragma once
 
 #include <chrono>
 #include <string>
 #include <vector>
 
-#include "register/registration_result.hpp"
-
 namespace plantrec {
+
+struct StageTime {
+  std::string stage;
+  double seconds = 0;
+};
 
 class StageClock {
  public:
