@@ -156,14 +156,15 @@ std::vector<std::pair<size_t, size_t>> loopClosureCandidates(const Odometry& od,
 // Rounds of the view check: a view left out changes the solution, which is checked again.
 constexpr int kViewCheckRounds = 2;
 
-// The pose graph over the edges between views not `left_out` (their floors left out too); the
-// results per edge of `all`, a left-out view's edges not kept.
+// The pose graph over the edges between views not `left_out` (their floors left out too) that the
+// cycle check did not blame; the results per edge of `all`, the others not kept.
 PoseGraphResult solveWithout(const std::vector<Eigen::Isometry3d>& T, const std::vector<ReconstructionEdge>& all,
                              const std::vector<bool>& left_out, PoseGraphInputs gi, const PoseGraphOptions& go) {
   std::vector<PoseGraphEdge> edges;
   std::vector<size_t> index;
   for (size_t e = 0; e < all.size(); ++e)
-    if (!left_out[size_t(all[e].edge.source)] && !left_out[size_t(all[e].edge.target)]) edges.push_back(all[e].edge), index.push_back(e);
+    if (!all[e].cycle_inconsistent && !left_out[size_t(all[e].edge.source)] && !left_out[size_t(all[e].edge.target)])
+      edges.push_back(all[e].edge), index.push_back(e);
   for (size_t i = 0; i < gi.floor_planes.size() && i < left_out.size(); ++i)
     if (left_out[i]) gi.floor_planes[i].reset();
   const PoseGraphResult g = optimizePoseGraph(T, edges, gi, go);
@@ -206,6 +207,24 @@ void takeSolution(const PoseGraphResult& g, const Scan& scan, Reconstruction& re
   for (size_t e = 0; e < rec.edges.size(); ++e) rec.edges[e].kept = g.edge_kept[e];
   rec.floor_views = 0;
   for (size_t i = 0; i < n; ++i) rec.floor_views += g.floor_kept[i] && rec.registered[i];
+}
+
+// The cycle check over the graph's edges: blamed edges marked, and a warning each.
+void checkEdgeCycles(const ReconstructionOptions& o, Reconstruction& rec) {
+  std::vector<PoseGraphEdge> edges;
+  for (const auto& e : rec.edges) edges.push_back(e.edge);
+  const CycleCheckResult c = checkCycles(edges, std::vector<bool>(edges.size(), true), o.cycle_check);
+  rec.cycle_check.triangles = int(c.triangles.size());
+  rec.cycle_check.failed = int(std::count_if(c.triangles.begin(), c.triangles.end(), [](const auto& t) { return t.failed; }));
+  rec.cycle_check.max_rotation_deg = c.max_rotation_deg, rec.cycle_check.max_translation_m = c.max_translation_m;
+  for (size_t e = 0; e < rec.edges.size(); ++e) {
+    ReconstructionEdge& re = rec.edges[e];
+    re.cycles = c.cycles[e], re.failed_cycles = c.failed[e], re.cycle_inconsistent = c.inconsistent[e];
+    if (re.cycle_inconsistent)
+      rec.warnings.push_back("pair " + std::to_string(re.edge.source) + " -> " + std::to_string(re.edge.target) + ": all " +
+                             std::to_string(re.cycles) + " triangles of views through it fail to close (a wrong fit that " +
+                             "scored well): left out of the pose graph");
+  }
 }
 
 // The views placed: the pose graph, the multiview refinement, then each view against its
@@ -283,6 +302,7 @@ Reconstruction reconstructScan(const Scan& scan, const ReconstructionOptions& o,
     for (const auto& f : scan.frames) gi.priors.push_back(f.T_world_cam_known);
     for (size_t i = 0; i < n; ++i) T[i] = *scan.frames[i].T_world_cam_known;
   }
+  if (o.check_cycles) checkEdgeCycles(o, rec), clock.lap("cycle check");
   rec.registered_on_surroundings =
       std::any_of(views.begin(), views.end(), [](const PreparedView& v) { return !v.surroundings.empty(); });
   placeViews(T, ps, scan, gi, o, rec, clock);

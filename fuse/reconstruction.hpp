@@ -11,6 +11,7 @@
 #include "capture/scan.hpp"
 #include "capture/view_preprocessing.hpp"
 #include "fuse/capture_diagnosis.hpp"
+#include "fuse/cycle_check.hpp"
 #include "fuse/multiview_refinement.hpp"
 #include "fuse/plant_frame.hpp"
 #include "fuse/plant_isolation.hpp"
@@ -62,6 +63,9 @@ struct ReconstructionOptions {
   // Bench fuse, 2x noise: F@5mm 0.922 -> 0.941 (ceiling 0.947). Orbit scans; a turntable's
   // camera does not move against its floor.
   bool floor_constraints = true;
+  // Before the pose graph, every triangle of views: an edge its triangles contradict is left out.
+  bool check_cycles = true;
+  CycleCheckOptions cycle_check;
   PoseGraphOptions pose_graph;  // the solver, its pruning, the floor's weights
   // After the pose graph, each view against the overlapping others (fuse/view_consistency.hpp):
   // a view they contradict is left out and the graph solved again without its edges. Orbit scans
@@ -93,6 +97,9 @@ struct ReconstructionEdge {
   RegistrationResult pairwise;       // empty for given edges
   bool kept = false;                 // by the pose graph
   EdgeOrigin origin = EdgeOrigin::Registered;
+  // The cycle check (fuse/cycle_check.hpp) blamed it: left out of the pose graph.
+  bool cycle_inconsistent = false;
+  int cycles = 0, failed_cycles = 0;  // triangles of views through it, and how many failed
 };
 
 // The same fusion on given poses (the ground truth): what the sensor and the views allow.
@@ -124,6 +131,7 @@ struct Reconstruction {
   PointCloud cloud;
   TriangleMesh mesh;
   std::vector<ViewDisagreement> disagreeing;  // views left out after the pose graph, in the order they went
+  CycleCheckSummary cycle_check;  // its triangles of views, how many failed, the tolerances
   PlantIsolationResult isolation;  // what the world-space isolation kept (per-view masks cleared)
   SurfaceCoverage coverage;  // of the fused surface by the registered views
   CaptureDiagnosis diagnosis;  // views left out and why, neighbours' separation, advice

@@ -21,7 +21,10 @@ nlohmann::json edgesJson(const std::vector<ReconstructionEdge>& list, EdgeList w
                       {"target", e.edge.target},
                       {"loop_closure", e.edge.loop_closure},
                       {"verdict", e.origin == EdgeOrigin::Given ? "given" : verdictName(e.pairwise.verdict)}};
-    if (graph) ej["kept"] = e.kept, ej["given"] = e.origin == EdgeOrigin::Given;
+    if (graph) {
+      ej["kept"] = e.kept, ej["given"] = e.origin == EdgeOrigin::Given;
+      ej["cycles"] = e.cycles, ej["failed_cycles"] = e.failed_cycles, ej["cycle_inconsistent"] = e.cycle_inconsistent;
+    }
     if (e.origin == EdgeOrigin::Registered) {
       ej["cause"] = verdictReasonName(e.pairwise.cause);
       ej["reason"] = e.pairwise.reason;
@@ -74,6 +77,10 @@ nlohmann::json reconstructionReport(const Reconstruction& rec, const Scan& scan)
   auto& dropped = j["dropped_views"] = nlohmann::json::array();
   for (const auto& d : rec.diagnosis.dropped) dropped.push_back({{"view", d.view}, {"group", d.group}, {"reason", d.reason}});
   j["coverage"] = {{"surface_seen_once_share", rec.coverage.seenOnceShare()}};
+  j["cycle_check"] = {{"triangles", rec.cycle_check.triangles},
+                      {"failed_triangles", rec.cycle_check.failed},
+                      {"tolerance_deg", rec.cycle_check.max_rotation_deg},
+                      {"tolerance_mm", 1000 * rec.cycle_check.max_translation_m}};
   auto& disagreeing = j["left_out_after_pose_graph"] = nlohmann::json::array();
   for (const auto& d : rec.disagreeing)
     disagreeing.push_back({{"view", d.view}, {"free_space_violation", d.free_space}, {"neighbours", d.neighbours}});

@@ -1,12 +1,16 @@
 // fuse/ and eval/: pose graph, fusion, the whole reconstruction against ground truth.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <random>
+
 #include "capture/scan.hpp"
 #include "capture/image_io.hpp"
 #include "capture/surface_model.hpp"
 #include "eval/reconstruction_evaluation.hpp"
 #include "eval/pose_error.hpp"
 #include "fuse/capture_diagnosis.hpp"
+#include "fuse/cycle_check.hpp"
 #include "fuse/mesh_decimation.hpp"
 #include "fuse/multiview_refinement.hpp"
 #include "fuse/plant_isolation.hpp"
@@ -258,6 +262,78 @@ TEST(PoseGraph, TwoViewsOfAFloorAreNotEnoughToUseIt) {
   const PoseGraphResult r = optimizePoseGraph(truth, tiltedRingEdges(truth, 0.0), o);
   for (bool k : r.floor_kept) EXPECT_FALSE(k);
   EXPECT_FALSE(r.floor_world);
+}
+
+// Edges as the reconstruction makes them on two rings of `n` (the upper ring turned by half a
+// step): odometry along each ring, and from each upper view to the two lower views beside it;
+// each measured from the truth with a small deterministic error (0.05° / 0.5 mm).
+std::vector<PoseGraphEdge> twoRingEdges(const std::vector<Eigen::Isometry3d>& T, int n) {
+  std::vector<PoseGraphEdge> edges;
+  std::mt19937 rng(5);
+  std::normal_distribution<double> noise(0, 1);
+  auto edge = [&](int source, int target) {
+    PoseGraphEdge e;
+    e.source = source, e.target = target;
+    Eigen::Isometry3d err = Eigen::Isometry3d::Identity();
+    const Eigen::Vector3d w(noise(rng), noise(rng), noise(rng)), t(noise(rng), noise(rng), noise(rng));
+    err.linear() = Eigen::AngleAxisd(0.05 * M_PI / 180, w.normalized()).toRotationMatrix();
+    err.translation() = 0.0005 * t.normalized();
+    e.T_target_source = err * T[size_t(target)].inverse() * T[size_t(source)];
+    edges.push_back(e);
+  };
+  for (int i = 1; i < 2 * n; ++i) edge(i, i - 1);
+  edge(n - 1, 0), edge(2 * n - 1, n);  // each ring closes
+  for (int k = 0; k < n; ++k) edge(n + k, k), edge(n + k, (k + 1) % n);
+  return edges;
+}
+std::vector<Eigen::Isometry3d> twoRings(int n) {
+  std::vector<Eigen::Isometry3d> T = ringCameras(n, 1.4, 0.6, 0.45), upper = ringCameras(n, 1.4, 1.2, 0.45);
+  const Eigen::Isometry3d half(Eigen::AngleAxisd(M_PI / n, Eigen::Vector3d::UnitZ()));
+  for (auto& P : upper) T.push_back(half * P);
+  return T;
+}
+// The slide of the real-capture issue: a pair 0.67° / 17.7 mm off that scored `ok`.
+Eigen::Isometry3d slide() {
+  Eigen::Isometry3d S = Eigen::Isometry3d::Identity();
+  S.linear() = Eigen::AngleAxisd(0.67 * M_PI / 180, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  S.translation() = Eigen::Vector3d(0.0177, 0, 0);
+  return S;
+}
+
+TEST(CycleCheck, ASlidPairIsTheOneEdgeBlamedAndRightTrianglesAllClose) {
+  const std::vector<Eigen::Isometry3d> T = twoRings(12);
+  std::vector<PoseGraphEdge> edges = twoRingEdges(T, 12);
+  const std::vector<bool> all(edges.size(), true);
+  const CycleCheckResult right = checkCycles(edges, all);
+  ASSERT_GE(right.triangles.size(), 24u) << "two rings make a triangle per upper view and lower pair";
+  EXPECT_EQ(std::count(right.inconsistent.begin(), right.inconsistent.end(), true), 0);
+  for (const auto& t : right.triangles) EXPECT_FALSE(t.failed) << t.a << "-" << t.b << "-" << t.c;
+  // Slide the pair from upper view 15 to lower view 3 (in two triangles): it alone is blamed.
+  auto is_wrong = [](const PoseGraphEdge& e) { return e.source == 15 && e.target == 3; };
+  const size_t wrong = size_t(std::find_if(edges.begin(), edges.end(), is_wrong) - edges.begin());
+  ASSERT_LT(wrong, edges.size());
+  edges[wrong].T_target_source = slide() * edges[wrong].T_target_source;
+  const CycleCheckResult r = checkCycles(edges, all);
+  for (size_t e = 0; e < edges.size(); ++e)
+    EXPECT_EQ(r.inconsistent[e], e == wrong) << edges[e].source << " -> " << edges[e].target;
+  EXPECT_EQ(r.failed[wrong], r.cycles[wrong]);
+  EXPECT_GE(r.cycles[wrong], 2);
+}
+
+TEST(CycleCheck, OneFailingTriangleAloneBlamesNothing) {
+  // Three views, three edges, one of them slid: the triangle fails, but nothing says which.
+  const std::vector<Eigen::Isometry3d> T = ringCameras(6, 1.4, 0.8, 0.45);
+  std::vector<PoseGraphEdge> edges(3);
+  const int views[3][2] = {{1, 0}, {2, 1}, {2, 0}};
+  for (size_t k = 0; k < 3; ++k) {
+    edges[k].source = views[k][0], edges[k].target = views[k][1];
+    edges[k].T_target_source = T[size_t(views[k][1])].inverse() * T[size_t(views[k][0])];
+  }
+  edges[1].T_target_source = slide() * edges[1].T_target_source;
+  const CycleCheckResult r = checkCycles(edges, std::vector<bool>(3, true));
+  ASSERT_EQ(r.triangles.size(), 1u);
+  EXPECT_TRUE(r.triangles[0].failed);
+  EXPECT_EQ(std::count(r.inconsistent.begin(), r.inconsistent.end(), true), 0);
 }
 
 // A world of labelled objects on the floor z = 0, seen by a ring of cameras aimed at the plant.
@@ -587,6 +663,39 @@ TEST(Reconstruction, AnInjectedWrongEdgeIsRejectedAndTheResultStaysRight) {
     }
   EXPECT_TRUE(found);
   const auto ev = trajectoryError(rec.T_world_cam, truthOf(scan), rec.registered);
+  EXPECT_LT(ev.max_rotation_deg, 0.5);
+  EXPECT_LT(ev.max_translation_mm, 3.0);
+}
+
+TEST(Reconstruction, APairThatFitsWellButSlidIsLeftOutByTheCycleCheck) {
+  // Two rings of 6: the upper views close triangles with the lower ones. Beside the registered
+  // pair 7 -> 1 comes a given one, slid as the real-capture issue's was (0.67° / 17.7 mm):
+  // every triangle through it fails to close, so it stays out of the pose graph.
+  test::TempDir dir("fuse-cycle-slide");
+  const auto plant = generatePlant(plantSpecies("sugarcane"), 21);
+  ScanSimulationOptions so;
+  OrbitPlan p;
+  p.views_per_ring = 6;
+  so.orbit = p;
+  simulateScan(plant.model, &plant.traits, so, dir.path());
+  const Scan scan = openScan(dir.path());
+  const auto truth = truthOf(scan);
+  PoseGraphEdge slid;
+  slid.source = 7, slid.target = 1;
+  slid.T_target_source = slide() * truth[1].inverse() * truth[7];
+  slid.information = Eigen::Matrix<double, 6, 6>::Identity() * 5000;
+  const Reconstruction rec = reconstructScan(scan, ReconstructionOptions{}, ReconstructionInputs{{slid}, std::nullopt});
+  EXPECT_GE(rec.cycle_check.triangles, 6);
+  const auto given = std::find_if(rec.edges.begin(), rec.edges.end(), [](const auto& e) { return e.origin == EdgeOrigin::Given; });
+  ASSERT_NE(given, rec.edges.end());
+  EXPECT_GE(given->cycles, 2);
+  EXPECT_TRUE(given->cycle_inconsistent) << given->failed_cycles << " of " << given->cycles << " triangles failed";
+  EXPECT_FALSE(given->kept);
+  for (const auto& e : rec.edges)
+    if (e.origin == EdgeOrigin::Registered) {
+      EXPECT_FALSE(e.cycle_inconsistent) << e.edge.source << " -> " << e.edge.target;
+    }
+  const auto ev = trajectoryError(rec.T_world_cam, truth, rec.registered);
   EXPECT_LT(ev.max_rotation_deg, 0.5);
   EXPECT_LT(ev.max_translation_mm, 3.0);
 }
