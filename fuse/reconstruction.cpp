@@ -227,6 +227,15 @@ void checkEdgeCycles(const ReconstructionOptions& o, Reconstruction& rec) {
   }
 }
 
+void addGivenEdges(const ReconstructionInputs& in, Reconstruction& rec) {
+  for (const auto& e : in.given_edges) {
+    ReconstructionEdge re;
+    re.edge = e;
+    re.origin = EdgeOrigin::Given;
+    rec.edges.push_back(re);
+  }
+}
+
 // The views placed: the pose graph, the multiview refinement, then each view against its
 // overlapping neighbours' depth (fuse/view_consistency.hpp); a view they contradict is left out
 // and the graph solved again without its edges.
@@ -284,12 +293,7 @@ Reconstruction reconstructScan(const Scan& scan, const ReconstructionOptions& o,
     sr.record(i, j, sr.registerViews(i, j, Eigen::Isometry3d(odometry.T[j].inverse() * odometry.T[i])), ScanRegistration::Pair::LoopClosure);
     progress("loop candidates", int(c) + 1, int(candidates.size()));  // tried; the summary counts those kept
   }
-  for (const auto& e : in.given_edges) {
-    ReconstructionEdge re;
-    re.edge = e;
-    re.origin = EdgeOrigin::Given;
-    rec.edges.push_back(re);
-  }
+  addGivenEdges(in, rec);
   std::vector<Eigen::Isometry3d> T = odometry.T;
   clock.lap("loop closures");
 

@@ -21,7 +21,7 @@ PACKAGES=(
   libgtest-dev libgmock-dev    # tests
   snakemake            # Snakemake 7.21: the batch workflow (workflow/Snakefile) and its tests
   slurm-wlm munge      # Slurm 22.05 (slurmctld, slurmd, sbatch): the workflow's cluster test starts a local one
-  chromium python3     # the report's test opens report.html in headless chromium (tests/report/)
+  chromium python3     # the report's test opens report.html in headless chromium (tests/report/); tests/layout/ checks includes
 )
 
 missing=()
