@@ -11,7 +11,7 @@ namespace {
 struct PlantArgs {
   std::string species = "sugarcane";
   uint64_t seed = 1;
-  double detail = 1.0;
+  double detail = kDefaultPlantDetail;  // the library's default
   std::string output;
 };
 

@@ -73,8 +73,9 @@ nlohmann::json resultJson(const RegistrationResult& r, const std::optional<PoseE
   return j;
 }
 
-// The central cluster of `--central-cluster`: points within 5 cm of each other belong together
-// (wider than preprocessing's default 2 cm, so that a pot and the leaves above it stay one).
+// The central cluster of `--central-cluster`: points within 5 cm of each other belong together,
+// wider than preprocessing's default 2 cm (the command's value since its first version; not
+// re-measured).
 constexpr double kCentralClusterTolerance = 0.05;  // m
 
 ViewPreprocessingOptions preprocessingOf(const RegisterArgs& a) {

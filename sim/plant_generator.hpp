@@ -67,7 +67,8 @@ struct GeneratedPlant {
 };
 
 // `detail` scales the mesh resolution (1: about 20k triangles; 5: over 200k).
-GeneratedPlant generatePlant(const PlantSpecies& species, uint64_t seed, double detail = 1.0);
+constexpr double kDefaultPlantDetail = 1.0;  // ~20k triangles
+GeneratedPlant generatePlant(const PlantSpecies& species, uint64_t seed, double detail = kDefaultPlantDetail);
 // The broadleaf form (generatePlant calls it for PlantForm::Broadleaf).
 GeneratedPlant generateBroadleafPlant(const PlantSpecies& species, uint64_t seed, double detail);
 // The pot and its soil disc (soil surface at z = 0), as both forms add them.
