@@ -4,6 +4,8 @@
 #include <cmath>
 #include <map>
 
+#include "capture/median.hpp"
+
 namespace plantrec {
 namespace {
 
@@ -50,19 +52,14 @@ std::vector<CycleTriangle> findTriangles(const std::vector<PoseGraphEdge>& edges
   return out;
 }
 
-double median(std::vector<double> v) {
-  std::nth_element(v.begin(), v.begin() + long(v.size() / 2), v.end());
-  return v[v.size() / 2];
-}
-
 // The tolerances (the scan's own noise, or the fixed ones), and each triangle's verdict.
 void judgeTriangles(const CycleCheckOptions& o, CycleCheckResult& r) {
   r.max_rotation_deg = o.fixed_rotation_deg, r.max_translation_m = o.fixed_translation_m;
   if (r.triangles.size() >= o.min_triangles_for_median) {
     std::vector<double> rot, tr;
     for (const auto& t : r.triangles) rot.push_back(t.rotation_deg), tr.push_back(t.translation_m);
-    r.max_rotation_deg = std::max(o.min_rotation_deg, o.median_factor * median(rot));
-    r.max_translation_m = std::max(o.min_translation_m, o.median_factor * median(tr));
+    r.max_rotation_deg = std::max(o.min_rotation_deg, o.median_factor * upperMedian(rot));
+    r.max_translation_m = std::max(o.min_translation_m, o.median_factor * upperMedian(tr));
   }
   for (auto& t : r.triangles) t.failed = t.rotation_deg > r.max_rotation_deg || t.translation_m > r.max_translation_m;
 }

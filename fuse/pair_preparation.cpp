@@ -17,8 +17,9 @@ void checkViews(const Scan& scan, int source, int target) {
 }
 
 // The pair first, then every k-th other frame: they teach the static background.
-void preprocessFixedCamera(const Scan& scan, int source, int target, const ViewPreprocessingOptions& p, PreparedPair& out) {
-  std::vector<Frame> frames{loadFrame(scan, size_t(source)), loadFrame(scan, size_t(target))};
+void preprocessFixedCamera(const Scan& scan, const Frame& source_frame, const Frame& target_frame, int source, int target,
+                           const ViewPreprocessingOptions& p, PreparedPair& out) {
+  std::vector<Frame> frames{source_frame, target_frame};
   const size_t n = scan.frames.size(), step = std::max<size_t>(1, n / kStaticBackgroundFrames);
   for (size_t i = 0; i < n; i += step)
     if (int(i) != source && int(i) != target) frames.push_back(loadFrame(scan, i));
@@ -29,13 +30,13 @@ void preprocessFixedCamera(const Scan& scan, int source, int target, const ViewP
   out.inputs.turntable_axis = fixed.axis;
 }
 
-void preprocessEach(const Scan& scan, int source, int target, const ViewPreprocessingOptions& p, PreparedPair& out) {
-  for (int k = 0; k < 2; ++k) {
-    ViewPreprocessingReport report;
-    const Frame f = loadFrame(scan, size_t(k == 0 ? source : target));
-    (k == 0 ? out.source : out.target) = preprocessView(f, scan, p, &report);
-    if (report.up) (k == 0 ? out.inputs.source_up : out.inputs.target_up) = report.up->cast<double>();
-  }
+void preprocessEach(const Scan& scan, const Frame& source_frame, const Frame& target_frame, const ViewPreprocessingOptions& p,
+                    PreparedPair& out) {
+  ViewPreprocessingReport rs, rt;
+  out.source = preprocessView(source_frame, scan, p, &rs);
+  out.target = preprocessView(target_frame, scan, p, &rt);
+  if (rs.up) out.inputs.source_up = rs.up->cast<double>();
+  if (rt.up) out.inputs.target_up = rt.up->cast<double>();
 }
 
 }  // namespace
@@ -44,12 +45,14 @@ PreparedPair preparePair(const Scan& scan, int source, int target, const ViewPre
                          PairBackground background) {
   checkViews(scan, source, target);
   PreparedPair out;
-  if (background == PairBackground::RemoveStatic) preprocessFixedCamera(scan, source, target, p, out);
-  else preprocessEach(scan, source, target, p, out);
+  const Frame source_frame = loadFrame(scan, size_t(source)), target_frame = loadFrame(scan, size_t(target));
+  if (background == PairBackground::RemoveStatic) preprocessFixedCamera(scan, source_frame, target_frame, source, target, p, out);
+  else preprocessEach(scan, source_frame, target_frame, p, out);
   const auto& fs = scan.frames[size_t(source)];
   const auto& ft = scan.frames[size_t(target)];
   if (fs.T_world_cam_truth && ft.T_world_cam_truth) out.truth = ft.T_world_cam_truth->inverse() * *fs.T_world_cam_truth;
-  const Frame target_frame = loadFrame(scan, size_t(target));  // unmasked: the free-space test needs all it saw
+  // The target's depth as recorded (preprocessing reads frames, never masks them): the
+  // free-space test needs all the camera saw.
   out.inputs.target_view = TargetView{scan.depth_intrinsics, target_frame.depth, target_frame.depth_scale};
   return out;
 }

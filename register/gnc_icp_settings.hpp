@@ -15,13 +15,13 @@ struct IcpScaleSettings {
 
 struct GncIcpSettings {
   // Normals estimated where the clouds bring none: PCA over 2.5 grid cells (Open3D's pipeline
-  // takes 2 voxels; a little wider is steadier on thin leaves).
+  // takes 2 voxels; 2.5 is plantrec's value since its first version, not re-measured).
   double normal_radius_in_grids = 2.5;
 
   // --- The initial guess (RegistrationInputs::initial_guess), tried first.
   // ICP from it on the 1-voxel grid; it is taken, without the global search, when the fit is
-  // `ok` with this share of inliers within guess_inlier_in_voxels: a guess that fits this well
-  // lies in the basin the global search would converge to; anything less is searched.
+  // `ok` with this share of inliers within guess_inlier_in_voxels; anything less is searched
+  // (values since the guess path was added, not re-measured).
   IcpScaleSettings guess_scale{1, 3, 30};
   double guess_inlier_in_voxels = 1.5;
   double guess_min_inlier_ratio = 0.8;
@@ -31,7 +31,8 @@ struct GncIcpSettings {
   // FPFH radius: 5 voxels, as Open3D's global registration pipeline (Rusu et al. 2009 take a
   // radius wider than the normals').
   double fpfh_radius_in_voxels = 5;
-  // GNC-TLS residual bound (Yang et al. 2020's c̄): 1.5 voxels, the matched points' own spread.
+  // GNC-TLS residual bound (Yang et al. 2020's c̄), in voxels: matched points lie on grids of one
+  // voxel, so right matches differ by about a voxel (the value since the first version).
   double gnc_noise_bound_in_voxels = 1.5;
   int gnc_min_inliers = 3;  // a rigid pose needs three
   // Gravity-aligned 2-point RANSAC (register/robust_pose.hpp): support within 2 voxels.

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "capture/turntable_axis.hpp"
 #include "register/robust_kernel.hpp"
 #include "register/voxel_hash_map.hpp"
 
@@ -76,14 +77,6 @@ Eigen::Isometry3d increment(const Vector6d& x) {
   return d;
 }
 
-// The turn by θ about the axis through a along unit ω: p' = R_ω(θ) (p − a) + a.
-Eigen::Isometry3d turnAbout(const Eigen::Vector3d& a, const Eigen::Vector3d& w, double theta) {
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.linear() = Eigen::AngleAxisd(theta, w).toRotationMatrix();
-  T.translation() = a - T.linear() * a;
-  return T;
-}
-
 // Converged when the motion still to come is below kConvergedMotion: with steps shrinking by a
 // rate ρ = |dx_k| / |dx_k-1| it is |dx_k| ρ / (1 − ρ), a geometric tail. A fixed threshold on the
 // step instead either wastes iterations where ICP converges fast or stops too soon where it
@@ -134,9 +127,11 @@ IcpOutcome pointToPlaneScale(const PointCloud& source, const PointCloud& target,
 
 IcpOutcome pointToPlaneAboutAxis(const PointCloud& source, const PointCloud& target, const Eigen::Vector3d& a,
                                  const Eigen::Vector3d& w, double initial_angle, const IcpScale& scale, double* angle_out) {
+  TurntableAxis axis;  // p' = R_ω(θ) (p − a) + a
+  axis.point = a, axis.direction = w;
   IcpOutcome out;
   double theta = initial_angle;
-  out.T_target_source = turnAbout(a, w, theta);
+  out.T_target_source = axis.turn(theta);
   if (!canRefine(source, target)) return out;
   const VoxelHashMap map(target.points, scale.max_distance);
   const GemanMcClure kernel(kSigmaPerRadius * scale.max_distance);
@@ -152,7 +147,7 @@ IcpOutcome pointToPlaneAboutAxis(const PointCloud& source, const PointCloud& tar
     if (te.n < 3 || !(te.JJ > 0)) break;
     const double step = -te.Jr / te.JJ;
     theta += step;
-    out.T_target_source = turnAbout(a, w, theta);
+    out.T_target_source = axis.turn(theta);
     if (std::abs(step) < kConvergedTurn) break;
   }
   if (angle_out) *angle_out = theta;

@@ -36,20 +36,26 @@ Eigen::Isometry3d pose(double yaw, double x, double y) {
   return T;
 }
 
+// A simulated orbit scan of sugarcane plant `seed` on `plan`, written into `dir`.
+Scan sugarcaneOrbit(const fs::path& dir, uint64_t seed, const OrbitPlan& plan) {
+  const auto plant = generatePlant(plantSpecies("sugarcane"), seed);
+  ScanSimulationOptions o;
+  o.orbit = plan;
+  simulateScan(plant.model, &plant.traits, o, dir);
+  return openScan(dir);
+}
+OrbitPlan ringOf(int views, double height = 0.8) {
+  OrbitPlan p;
+  p.views_per_ring = views;
+  p.ring_heights = {height};
+  return p;
+}
+
 // One simulated orbit scan shared by the tests below (written once).
 const fs::path& orbitScan() {
   static test::TempDir dir("fuse-orbit");
   static bool made = false;
-  if (!made) {
-    const auto plant = generatePlant(plantSpecies("sugarcane"), 21);
-    ScanSimulationOptions o;
-    OrbitPlan p;
-    p.views_per_ring = 8;
-    p.ring_heights = {0.8};
-    o.orbit = p;
-    simulateScan(plant.model, &plant.traits, o, dir.path());
-    made = true;
-  }
+  if (!made) sugarcaneOrbit(dir.path(), 21, ringOf(8)), made = true;
   return dir.path();
 }
 
@@ -672,13 +678,9 @@ TEST(Reconstruction, APairThatFitsWellButSlidIsLeftOutByTheCycleCheck) {
   // pair 7 -> 1 comes a given one, slid as the real-capture issue's was (0.67° / 17.7 mm):
   // every triangle through it fails to close, so it stays out of the pose graph.
   test::TempDir dir("fuse-cycle-slide");
-  const auto plant = generatePlant(plantSpecies("sugarcane"), 21);
-  ScanSimulationOptions so;
-  OrbitPlan p;
-  p.views_per_ring = 6;
-  so.orbit = p;
-  simulateScan(plant.model, &plant.traits, so, dir.path());
-  const Scan scan = openScan(dir.path());
+  OrbitPlan two_rings;  // the default heights
+  two_rings.views_per_ring = 6;
+  const Scan scan = sugarcaneOrbit(dir.path(), 21, two_rings);
   const auto truth = truthOf(scan);
   PoseGraphEdge slid;
   slid.source = 7, slid.target = 1;
@@ -767,15 +769,9 @@ TEST(Reconstruction, OneDepthLimitGovernsPreprocessingAndFusion) {
   // A plant 3.4 m from the cameras: beyond the default 2.5 m nothing is fused; with max_depth
   // 4.2 both preprocessing and the TSDF take it (the TSDF kept its own 2.5 m once).
   test::TempDir dir("fuse-far");
-  const auto plant = generatePlant(plantSpecies("sugarcane"), 4);
-  ScanSimulationOptions so;
-  OrbitPlan p;
-  p.views_per_ring = 3;
-  p.ring_heights = {0.8};
-  p.radius = 3.4;
-  so.orbit = p;
-  simulateScan(plant.model, &plant.traits, so, dir.path());
-  const Scan scan = openScan(dir.path());
+  OrbitPlan far_ring = ringOf(3);
+  far_ring.radius = 3.4;
+  const Scan scan = sugarcaneOrbit(dir.path(), 4, far_ring);
   ReconstructionOptions o;
   o.max_depth = 4.2;
   o.mesh_min_views = 1;  // three views 120 degrees apart see most of it once
