@@ -47,26 +47,45 @@ struct PairTally {
   int pairs = 0, right_accepted = 0, wrong = 0, wrong_flagged = 0, right_flagged = 0;
 };
 
+// One pair's result and the figures of its true pose: alike, the score could not tell them apart;
+// the truth's better, the search missed it.
+void listPair(const Scan& scan, int source, int target, const RegistrationResult& r, const PoseError& e, const RegistrationResult& at_truth) {
+  auto figures = [](const RegistrationResult& x) {
+    char b[160];
+    std::snprintf(b, sizeof b, "inliers %.3f, overlap %.3f, normals %.2f, free space %.3f, turn %.2f", x.inlier_ratio, x.overlap,
+                  x.normal_agreement, x.free_space_violation, x.turn_sharpness.value_or(-1));
+    return std::string(b);
+  };
+  std::fprintf(stderr, "%s %d -> %d: %.2f deg, %.1f mm off, %s%s%s (from %s; %s) | at the truth: %s (%s)\n", scan.root.filename().c_str(),
+               source, target, e.rotation_deg, e.translation_mm, verdictName(r.verdict), r.reason.empty() ? "" : ": ", r.reason.c_str(),
+               r.hypothesis ? hypothesisSourceName(*r.hypothesis) : "-", figures(r).c_str(), verdictName(at_truth.verdict),
+               figures(at_truth).c_str());
+}
+
+ReconstructionOptions reconstructionOptions(const BenchOptions& opt) {
+  ReconstructionOptions o;
+  if (opt.no_plant_axis_sweep) o.registration.gnc.plant_sweep_step_deg = 0;
+  return o;
+}
+
 // Every pair i -> i - step of a ring, registered as the reconstruction registers neighbours (on
 // the views' registration clouds; the reconstruction's fallback to the plant alone, for a plant
 // that moved against its surroundings, never applies to these orbits and is not repeated here).
-void tallyPairs(const Scan& scan, int step, PairTally& t) {
-  ReconstructionOptions o;
+void tallyPairs(const Scan& scan, int step, PairTally& t, const ReconstructionOptions& o, bool list_pairs) {
   Reconstruction scratch;
   const detail::PreparedScan ps = detail::prepareViews(scan, o, scratch);
   const int n = int(ps.views.size());
   for (int i = 0; i < n; ++i) {
     const auto& s = ps.views[size_t(i)];
     const auto& g = ps.views[size_t((i - step + n) % n)];
-    RegistrationInputs in;
-    in.source_up = s.up, in.target_up = g.up;
-    in.target_view = TargetView{scan.depth_intrinsics, g.raw_depth, scan.depth_scale};
+    const RegistrationInputs in = detail::pairInputs(scan, s, g);
     const RegistrationResult r = registerPair(detail::registrationCloud(s), detail::registrationCloud(g), o.registration, in);
     const Eigen::Isometry3d truth =
         scan.frames[size_t((i - step + n) % n)].T_world_cam_truth->inverse() * *scan.frames[size_t(i)].T_world_cam_truth;
     const PoseError e = poseError(r.T_target_source, truth);
     const bool right = e.rotation_deg <= kRightDeg && e.translation_mm <= kRightMm;
     const bool accepted = r.verdict == Verdict::Ok || uncertainOnlyThroughNoise(r);
+    if (list_pairs && (!right || !accepted)) listPair(scan, i, (i - step + n) % n, r, e, assessPose(detail::registrationCloud(s), detail::registrationCloud(g), truth, o.registration, in));
     ++t.pairs;
     t.right_accepted += right && accepted;
     t.right_flagged += right && !accepted;
@@ -75,8 +94,8 @@ void tallyPairs(const Scan& scan, int step, PairTally& t) {
   }
 }
 
-void printReconstruction(const CaptureCase& c, const GeneratedPlant& plant, const Scan& scan) {
-  ReconstructionOptions o;
+void printReconstruction(const CaptureCase& c, uint64_t seed, const GeneratedPlant& plant, const Scan& scan,
+                         const ReconstructionOptions& o) {
   Reconstruction rec;
   const double seconds = timeOnce([&] { rec = reconstructScan(scan, o); });
   std::vector<Eigen::Isometry3d> truth;
@@ -94,7 +113,7 @@ void printReconstruction(const CaptureCase& c, const GeneratedPlant& plant, cons
   const bool measured = registered >= 2;
   char worst[64] = "-";
   if (measured) std::snprintf(worst, sizeof worst, "%.2f deg, %.1f mm", ev.trajectory.max_rotation_deg, ev.trajectory.max_translation_mm);
-  std::printf("| %s, %s, %d views | %d/%zu | %s | %s | %.3f (%.3f) | %.1f s |\n", c.species, c.scene_name, c.views, registered,
+  std::printf("| %s %llu, %s, %d views | %d/%zu | %s | %s | %.3f (%.3f) | %.1f s |\n", c.species, (unsigned long long)seed, c.scene_name, c.views, registered,
               scan.frames.size(), measured ? std::to_string(off).c_str() : "-", worst, ev.cloud->scores[0].f,
               cev.cloud->scores[0].f, seconds);
 }
@@ -111,20 +130,23 @@ void benchCapture(const BenchOptions& opt) {
   cases.erase(std::remove_if(cases.begin(), cases.end(), [&](const CaptureCase& c) { return name(c).find(opt.filter) == std::string::npos; }),
               cases.end());
   const std::filesystem::path root = std::filesystem::temp_directory_path() / "plantrec-bench-capture";
-  std::printf("\n## Real-looking captures: daylight preset, one ring 0.85 m high (%d threads)\n\n", threads());
+  std::printf("\n## Real-looking captures: daylight preset, one ring 0.85 m high, %d plant(s) per species%s (%d threads)\n\n", opt.plants,
+              opt.no_plant_axis_sweep ? ", without the plant axis sweep" : "", threads());
   std::printf("| scan | views registered | registered views off > 1 deg / 5 mm | worst registered view | F@5mm cloud (ceiling) | time |\n");
   std::printf("|---|---|---|---|---|---|\n");
   PairTally tally[3];
-  for (const CaptureCase& c : cases) {
-    const GeneratedPlant plant = generatePlant(plantSpecies(c.species), opt.seed);
-    const std::filesystem::path dir = root / (std::string(c.species) + "-" + c.scene_name + "-" + std::to_string(c.views));
-    std::filesystem::remove_all(dir);
-    const Scan scan = simulateScan(plant.model, &plant.traits, captureOptions(c, opt.seed), dir);
-    printReconstruction(c, plant, scan);
-    if (c.views == 12)
-      for (int k = 0; k < 3; ++k) tallyPairs(scan, k + 1, tally[k]);
-    std::filesystem::remove_all(dir);
-  }
+  const ReconstructionOptions o = reconstructionOptions(opt);
+  for (const CaptureCase& c : cases)
+    for (uint64_t seed = opt.seed; seed < opt.seed + uint64_t(opt.plants); ++seed) {
+      const GeneratedPlant plant = generatePlant(plantSpecies(c.species), seed);
+      const std::filesystem::path dir = root / (std::string(c.species) + std::to_string(seed) + "-" + c.scene_name + "-" + std::to_string(c.views));
+      std::filesystem::remove_all(dir);
+      const Scan scan = simulateScan(plant.model, &plant.traits, captureOptions(c, seed), dir);
+      printReconstruction(c, seed, plant, scan, o);
+      if (c.views == 12)
+        for (int k = 0; k < 3; ++k) tallyPairs(scan, k + 1, tally[k], o, opt.list_pairs);
+      std::filesystem::remove_all(dir);
+    }
   std::printf("\n| pairs (from the 12-view rings above) | pairs | right (<= 1 deg / 5 mm) and accepted | wrong | of them flagged | right but flagged |\n");
   std::printf("|---|---|---|---|---|---|\n");
   for (int k = 0; k < 3; ++k) {

@@ -18,6 +18,11 @@ int main(int argc, char** argv) {
   app.add_flag("--quick", opt.quick, "smaller suites");
   app.add_option("--filter", opt.filter, "fuse, capture: only the scans whose name contains this text (e.g. 'noise', 'pepper, clutter'); register: 'table 2', 'suite' or 'bunny'");
   app.add_option("--methods", opt.methods, "register suite: the methods to run, comma-separated")->capture_default_str();
+  app.add_option("--plants", opt.plants, "capture: seeded plants per species (seeds --seed, --seed + 1, ...)")
+      ->capture_default_str()->check(CLI::Range(1, 50));
+  app.add_flag("--list-pairs", opt.list_pairs,
+               "capture: list every wrong or flagged pair with its figures and those of the true pose (on stderr)");
+  app.add_flag("--no-plant-axis-sweep", opt.no_plant_axis_sweep, "capture: register without the sweep about the plant's axis (the comparison)");
   app.add_option("--threads", threads, "thread cap (0 = all cores)");
   CLI11_PARSE(app, argc, argv);
   if (threads > 0) omp_set_num_threads(threads);

@@ -105,6 +105,16 @@ PreparedPair loadPair(const RegisterArgs& a) {
                      a.static_background ? PairBackground::RemoveStatic : PairBackground::Keep);
 }
 
+// With ground truth: how the true pose itself scores — worse than the result's, the score misled;
+// better, the search missed it.
+void printTruthScore(const RegistrationResult& at_truth) {
+  std::printf("at the truth  %s: inlier ratio %.3f (%zu inliers), RMSE %.2f mm, normals agree %.2f, free space %.3f",
+              verdictName(at_truth.verdict), at_truth.inlier_ratio, at_truth.inliers, 1000 * at_truth.inlier_rmse,
+              at_truth.normal_agreement, at_truth.free_space_violation);
+  if (at_truth.turn_sharpness) std::printf(", turn %.2f", *at_truth.turn_sharpness);
+  std::printf("\n");
+}
+
 void printResult(const RegisterArgs& a, const PreparedPair& pair, const RegistrationResult& r, const std::optional<PoseError>& err) {
   std::printf("method        %s (%zu source points, %zu target points)\n", r.method.c_str(), pair.source.size(), pair.target.size());
   std::printf("T_target_source\n");
@@ -157,8 +167,12 @@ void runRegister(const RegisterArgs& a) {
   const RegistrationResult r = registerPair(pair.source, pair.target, o, pair.inputs);
   std::optional<PoseError> err;
   if (pair.truth) err = poseError(r.T_target_source, *pair.truth);
-  if (a.json) std::cout << resultJson(r, err).dump(2) << "\n";
-  else printResult(a, pair, r, err);
+  if (a.json) {
+    std::cout << resultJson(r, err).dump(2) << "\n";
+  } else {
+    printResult(a, pair, r, err);
+    if (pair.truth) printTruthScore(assessPose(pair.source, pair.target, *pair.truth, o, pair.inputs));
+  }
   if (out_folder) writeOutputs(a, *out_folder, pair, r, err);
   if (r.verdict == Verdict::Failed) throw NoResultError("registration failed: " + r.reason);
 }

@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "capture/input_error.hpp"
+#include "capture/plant_axis.hpp"
 
 namespace plantrec {
 namespace {
@@ -37,6 +38,11 @@ void preprocessEach(const Scan& scan, const Frame& source_frame, const Frame& ta
   out.target = preprocessView(target_frame, scan, p, &rt);
   if (rs.up) out.inputs.source_up = rs.up->cast<double>();
   if (rt.up) out.inputs.target_up = rt.up->cast<double>();
+  // The plant's axis where the clouds are the plant alone (as reconstructScan finds it).
+  if (p.isolate_plant && rs.floor && rt.floor) {
+    out.inputs.source_axis_point = plantAxisPoint(out.source, rs.floor->cast<double>());
+    out.inputs.target_axis_point = plantAxisPoint(out.target, rt.floor->cast<double>());
+  }
 }
 
 }  // namespace

@@ -19,7 +19,7 @@ constexpr size_t kStaticBackgroundFrames = 12;
 
 struct PreparedPair {
   PointCloud source, target;               // each in its camera's frame, with normals
-  RegistrationInputs inputs;               // ups, the target's unmasked depth, the turntable axis
+  RegistrationInputs inputs;               // ups, target's unmasked depth, turntable or plant axis
   std::optional<Eigen::Isometry3d> truth;  // T_target_source from the scan's true poses, if it has them
 };
 

@@ -77,11 +77,8 @@ struct ScanRegistration {
   Reconstruction& rec;
 
   RegistrationResult registerViews(size_t src, size_t tgt, const std::optional<Eigen::Isometry3d>& guess) {
-    RegistrationInputs in;
+    RegistrationInputs in = detail::pairInputs(scan, ps.views[src], ps.views[tgt]);
     in.initial_guess = guess;
-    in.source_up = ps.views[src].up;
-    in.target_up = ps.views[tgt].up;
-    in.target_view = TargetView{scan.depth_intrinsics, ps.views[tgt].raw_depth, scan.depth_scale};
     return registerViewPair(ps, src, tgt, o.registration, in, rec);
   }
   // Ok edges, and edges uncertain only through what noise lowers (fewer coinciding points,

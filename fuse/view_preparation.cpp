@@ -9,6 +9,7 @@
 #include "fuse/mesh_decimation.hpp"
 #include "fuse/plant_frame.hpp"
 #include "capture/pixel_rays.hpp"
+#include "capture/plant_axis.hpp"
 #include "capture/preprocess.hpp"
 #include "capture/turntable_axis.hpp"
 #include "capture/view_preprocessing.hpp"
@@ -36,6 +37,14 @@ constexpr size_t kTopPercentileDivisor = 50, kMinRingPoints = 50;
 constexpr int kFusedOutlierK = 20;
 constexpr double kFusedOutlierAlpha = 2.0;
 }  // namespace
+
+RegistrationInputs pairInputs(const Scan& scan, const PreparedView& source, const PreparedView& target) {
+  RegistrationInputs in;
+  in.source_up = source.up, in.target_up = target.up;
+  in.source_axis_point = source.axis_point, in.target_axis_point = target.axis_point;
+  in.target_view = TargetView{scan.depth_intrinsics, target.raw_depth, scan.depth_scale};
+  return in;
+}
 
 PreparedScan prepareViews(const Scan& scan, const ReconstructionOptions& o, Reconstruction& rec) {
   const size_t n = scan.frames.size();
@@ -77,6 +86,7 @@ PreparedScan prepareViews(const Scan& scan, const ReconstructionOptions& o, Reco
       views[i].cloud = cv::countNonZero(f.depth) ? preprocessView(f, scan, p, &report) : PointCloud{};
       if (report.up) views[i].up = report.up->cast<double>();
       if (report.floor) views[i].floor = report.floor->cast<double>();
+      if (views[i].floor && p.isolate_plant) views[i].axis_point = plantAxisPoint(views[i].cloud, *views[i].floor);
       if (double(report.surroundings.size()) > (1 + kMinSurroundingsShare) * double(views[i].cloud.size()))
         views[i].surroundings = std::move(report.surroundings);
       f.depth = keptDepth(f, views[i].cloud, scan.depth_intrinsics);

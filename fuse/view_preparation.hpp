@@ -11,6 +11,7 @@
 #include "capture/point_cloud.hpp"
 #include "fuse/plant_isolation.hpp"
 #include "fuse/reconstruction.hpp"
+#include "register/registration.hpp"
 #include "capture/stage_clock.hpp"
 
 namespace plantrec::detail {
@@ -20,6 +21,7 @@ struct PreparedView {
   PointCloud cloud;       // camera frame, with normals
   std::optional<Eigen::Vector3d> up;
   std::optional<Eigen::Vector4d> floor;  // the floor plane in the camera frame
+  std::optional<Eigen::Vector3d> axis_point;  // orbits: where the plant stands (capture/plant_axis.hpp)
   cv::Mat raw_depth;      // as recorded, for the free-space test
   cv::Mat with_static;    // turntable: kept depth before the static background went
   PointCloud surroundings;  // camera frame, with normals: the plant with what stood near it (orbits; empty: nothing did)
@@ -27,6 +29,10 @@ struct PreparedView {
 
 // What a view is registered on: its surroundings where preprocessing kept them, else its cloud.
 inline const PointCloud& registrationCloud(const PreparedView& v) { return v.surroundings.empty() ? v.cloud : v.surroundings; }
+
+// What registerPair knows of two prepared views besides their clouds: the ups, the plant's axis
+// points, the target's depth as recorded (the free-space test).
+RegistrationInputs pairInputs(const Scan& scan, const PreparedView& source, const PreparedView& target);
 
 struct PreparedScan {
   std::vector<PreparedView> views;

@@ -26,16 +26,6 @@ void bothClouds(F&& f, G&& g) {
   }
 }
 
-// A cloud on a grid with normals: those the cloud brings (preprocessing estimates them at full
-// resolution) averaged per voxel by the downsampling, PCA normals only where it brings none.
-// Suite: orbit pairs 90° apart register 100 % with the averaged normals, 80 % with PCA normals
-// on the 1 cm grid.
-PointCloud onGrid(const PointCloud& cloud, double grid, const GncIcpSettings& s) {
-  PointCloud g = voxelDownsample(cloud, grid);
-  if (!g.hasNormals()) estimateNormals(g, s.normal_radius_in_grids * grid, Eigen::Vector3f::Zero());
-  return g;
-}
-
 IcpScale scaleOf(const IcpScaleSettings& s, double unit) {
   const double grid = s.grid_factor * unit;
   return IcpScale{grid, s.radius_in_grids * grid, s.max_iterations};
@@ -138,9 +128,16 @@ std::vector<PoseHypothesis> proposeHypotheses(GncIcpRun& run, const OverlapScore
                               run.in.target_up.value_or(image_up).normalized(), v, run.o.seed, s));
   h.push_back({Eigen::Isometry3d::Identity(), HypothesisSource::Identity});  // no motion: frames of a sequence
   run.clock.lap("gravity-aligned ransac");
-  if (run.in.turntable_axis) {
-    append(h, axisSweepHypotheses(*run.in.turntable_axis, [&](const Eigen::Isometry3d& T) { return score(coarse_src, T); }, s));
+  auto on_coarse = [&](const Eigen::Isometry3d& T) { return score(coarse_src, T); };
+  const RegistrationInputs& in = run.in;
+  if (in.turntable_axis) {
+    const TurntableAxis& ax = *in.turntable_axis;
+    append(h, axisSweepHypotheses([&](double a) { return ax.turn(a); }, on_coarse, s.sweep_step_deg, s, HypothesisSource::AxisSweep));
     run.clock.lap("turntable sweep");
+  } else if (s.plant_sweep_step_deg > 0 && in.source_up && in.target_up && in.source_axis_point && in.target_axis_point) {
+    const TurnFamily turns = plantAxisTurns(*in.source_up, *in.source_axis_point, *in.target_up, *in.target_axis_point);
+    append(h, axisSweepHypotheses(turns, on_coarse, s.plant_sweep_step_deg, s, HypothesisSource::PlantAxisSweep));
+    run.clock.lap("plant axis sweep");
   }
   return h;
 }

@@ -37,10 +37,15 @@ struct GncIcpSettings {
   int gnc_min_inliers = 3;  // a rigid pose needs three
   // Gravity-aligned 2-point RANSAC (register/robust_pose.hpp): support within 2 voxels.
   double gravity_inlier_in_voxels = 2;
-  // The turntable sweep: the overlap score every `sweep_step_deg` of the turn; the best
-  // `sweep_peaks` local maxima at least `sweep_peak_separation_deg` apart become hypotheses
-  // (features on thin leaves are often too few; the sweep needs none).
-  double sweep_step_deg = 1;
+  // The axis sweeps (a turntable's, a plant's): the overlap score every `sweep_step_deg` of the
+  // turn; the best `sweep_peaks` local maxima at least `sweep_peak_separation_deg` apart become
+  // hypotheses (features on thin leaves are often too few; the sweep needs none).
+  double sweep_step_deg = 1;        // a turntable's: its axis is known to millimetres
+  // A plant's axis point is known to a centimetre or two (capture/plant_axis.hpp): a finer step
+  // than the coarse ICP's reach buys nothing. Capture bench (12-view daylight rings): the pairs at
+  // 30/60/90° as with a 1° step (one 90° pair more right), with a third of the score evaluations.
+  // 0: no plant axis sweep.
+  double plant_sweep_step_deg = 3;
   int sweep_peaks = 3;
   double sweep_peak_separation_deg = 10;
 

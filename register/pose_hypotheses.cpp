@@ -38,20 +38,32 @@ std::vector<PoseHypothesis> gravityHypotheses(const std::vector<PointPair>& matc
   return out;
 }
 
-std::vector<PoseHypothesis> axisSweepHypotheses(const TurntableAxis& axis,
+TurnFamily plantAxisTurns(const Eigen::Vector3d& source_up, const Eigen::Vector3d& source_axis_point,
+                          const Eigen::Vector3d& target_up, const Eigen::Vector3d& target_axis_point) {
+  const Eigen::Vector3d ut = target_up.normalized();
+  const Eigen::Matrix3d align = Eigen::Quaterniond::FromTwoVectors(source_up.normalized(), ut).toRotationMatrix();
+  return [=](double angle) {
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.linear() = Eigen::AngleAxisd(angle, ut).toRotationMatrix() * align;
+    T.translation() = target_axis_point - T.linear() * source_axis_point;
+    return T;
+  };
+}
+
+std::vector<PoseHypothesis> axisSweepHypotheses(const TurnFamily& turn,
                                                 const std::function<double(const Eigen::Isometry3d&)>& score,
-                                                const GncIcpSettings& s) {
-  const int steps = std::max(1, int(std::lround(360 / s.sweep_step_deg)));
-  auto angle = [&](int k) { return k * s.sweep_step_deg * M_PI / 180; };
+                                                double step_deg, const GncIcpSettings& s, HypothesisSource source) {
+  const int steps = std::max(1, int(std::lround(360 / step_deg)));
+  auto angle = [&](int k) { return k * step_deg * M_PI / 180; };
   std::vector<double> sweep(static_cast<size_t>(steps));
-  for (int k = 0; k < steps; ++k) sweep[size_t(k)] = score(axis.turn(angle(k)));
+  for (int k = 0; k < steps; ++k) sweep[size_t(k)] = score(turn(angle(k)));
   std::vector<std::pair<double, int>> peaks;  // (−score, step): local maxima, best first
   for (int k = 0; k < steps; ++k) {
     const double here = sweep[size_t(k)];
     if (here >= sweep[size_t((k + steps - 1) % steps)] && here >= sweep[size_t((k + 1) % steps)]) peaks.emplace_back(-here, k);
   }
   std::sort(peaks.begin(), peaks.end());
-  const double separation = s.sweep_peak_separation_deg / s.sweep_step_deg;  // in steps
+  const double separation = s.sweep_peak_separation_deg / step_deg;  // in steps
   std::vector<int> taken;
   std::vector<PoseHypothesis> out;
   for (const auto& peak : peaks) {
@@ -60,7 +72,7 @@ std::vector<PoseHypothesis> axisSweepHypotheses(const TurntableAxis& axis,
     auto near = [&](int t) { return std::min(std::abs(t - k), steps - std::abs(t - k)) < separation; };
     if (std::any_of(taken.begin(), taken.end(), near)) continue;
     taken.push_back(k);
-    out.push_back({axis.turn(angle(k)), HypothesisSource::AxisSweep});
+    out.push_back({turn(angle(k)), source});
   }
   return out;
 }

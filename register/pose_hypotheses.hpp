@@ -7,7 +7,6 @@
 #include <vector>
 
 #include "capture/point_cloud.hpp"
-#include "capture/turntable_axis.hpp"
 #include "register/gnc_icp_settings.hpp"
 #include "register/registration_result.hpp"
 #include "register/robust_pose.hpp"
@@ -34,10 +33,20 @@ std::vector<PoseHypothesis> gravityHypotheses(const std::vector<PointPair>& matc
                                               const Eigen::Vector3d& target_up, double voxel, uint64_t seed,
                                               const GncIcpSettings& s);
 
-// The turns about a turntable's axis that score best: `score` over a sweep of sweep_step_deg,
-// its sweep_peaks highest local maxima at least sweep_peak_separation_deg apart.
-std::vector<PoseHypothesis> axisSweepHypotheses(const TurntableAxis& axis,
+// A one-parameter family of poses: the turn by an angle (rad) about an axis.
+using TurnFamily = std::function<Eigen::Isometry3d(double angle)>;
+
+// The turns about a plant standing on the floor, seen by two cameras: the source's up and axis
+// point (capture/plant_axis.hpp) brought onto the target's, then turned by the angle about the
+// target's axis: p' = a_t + R(u_t, θ) R(u_s → u_t) (p − a_s).
+TurnFamily plantAxisTurns(const Eigen::Vector3d& source_up, const Eigen::Vector3d& source_axis_point,
+                          const Eigen::Vector3d& target_up, const Eigen::Vector3d& target_axis_point);
+
+// The turns of a family that score best: `score` over a sweep of `step_deg`, its sweep_peaks
+// highest local maxima at least sweep_peak_separation_deg apart, tagged `source` (a turntable's
+// axis: AxisSweep; a plant's: PlantAxisSweep).
+std::vector<PoseHypothesis> axisSweepHypotheses(const TurnFamily& turn,
                                                 const std::function<double(const Eigen::Isometry3d&)>& score,
-                                                const GncIcpSettings& s);
+                                                double step_deg, const GncIcpSettings& s, HypothesisSource source);
 
 }  // namespace plantrec

@@ -26,6 +26,12 @@ const char* registrationMethodName(RegistrationMethod m) {
   return "?";
 }
 
+PointCloud onGrid(const PointCloud& cloud, double grid, const GncIcpSettings& s) {
+  PointCloud g = voxelDownsample(cloud, grid);
+  if (!g.hasNormals()) estimateNormals(g, s.normal_radius_in_grids * grid, Eigen::Vector3f::Zero());
+  return g;
+}
+
 void assessOnFineGrid(const PointCloud& source, const PointCloud& target, const RegistrationOptions& o,
                       const RegistrationInputs& in, RegistrationResult& r) {
   const double f = o.fine_voxel, radius = o.gnc.normal_radius_in_grids * f;
@@ -69,6 +75,20 @@ RegistrationResult registerPair(const PointCloud& source_in, const PointCloud& t
     case RegistrationMethod::GncIcp: r = registerGncIcp(source, target, o, in); break;
   }
   r.method = registrationMethodName(o.method);
+  if (in.target_up) checkTurnConstraint(source, target, *in.target_up, o.quality, r);
+  return r;
+}
+
+RegistrationResult assessPose(const PointCloud& source_in, const PointCloud& target_in, const Eigen::Isometry3d& T_target_source,
+                              const RegistrationOptions& o, const RegistrationInputs& in) {
+  checkOptions(o);
+  RegistrationResult r;
+  r.method = "given";
+  r.T_target_source = T_target_source;
+  const PointCloud source = source_in.finitePoints(), target = target_in.finitePoints();
+  // On the fine grid as gnc-icp assesses its own results.
+  assessAlignment(onGrid(source, o.fine_voxel, o.gnc), onGrid(target, o.fine_voxel, o.gnc), o.quality, r,
+                  in.target_view ? &*in.target_view : nullptr);
   if (in.target_up) checkTurnConstraint(source, target, *in.target_up, o.quality, r);
   return r;
 }

@@ -51,11 +51,22 @@ struct RegistrationInputs {
   // A fixed camera before a turntable (capture/turntable_axis.hpp): the motion is a turn about
   // this axis; gnc-icp adds the best turns of a sweep to its hypotheses.
   std::optional<TurntableAxis> turntable_axis;
+  // A plant standing on the floor, seen from a moving camera: a point on its vertical axis at
+  // floor level in each camera's frame (capture/plant_axis.hpp). With both ups the views differ
+  // by a turn about that axis, whatever their baseline; gnc-icp sweeps it (the source for views
+  // 60–180° apart, whose features rarely match).
+  std::optional<Eigen::Vector3d> source_axis_point, target_axis_point;
 };
 
 // Never throws for bad geometry: empty, degenerate or unrelated clouds come back with the
 // verdict `failed` and a reason. Throws std::invalid_argument for impossible options (grids).
 RegistrationResult registerPair(const PointCloud& source, const PointCloud& target, const RegistrationOptions& options,
                                 const RegistrationInputs& inputs = {});
+
+// The figures and verdict registerPair would give `T_target_source` (on the fine grid, with the
+// free-space and turn checks the inputs allow), without registering: e.g. the true pose of a
+// simulated pair beside the one found, to tell a search that missed from a score that misled.
+RegistrationResult assessPose(const PointCloud& source, const PointCloud& target, const Eigen::Isometry3d& T_target_source,
+                              const RegistrationOptions& options, const RegistrationInputs& inputs = {});
 
 }  // namespace plantrec

@@ -40,6 +40,7 @@ const char* hypothesisSourceName(HypothesisSource s) {
     case HypothesisSource::FeatureMatches: return "feature_matches";
     case HypothesisSource::GravityRansac: return "gravity_ransac";
     case HypothesisSource::AxisSweep: return "axis_sweep";
+    case HypothesisSource::PlantAxisSweep: return "plant_axis_sweep";
     case HypothesisSource::Identity: return "identity";
   }
   return "?";

@@ -44,6 +44,7 @@ enum class HypothesisSource {
   FeatureMatches,  // FPFH matches through a robust estimator (GNC-TLS; the paper: SAC-IA)
   GravityRansac,   // 2-point RANSAC about the known up directions
   AxisSweep,       // a turn about the turntable axis, from a sweep over 360°
+  PlantAxisSweep,  // a turn about the plant's vertical axis (views about a plant on the floor), a sweep over 360°
   Identity,        // no motion
 };
 // A short stable name (report.json): "initial_guess", ...

@@ -49,8 +49,10 @@ TEST(Batch, ExitStatusTellsBadInputFromNoModelFromSuccess) {
   EXPECT_EQ(test::runPlantrec("frobnicate").exit_code, 2);
   EXPECT_EQ(test::runPlantrec("simulate --views 0 -o '" + (dir / "x").string() + "'").exit_code, 2);
   EXPECT_EQ(test::runPlantrec("--help").exit_code, 0);
-  // Two views from opposite sides see nothing in common: read fine, no model.
-  ASSERT_EQ(test::runPlantrec("-q simulate --views 2 --rings 0.8 -o '" + (dir / "two").string() + "'").exit_code, 0);
+  // Two views from opposite sides with no floor in view share no surface and no up: read fine, no
+  // model. (With the floor, the turn about the plant's axis registers them: Reconstruction.
+  // ViewsFarApartAroundAPlantRegisterByATurnAboutItsAxis.)
+  ASSERT_EQ(test::runPlantrec("-q simulate --views 2 --rings 0.8 --scene none -o '" + (dir / "two").string() + "'").exit_code, 0);
   auto r = test::runPlantrec("reconstruct '" + (dir / "two").string() + "' -o '" + (dir / "two-out").string() + "'");
   EXPECT_EQ(r.exit_code, 3) << r.output;
   EXPECT_NE(r.output.find("no two views registered"), std::string::npos) << r.output;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <random>
 
+#include "capture/plant_axis.hpp"
 #include "capture/preprocess.hpp"
 #include "capture/turntable_axis.hpp"
 #include "capture/view_preprocessing.hpp"
@@ -262,4 +263,68 @@ TEST(TurntableAxis, FoundFromTheCircleOfCameraCentres) {
   EXPECT_LT((d - d.dot(n) * n).norm(), 1e-6);
   EXPECT_NEAR(axis->radius, 1.4, 1e-6);
   EXPECT_FALSE(axisFromCameraCentres({centre, centre, centre}, kUp));
+}
+
+namespace {
+// What a camera 1.1 m away and 0.85 m up sees of a round pot (radius 12 cm, 25 cm high) with a
+// stem and a leaf to one side on the floor, from azimuth `az`: the pot's near half sampled evenly
+// across the image, 6 mm of noise along the ray. Points and floor in the camera's frame (y down).
+struct PotView {
+  PointCloud plant;
+  Eigen::Vector4d floor;
+  Eigen::Vector3d axis_foot;  // the pot's axis at floor level, in the camera's frame
+};
+PotView potSeenFrom(double az, unsigned seed) {
+  const Eigen::Vector3d cam_w(1.1 * std::cos(az), 1.1 * std::sin(az), 0.85), target_w(0, 0, 0.15);
+  const Eigen::Vector3d zc = (target_w - cam_w).normalized(), xc = zc.cross(Eigen::Vector3d::UnitZ()).normalized(), yc = zc.cross(xc);
+  Eigen::Isometry3d T_cam_world = Eigen::Isometry3d::Identity();
+  T_cam_world.linear() << xc.transpose(), yc.transpose(), zc.transpose();
+  T_cam_world.translation() = -T_cam_world.linear() * cam_w;
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> noise(0, 0.006);
+  PotView v;
+  auto add = [&](const Eigen::Vector3d& pw) {
+    const Eigen::Vector3d pc = T_cam_world * pw;
+    v.plant.points.push_back((pc + noise(rng) * pc.normalized()).cast<float>());
+  };
+  const Eigen::Vector2d to_cam = Eigen::Vector2d(cam_w.x(), cam_w.y()).normalized(), side(-to_cam.y(), to_cam.x());
+  for (int i = -40; i <= 40; ++i) {  // evenly across: x = r·s, the wall at depth r·sqrt(1 − s²) in front of the axis
+    const double s = i / 41.0, r = 0.12;
+    const Eigen::Vector2d p = r * s * side + r * std::sqrt(1 - s * s) * to_cam;
+    for (int k = 0; k <= 25; ++k) add({p.x(), p.y(), 0.01 * k});
+  }
+  for (int k = 0; k < 40; ++k) add({0.0, 0.0, 0.25 + 0.01 * k});                     // the stem
+  for (int k = 0; k < 300; ++k) add({0.05 + 0.001 * k, 0.02, 0.45 + 0.0002 * k});  // a leaf
+  const Eigen::Vector3d up_c = T_cam_world.linear() * Eigen::Vector3d::UnitZ();
+  v.floor << up_c, -up_c.dot(T_cam_world * Eigen::Vector3d::Zero());
+  v.axis_foot = T_cam_world * Eigen::Vector3d::Zero();
+  return v;
+}
+}  // namespace
+
+TEST(PlantAxis, APotsAxisIsFoundFromItsNearHalfFromEverySide) {
+  // The median of the visible wall lies (√3/2)·r in front of the axis; the push puts it back.
+  for (int k = 0; k < 8; ++k) {
+    const PotView v = potSeenFrom(k * M_PI / 4, unsigned(k) + 1);
+    const auto foot = plantAxisPoint(v.plant, v.floor);
+    ASSERT_TRUE(foot) << "side " << k;
+    EXPECT_LT((*foot - v.axis_foot).norm(), 0.015) << "side " << k << ": " << foot->transpose() << " vs " << v.axis_foot.transpose();
+    EXPECT_NEAR(v.floor.head<3>().dot(*foot) + v.floor[3], 0.0, 1e-9) << "on the floor";
+  }
+  // A box the isolation merged with the plant, 30 cm beside the pot, is not taken for its base:
+  // its face towards the camera, 12 cm square, to the pot's right (the camera's x is horizontal).
+  PotView v = potSeenFrom(0.3, 9);
+  const Eigen::Vector3d up = v.floor.head<3>();
+  for (int i = 0; i < 12; ++i)
+    for (int k = 0; k < 12; ++k)
+      v.plant.points.push_back((v.axis_foot + Eigen::Vector3d(0.30 + 0.01 * i, 0, 0) + 0.01 * k * up).cast<float>());
+  const auto foot = plantAxisPoint(v.plant, v.floor);
+  ASSERT_TRUE(foot);
+  EXPECT_LT((*foot - v.axis_foot).norm(), 0.015) << foot->transpose() << " vs " << v.axis_foot.transpose();
+}
+
+TEST(PlantAxis, NoAxisFromTooFewPoints) {
+  PointCloud few;
+  for (int k = 0; k < 10; ++k) few.points.emplace_back(0.0f, 0.5f, 1.0f + 0.01f * float(k));
+  EXPECT_FALSE(plantAxisPoint(few, Eigen::Vector4d(0, -1, 0, 0.6)));
 }

@@ -249,12 +249,13 @@ TEST(Cli, ASparseScanIsToldWhatTheMeshMissesAndTheFilesSayTheirFrameAndUnits) {
 
 TEST(Cli, AFailedReconstructionListsExactlyTheFilesItWrote) {
   // A potted pepper, 4 views 90 degrees apart in a daylight greenhouse: its views are left out
-  // (the pot's turn is free), so there is no mesh — and the summary must not claim one.
+  // (the pot's turn is free; measured, 1 of 4 registered: no model, exit status 3), so there is no
+  // mesh — and the summary must not claim one.
   test::TempDir dir("cli-failed");
   ASSERT_EQ(test::runPlantrec("simulate --species pepper --scene greenhouse --ambient daylight --views 4 --rings 0.85 "
                               "--radius 1.1 --look-at 0.3 -o '" + (dir / "s").string() + "'").exit_code, 0);
   const auto r = test::runPlantrec("reconstruct '" + (dir / "s").string() + "' -o '" + (dir / "o").string() + "' --no-ceiling");
-  ASSERT_EQ(r.exit_code, 0) << r.output;
+  ASSERT_EQ(r.exit_code, 3) << r.output;
   EXPECT_NE(r.output.find("left out"), std::string::npos) << r.output;
   const std::string key = "wrote " + (dir / "o").string() + "/{";
   const size_t at = r.output.find(key);

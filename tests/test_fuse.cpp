@@ -18,6 +18,7 @@
 #include "fuse/reconstruction.hpp"
 #include "fuse/tsdf_volume.hpp"
 #include "fuse/view_consistency.hpp"
+#include "fuse/view_preparation.hpp"
 #include "capture/view_preprocessing.hpp"
 #include "sim/plant_generator.hpp"
 #include "sim/scan_simulation.hpp"
@@ -864,4 +865,38 @@ TEST(CaptureDiagnosis, PairsWhoseTurnWasFreeGiveNoAngleButAdviceOnTheRoundPot) {
   ASSERT_TRUE(d.neighbour_angle_deg);
   EXPECT_NEAR(*d.neighbour_angle_deg, 180, 1e-6);
   EXPECT_NE(d.advice[0].find("too far to register"), std::string::npos) << d.advice[0];
+}
+
+TEST(Reconstruction, ViewsFarApartAroundAPlantRegisterByATurnAboutItsAxis) {
+  // Four views of a daylight greenhouse sugarcane (the capture benchmark's ring): views 90 and
+  // 180 degrees apart share few matching features; the plant's axis, found in each view, and
+  // the floor's up leave one unknown, the turn, which the sweep searches. Measured: here the
+  // 180-degree pair 2 -> 0 is 172.5 degrees off without the sweep (1.06 degrees / 17 mm with it,
+  // the 90-degree pairs 0.07-0.22 degrees / 4-6 mm either way); on the benchmark's 12-view rings,
+  // sugarcane and maize pairs 90 degrees apart 167-179 degrees off without it.
+  test::TempDir dir("fuse-wide");
+  const auto plant = generatePlant(plantSpecies("sugarcane"), 1);
+  ScanSimulationOptions o;
+  o.sensor.setAmbientPreset("daylight");
+  o.surroundings = Surroundings::Greenhouse;
+  OrbitPlan p = ringOf(4, 0.85);
+  p.radius = 1.3;
+  o.orbit = p;
+  const Scan scan = simulateScan(plant.model, &plant.traits, o, dir.path() / "scan");
+  const ReconstructionOptions ro;
+  Reconstruction scratch;
+  const detail::PreparedScan ps = detail::prepareViews(scan, ro, scratch);
+  for (auto [src, tgt] : {std::pair{1, 0}, std::pair{2, 0}, std::pair{3, 1}}) {
+    const auto& s = ps.views[size_t(src)];
+    const auto& t = ps.views[size_t(tgt)];
+    ASSERT_TRUE(s.axis_point && t.axis_point) << src << " -> " << tgt;
+    const RegistrationInputs in = detail::pairInputs(scan, s, t);
+    const RegistrationResult r = registerPair(detail::registrationCloud(s), detail::registrationCloud(t), ro.registration, in);
+    const PoseError e = poseError(r.T_target_source, scan.frames[size_t(tgt)].T_world_cam_truth->inverse() *
+                                                         *scan.frames[size_t(src)].T_world_cam_truth);
+    const bool opposite = src - tgt == 2;  // 180 degrees: the right basin, less precise (few shared surfaces)
+    EXPECT_LT(e.rotation_deg, opposite ? 2.0 : 1.0) << src << " -> " << tgt << ": " << r.reason;
+    EXPECT_LT(e.translation_mm, opposite ? 30.0 : 10.0) << src << " -> " << tgt;
+    EXPECT_NE(r.verdict, Verdict::Failed) << src << " -> " << tgt << ": " << r.reason;
+  }
 }
