@@ -49,7 +49,8 @@ struct PairTally {
 
 // One pair's result and the figures of its true pose: alike, the score could not tell them apart;
 // the truth's better, the search missed it.
-void listPair(const Scan& scan, int source, int target, const RegistrationResult& r, const PoseError& e, const RegistrationResult& at_truth) {
+void listPair(const Scan& scan, int source, int target, const RegistrationResult& r, const PoseError& e,
+              const RegistrationResult& at_truth) {
   auto figures = [](const RegistrationResult& x) {
     char b[160];
     std::snprintf(b, sizeof b, "inliers %.3f, overlap %.3f, normals %.2f, free space %.3f, turn %.2f", x.inlier_ratio, x.overlap,
@@ -85,7 +86,9 @@ void tallyPairs(const Scan& scan, int step, PairTally& t, const ReconstructionOp
     const PoseError e = poseError(r.T_target_source, truth);
     const bool right = e.rotation_deg <= kRightDeg && e.translation_mm <= kRightMm;
     const bool accepted = r.verdict == Verdict::Ok || uncertainOnlyThroughNoise(r);
-    if (list_pairs && (!right || !accepted)) listPair(scan, i, (i - step + n) % n, r, e, assessPose(detail::registrationCloud(s), detail::registrationCloud(g), truth, o.registration, in));
+    if (list_pairs && (!right || !accepted))
+      listPair(scan, i, (i - step + n) % n, r, e,
+               assessPose(detail::registrationCloud(s), detail::registrationCloud(g), truth, o.registration, in));
     ++t.pairs;
     t.right_accepted += right && accepted;
     t.right_flagged += right && !accepted;
@@ -113,8 +116,8 @@ void printReconstruction(const CaptureCase& c, uint64_t seed, const GeneratedPla
   const bool measured = registered >= 2;
   char worst[64] = "-";
   if (measured) std::snprintf(worst, sizeof worst, "%.2f deg, %.1f mm", ev.trajectory.max_rotation_deg, ev.trajectory.max_translation_mm);
-  std::printf("| %s %llu, %s, %d views | %d/%zu | %s | %s | %.3f (%.3f) | %.1f s |\n", c.species, (unsigned long long)seed, c.scene_name, c.views, registered,
-              scan.frames.size(), measured ? std::to_string(off).c_str() : "-", worst, ev.cloud->scores[0].f,
+  std::printf("| %s %llu, %s, %d views | %d/%zu | %s | %s | %.3f (%.3f) | %.1f s |\n", c.species, (unsigned long long)seed,
+              c.scene_name, c.views, registered, scan.frames.size(), measured ? std::to_string(off).c_str() : "-", worst, ev.cloud->scores[0].f,
               cev.cloud->scores[0].f, seconds);
 }
 
