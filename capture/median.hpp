@@ -26,4 +26,12 @@ inline double lowerMedian(std::vector<double> v) {
   return v[(v.size() - 1) / 2];
 }
 
+// The value at index ⌊q·n⌋ (at most n − 1) of the sorted sample, in linear time: q = 0.5 is
+// upperMedian. Empty: undefined.
+inline double quantile(std::vector<double> v, double q) {
+  const size_t k = std::min(v.size() - 1, size_t(q * double(v.size())));
+  std::nth_element(v.begin(), v.begin() + long(k), v.end());
+  return v[k];
+}
+
 }  // namespace plantrec

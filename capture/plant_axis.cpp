@@ -4,6 +4,8 @@
 #include <cmath>
 #include <vector>
 
+#include "capture/median.hpp"
+
 namespace plantrec {
 namespace {
 // A pot's wall or a stem's base: the lowest 10 cm of the plant's points; their lowest 2 % set the
@@ -17,12 +19,6 @@ constexpr size_t kMinPlantBasePoints = 30;
 constexpr double kBaseRadius = 0.2;  // m
 // The width across: between these quantiles (edge noise and flying pixels lie outside).
 constexpr double kWidthLow = 0.05, kWidthHigh = 0.95;
-
-double quantile(std::vector<double> v, double q) {
-  const size_t k = std::min(v.size() - 1, size_t(q * double(v.size())));
-  std::nth_element(v.begin(), v.begin() + long(k), v.end());
-  return v[k];
-}
 }  // namespace
 
 std::optional<Eigen::Vector3d> plantAxisPoint(const PointCloud& plant, const Eigen::Vector4d& floor) {
@@ -33,20 +29,20 @@ std::optional<Eigen::Vector3d> plantAxisPoint(const PointCloud& plant, const Eig
   if (along.norm() < 1e-6 || plant.size() < kMinPlantBasePoints) return std::nullopt;  // looking straight down
   along.normalize();
   const Eigen::Vector3d across = up.cross(along);
-  std::vector<double> height;
-  height.reserve(plant.size());
-  for (const auto& p : plant.points) height.push_back(up.dot(p.cast<double>()) + floor[3]);
+  std::vector<double> height, all_a, all_c;  // every point's height and horizontal coordinates
+  for (const auto& pf : plant.points) {
+    const Eigen::Vector3d p = pf.cast<double>();
+    height.push_back(up.dot(p) + floor[3]), all_a.push_back(along.dot(p)), all_c.push_back(across.dot(p));
+  }
   const double bottom = quantile(height, kBottomQuantile);
-  std::vector<double> all_a, all_c;
-  for (const auto& p : plant.points) all_a.push_back(along.dot(p.cast<double>())), all_c.push_back(across.dot(p.cast<double>()));
-  const Eigen::Vector2d centre(quantile(all_a, 0.5), quantile(all_c, 0.5));
+  const Eigen::Vector2d centre(upperMedian(all_a), upperMedian(all_c));
   std::vector<double> a, c;
   for (size_t i = 0; i < plant.size(); ++i)
     if (height[i] <= bottom + kPlantBaseBand && (Eigen::Vector2d(all_a[i], all_c[i]) - centre).norm() < kBaseRadius)
       a.push_back(all_a[i]), c.push_back(all_c[i]);
   if (a.size() < kMinPlantBasePoints) return std::nullopt;
   const double width = quantile(c, kWidthHigh) - quantile(c, kWidthLow);
-  const double at_along = quantile(a, 0.5) + std::sqrt(3.0) / 4 * width, at_across = quantile(c, 0.5);
+  const double at_along = upperMedian(a) + std::sqrt(3.0) / 4 * width, at_across = upperMedian(c);
   // On the floor: the point of the plane n·x + d = 0 with these horizontal coordinates.
   return at_along * along + at_across * across - floor[3] * up;
 }
