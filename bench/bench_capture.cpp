@@ -66,6 +66,7 @@ void listPair(const Scan& scan, int source, int target, const RegistrationResult
 ReconstructionOptions reconstructionOptions(const BenchOptions& opt) {
   ReconstructionOptions o;
   if (opt.no_plant_axis_sweep) o.registration.gnc.plant_sweep_step_deg = 0;
+  if (opt.no_wide_loop_closures) o.loop_closures.min_per_view = 0;
   return o;
 }
 
@@ -106,13 +107,9 @@ void printReconstruction(const CaptureCase& c, uint64_t seed, const GeneratedPla
   const auto ev = evaluateReconstruction(rec.T_world_cam, truth, rec.registered, nullptr, &rec.cloud, plant.model.mesh);
   const Reconstruction ceil = fuseWithPoses(scan, truth, o);
   const auto cev = evaluateReconstruction(truth, truth, {}, nullptr, &ceil.cloud, plant.model.mesh);
-  int registered = 0, off = 0;
-  for (size_t i = 0; i < rec.registered.size(); ++i) {
-    if (!rec.registered[i]) continue;
-    ++registered;
-    if (i < ev.trajectory.per_view.size())
-      off += ev.trajectory.per_view[i].rotation_deg > kRightDeg || ev.trajectory.per_view[i].translation_mm > kRightMm;
-  }
+  const int registered = int(std::count(rec.registered.begin(), rec.registered.end(), true));
+  int off = 0;  // per_view holds the registered views only
+  for (const PoseError& p : ev.trajectory.per_view) off += p.rotation_deg > kRightDeg || p.translation_mm > kRightMm;
   const bool measured = registered >= 2;
   char worst[64] = "-";
   if (measured) std::snprintf(worst, sizeof worst, "%.2f deg, %.1f mm", ev.trajectory.max_rotation_deg, ev.trajectory.max_translation_mm);
@@ -133,8 +130,9 @@ void benchCapture(const BenchOptions& opt) {
   cases.erase(std::remove_if(cases.begin(), cases.end(), [&](const CaptureCase& c) { return name(c).find(opt.filter) == std::string::npos; }),
               cases.end());
   const std::filesystem::path root = std::filesystem::temp_directory_path() / "plantrec-bench-capture";
-  std::printf("\n## Real-looking captures: daylight preset, one ring 0.85 m high, %d plant(s) per species%s (%d threads)\n\n", opt.plants,
-              opt.no_plant_axis_sweep ? ", without the plant axis sweep" : "", threads());
+  std::printf("\n## Real-looking captures: daylight preset, one ring 0.85 m high, %d plant(s) per species%s%s (%d threads)\n\n", opt.plants,
+              opt.no_plant_axis_sweep ? ", without the plant axis sweep" : "",
+              opt.no_wide_loop_closures ? ", without wide loop closures" : "", threads());
   std::printf("| scan | views registered | registered views off > 1 deg / 5 mm | worst registered view | F@5mm cloud (ceiling) | time |\n");
   std::printf("|---|---|---|---|---|---|\n");
   PairTally tally[3];

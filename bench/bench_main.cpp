@@ -23,6 +23,8 @@ int main(int argc, char** argv) {
   app.add_flag("--list-pairs", opt.list_pairs,
                "capture: list every wrong or flagged pair with its figures and those of the true pose (on stderr)");
   app.add_flag("--no-plant-axis-sweep", opt.no_plant_axis_sweep, "capture: register without the sweep about the plant's axis (the comparison)");
+  app.add_flag("--no-wide-loop-closures", opt.no_wide_loop_closures,
+               "capture: loop closures between views that look alike only, no wide or cross-chain pairs (the comparison)");
   app.add_option("--threads", threads, "thread cap (0 = all cores)");
   CLI11_PARSE(app, argc, argv);
   if (threads > 0) omp_set_num_threads(threads);

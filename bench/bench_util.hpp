@@ -18,8 +18,9 @@ struct BenchOptions {
   std::string filter;     // fuse: only the scans whose name contains this; register: the parts
   std::string methods = "icp,paper,gnc-icp";  // register suite: the methods to run
   int plants = 1;           // capture: seeded plants per species (seed, seed + 1, ...)
-  bool list_pairs = false;
-  bool no_plant_axis_sweep = false;  // capture: gnc-icp without it (GncIcpSettings::plant_sweep_step_deg = 0), to compare  // capture: every wrong or flagged pair, beside the figures of its true pose
+  bool list_pairs = false;           // capture: every wrong or flagged pair, beside the figures of its true pose
+  bool no_plant_axis_sweep = false;  // capture: gnc-icp without it (GncIcpSettings::plant_sweep_step_deg = 0), to compare
+  bool no_wide_loop_closures = false;  // capture: loop closures within the near angle only (LoopClosureOptions::min_per_view = 0)
 };
 
 struct Timing {

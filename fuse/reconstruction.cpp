@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "capture/input_error.hpp"
+#include "fuse/loop_closures.hpp"
 #include "fuse/view_preparation.hpp"
 #include "capture/stage_clock.hpp"
 
@@ -102,19 +103,12 @@ struct ScanRegistration {
   }
 };
 
-// The poses chained along the frame order, and which chain placed each view: a failure with no
-// step to guess from starts a new chain, whose poses say nothing about the old one's.
-struct Odometry {
-  std::vector<Eigen::Isometry3d> T;
-  std::vector<size_t> chain;
-};
-
 // Each view registered to the one before it, the previous step the guess for the next; a
 // failed step is taken as the previous one (or the identity).
 template <typename Progress>
-Odometry runOdometry(ScanRegistration& sr, const Progress& progress) {
+OdometryChains runOdometry(ScanRegistration& sr, const Progress& progress) {
   const size_t n = sr.ps.views.size();
-  Odometry od{std::vector<Eigen::Isometry3d>(n, Eigen::Isometry3d::Identity()), std::vector<size_t>(n, 0)};
+  OdometryChains od{std::vector<Eigen::Isometry3d>(n, Eigen::Isometry3d::Identity()), std::vector<size_t>(n, 0)};
   std::optional<Eigen::Isometry3d> step;
   for (size_t i = 1; i < n; ++i) {
     const RegistrationResult r = sr.registerViews(i, i - 1, step);
@@ -126,28 +120,10 @@ Odometry runOdometry(ScanRegistration& sr, const Progress& progress) {
       sr.rec.warnings.push_back("odometry " + std::to_string(i) + " -> " + std::to_string(i - 1) + " " +
                                 verdictName(r.verdict) + ": " + r.reason);
     }
-    od.T[i] = od.T[i - 1] * step.value_or(Eigen::Isometry3d::Identity());
+    od.T_world_cam[i] = od.T_world_cam[i - 1] * step.value_or(Eigen::Isometry3d::Identity());
     progress("odometry", int(i), int(n) - 1);
   }
   return od;
-}
-
-// Loop-closure pairs: for each view, the views of its chain (not its odometry neighbour) whose
-// optical axes are within loop_closure_max_angle_deg of its own, the nearest
-// loop_closures_per_view first (across chains the poses do not say which way a view looks).
-std::vector<std::pair<size_t, size_t>> loopClosureCandidates(const Odometry& od, const ReconstructionOptions& o) {
-  std::vector<std::pair<size_t, size_t>> candidates;
-  for (size_t i = 0; i < od.T.size(); ++i) {
-    std::vector<std::pair<double, size_t>> near;
-    for (size_t j = 0; j + 1 < i; ++j) {
-      if (od.chain[j] != od.chain[i]) continue;
-      const double a = opticalAxisAngleDeg(od.T[i], od.T[j]);
-      if (a < o.loop_closure_max_angle_deg) near.emplace_back(a, j);
-    }
-    std::sort(near.begin(), near.end());
-    for (size_t k = 0; k < near.size() && int(k) < o.loop_closures_per_view; ++k) candidates.emplace_back(i, near[k].second);
-  }
-  return candidates;
 }
 
 // Rounds of the view check: a view left out changes the solution, which is checked again.
@@ -280,18 +256,20 @@ Reconstruction reconstructScan(const Scan& scan, const ReconstructionOptions& o,
   rec.turntable = ps.turntable;
   clock.lap("load + preprocess");
 
-  // 2. Odometry along the frame order; 3. loop closures between views that look the same way.
+  // 2. Odometry along the frame order; 3. loop closures (fuse/loop_closures.hpp: views that look
+  // alike; on scans of few views, the wide pairs too).
   ScanRegistration sr{scan, ps, o, rec};
-  const Odometry odometry = runOdometry(sr, progress);
+  const OdometryChains odometry = runOdometry(sr, progress);
   clock.lap("odometry");
-  const auto candidates = loopClosureCandidates(odometry, o);
+  std::vector<bool> sweepable;  // knows where the plant stands: pairs at wide baselines register
+  for (const auto& v : views) sweepable.push_back(v.up && v.axis_point);
+  const std::vector<LoopCandidate> candidates = loopClosureCandidates(odometry, sweepable, o.loop_closures);
   for (size_t c = 0; c < candidates.size(); ++c) {
-    const auto [i, j] = candidates[c];
-    sr.record(i, j, sr.registerViews(i, j, Eigen::Isometry3d(odometry.T[j].inverse() * odometry.T[i])), ScanRegistration::Pair::LoopClosure);
+    const LoopCandidate& l = candidates[c];
+    sr.record(l.source, l.target, sr.registerViews(l.source, l.target, l.guess), ScanRegistration::Pair::LoopClosure);
     progress("loop candidates", int(c) + 1, int(candidates.size()));  // tried; the summary counts those kept
   }
   addGivenEdges(in, rec);
-  std::vector<Eigen::Isometry3d> T = odometry.T;
   clock.lap("loop closures");
 
   // 4. The pose graph, the multiview refinement, and the views checked against their neighbours.
@@ -299,11 +277,15 @@ Reconstruction reconstructScan(const Scan& scan, const ReconstructionOptions& o,
   // A turntable's camera does not move against its floor: no floor in its pose graph.
   if (o.floor_constraints && !ps.turntable)
     for (const auto& v : views) gi.floor_planes.push_back(v.floor);
+  if (o.check_cycles) checkEdgeCycles(o, rec), clock.lap("cycle check");
+  std::vector<PoseGraphEdge> edges;
+  std::vector<bool> unblamed;
+  for (const auto& e : rec.edges) edges.push_back(e.edge), unblamed.push_back(!e.cycle_inconsistent);
+  std::vector<Eigen::Isometry3d> T = joinChains(odometry, edges, unblamed);
   if (scan.hasKnownPoses()) {
     for (const auto& f : scan.frames) gi.priors.push_back(f.T_world_cam_known);
     for (size_t i = 0; i < n; ++i) T[i] = *scan.frames[i].T_world_cam_known;
   }
-  if (o.check_cycles) checkEdgeCycles(o, rec), clock.lap("cycle check");
   rec.registered_on_surroundings =
       std::any_of(views.begin(), views.end(), [](const PreparedView& v) { return !v.surroundings.empty(); });
   placeViews(T, ps, scan, gi, o, rec, clock);

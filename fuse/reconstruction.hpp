@@ -12,6 +12,7 @@
 #include "capture/view_preprocessing.hpp"
 #include "fuse/capture_diagnosis.hpp"
 #include "fuse/cycle_check.hpp"
+#include "fuse/loop_closures.hpp"
 #include "fuse/multiview_refinement.hpp"
 #include "fuse/plant_frame.hpp"
 #include "fuse/plant_isolation.hpp"
@@ -56,8 +57,7 @@ struct ReconstructionOptions {
   // (mesh F@5mm 0.90 -> 0.86, +2.4 s).
   double mesh_decimation_cell = 0;  // m
   double cloud_voxel = 0.002;              // fused cloud grid, m
-  double loop_closure_max_angle_deg = 50;  // between the optical axes
-  int loop_closures_per_view = 3;
+  LoopClosureOptions loop_closures;  // which pairs beyond the frame order (fuse/loop_closures.hpp)
   // The floor (the plane preprocessing removes) as one plane for all views in the pose graph:
   // it holds the cameras' tilt, which a ring's relative poses barely see (pose_graph.hpp).
   // Bench fuse, 2x noise: F@5mm 0.922 -> 0.941 (ceiling 0.947). Orbit scans; a turntable's

@@ -15,7 +15,7 @@ namespace plantrec {
 
 struct ViewConsistencyOptions {
   // Views whose optical axes are closer than this overlap (as loop-closure candidates,
-  // ReconstructionOptions::loop_closure_max_angle_deg).
+  // LoopClosureOptions::max_angle_deg).
   double max_axis_angle_deg = 50;
   // A pair of views placed by the graph (and refined) contradicts itself when either's points,
   // moved into the other's camera, are seen through at more than this share. Measured on

@@ -11,6 +11,7 @@
 #include "eval/pose_error.hpp"
 #include "fuse/capture_diagnosis.hpp"
 #include "fuse/cycle_check.hpp"
+#include "fuse/loop_closures.hpp"
 #include "fuse/mesh_decimation.hpp"
 #include "fuse/multiview_refinement.hpp"
 #include "fuse/plant_isolation.hpp"
@@ -341,6 +342,72 @@ TEST(CycleCheck, OneFailingTriangleAloneBlamesNothing) {
   ASSERT_EQ(r.triangles.size(), 1u);
   EXPECT_TRUE(r.triangles[0].failed);
   EXPECT_EQ(std::count(r.inconsistent.begin(), r.inconsistent.end(), true), 0);
+}
+
+// The candidates as (source, target) pairs.
+std::vector<std::pair<size_t, size_t>> pairsOf(const std::vector<LoopCandidate>& c) {
+  std::vector<std::pair<size_t, size_t>> out;
+  for (const auto& l : c) out.emplace_back(l.source, l.target);
+  return out;
+}
+
+TEST(LoopClosures, AFourViewRingHasAllSixPairsWhereThePlantCanBeSwept) {
+  const OdometryChains od{ringCameras(4, 1.3, 0.85, 0.45), std::vector<size_t>(4, 0)};
+  using P = std::vector<std::pair<size_t, size_t>>;
+  // The odometry's 1->0, 2->1, 3->2 and these: the diagonals and the ring's closure.
+  EXPECT_EQ(pairsOf(loopClosureCandidates(od, std::vector<bool>(4, true))), (P{{2, 0}, {3, 0}, {3, 1}}));
+  // Without the plant's axis nothing registers views 90 degrees apart: no pair is tried.
+  EXPECT_TRUE(loopClosureCandidates(od, std::vector<bool>(4, false)).empty());
+  for (const auto& l : loopClosureCandidates(od, std::vector<bool>(4, true))) {
+    ASSERT_TRUE(l.guess) << "one chain: the odometry's poses guess";
+    EXPECT_TRUE(l.guess->isApprox(od.T_world_cam[l.target].inverse() * od.T_world_cam[l.source], 1e-9));
+  }
+}
+
+TEST(LoopClosures, WidePairsOnlyOnScansOfFewViews) {
+  // 8 views 45 degrees apart: the ring's closure (45 degrees) and each view's 90 and 135 degree
+  // pairs; 12 views 30 degrees apart: the closure only (the wide pairs cost 2-3x the time there).
+  const OdometryChains eight{ringCameras(8, 1.3, 0.85, 0.45), std::vector<size_t>(8, 0)};
+  const std::vector<LoopCandidate> c = loopClosureCandidates(eight, std::vector<bool>(8, true));
+  EXPECT_EQ(c.size(), 1u + 1 + 2 * 4 + 1) << "7 -> 0 near; view 2 one wide, views 3-6 two, view 7 one";
+  for (const auto& l : c) {
+    const double a = opticalAxisAngleDeg(eight.T_world_cam[l.source], eight.T_world_cam[l.target]);
+    EXPECT_LT(a, 136) << l.source << " -> " << l.target;
+  }
+  const OdometryChains twelve{ringCameras(12, 1.3, 0.85, 0.45), std::vector<size_t>(12, 0)};
+  using P = std::vector<std::pair<size_t, size_t>>;
+  EXPECT_EQ(pairsOf(loopClosureCandidates(twelve, std::vector<bool>(12, true))), (P{{11, 0}}));
+}
+
+TEST(LoopClosures, TwoRingsPairAcrossTheirRingsAndNeedNoWidePair) {
+  // 2 x 12 views: the upper ring's views pair with the lower ring's within the near limit, so
+  // every view is in two pairs at least without a wide one (no extra registrations on such scans).
+  const std::vector<Eigen::Isometry3d> T = twoRings(12);
+  const OdometryChains od{T, std::vector<size_t>(T.size(), 0)};
+  const std::vector<LoopCandidate> c = loopClosureCandidates(od, std::vector<bool>(T.size(), true));
+  ASSERT_FALSE(c.empty());
+  for (const auto& l : c)
+    EXPECT_LT(opticalAxisAngleDeg(T[l.source], T[l.target]), LoopClosureOptions{}.max_angle_deg) << l.source << " -> " << l.target;
+  EXPECT_EQ(pairsOf(c), pairsOf(loopClosureCandidates(od, std::vector<bool>(T.size(), false))));
+}
+
+TEST(LoopClosures, ChainsBrokenByAFailedStepArePairedAcrossAndJoined) {
+  // Views 0-1 one chain; the step 2 -> 1 failed with nothing to guess from: 2-3 a chain of its own,
+  // placed from the identity.
+  const std::vector<Eigen::Isometry3d> truth = ringCameras(4, 1.3, 0.85, 0.45);
+  OdometryChains od{truth, {0, 0, 2, 2}};
+  od.T_world_cam[2] = Eigen::Isometry3d::Identity();
+  od.T_world_cam[3] = truth[2].inverse() * truth[3];
+  const std::vector<LoopCandidate> c = loopClosureCandidates(od, std::vector<bool>(4, true));
+  using P = std::vector<std::pair<size_t, size_t>>;
+  EXPECT_EQ(pairsOf(c), (P{{2, 0}, {3, 1}, {3, 0}})) << "across chains: the nearest in frame order first";
+  for (const auto& l : c) EXPECT_FALSE(l.guess) << l.source << " -> " << l.target << ": no pose to guess from across chains";
+  // The edge 3 -> 0, right, joins the chains: every pose as the truth (view 0 the world).
+  PoseGraphEdge e;
+  e.source = 3, e.target = 0, e.T_target_source = truth[0].inverse() * truth[3];
+  const std::vector<Eigen::Isometry3d> joined = joinChains(od, {e}, {true});
+  for (size_t i = 0; i < 4; ++i) EXPECT_TRUE(joined[i].isApprox(truth[i], 1e-9)) << i;
+  EXPECT_TRUE(joinChains(od, {e}, {false})[2].isApprox(Eigen::Isometry3d::Identity())) << "an unusable edge joins nothing";
 }
 
 // A world of labelled objects on the floor z = 0, seen by a ring of cameras aimed at the plant.
@@ -865,6 +932,31 @@ TEST(CaptureDiagnosis, PairsWhoseTurnWasFreeGiveNoAngleButAdviceOnTheRoundPot) {
   ASSERT_TRUE(d.neighbour_angle_deg);
   EXPECT_NEAR(*d.neighbour_angle_deg, 180, 1e-6);
   EXPECT_NE(d.advice[0].find("too far to register"), std::string::npos) << d.advice[0];
+}
+
+TEST(Reconstruction, AFourViewRingRegistersAllSixPairsAndClosesItsTriangles) {
+  // The capture benchmark's daylight greenhouse ring of 4 views, sugarcane 2: its chain of three
+  // pairs alone left three views 0.61 degrees / 10.1 mm off (no triangle to check, no second
+  // path to average); with the diagonals and the ring's closure, 0.34 degrees / 5.4 mm.
+  test::TempDir dir("fuse-ring4");
+  const auto plant = generatePlant(plantSpecies("sugarcane"), 2);
+  ScanSimulationOptions o;
+  o.sensor.setAmbientPreset("daylight");
+  o.surroundings = Surroundings::Greenhouse;
+  o.seed = 2;
+  OrbitPlan p = ringOf(4, 0.85);
+  p.radius = 1.3;
+  o.orbit = p;
+  const Scan scan = simulateScan(plant.model, &plant.traits, o, dir.path() / "scan");
+  const Reconstruction rec = reconstructScan(scan, ReconstructionOptions{});
+  EXPECT_EQ(rec.edges.size() + rec.rejected.size(), 6u) << "every pair of the four views tried";
+  EXPECT_EQ(rec.cycle_check.triangles, 4);
+  std::vector<Eigen::Isometry3d> truth;
+  for (const auto& f : scan.frames) truth.push_back(*f.T_world_cam_truth);
+  const auto ev = evaluateReconstruction(rec.T_world_cam, truth, rec.registered, nullptr, nullptr, plant.model.mesh);
+  EXPECT_EQ(std::count(rec.registered.begin(), rec.registered.end(), true), 4);
+  EXPECT_LT(ev.trajectory.max_rotation_deg, 0.5);
+  EXPECT_LT(ev.trajectory.max_translation_mm, 7.5);
 }
 
 TEST(Reconstruction, ViewsFarApartAroundAPlantRegisterByATurnAboutItsAxis) {
