@@ -14,7 +14,7 @@ constexpr double kAcrossChains = 360;  // a sort key after every angle, before t
 void candidatesOf(size_t i, const OdometryChains& od, const std::vector<bool>& sweepable, const LoopClosureOptions& o,
                   std::vector<std::pair<double, size_t>>& near, std::vector<std::pair<double, size_t>>& wide) {
   for (size_t j = 0; j + 1 < i; ++j) {
-    const bool wide_ok = sweepable[i] && sweepable[j] && od.T_world_cam.size() <= o.wide_max_views;
+    const bool wide_ok = i < sweepable.size() && sweepable[i] && sweepable[j] && od.T_world_cam.size() <= o.wide_max_views;
     if (od.chain[j] != od.chain[i]) {
       if (wide_ok) wide.emplace_back(kAcrossChains + double(i - j), j);
       continue;

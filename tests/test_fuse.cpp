@@ -9,6 +9,7 @@
 #include "capture/surface_model.hpp"
 #include "eval/reconstruction_evaluation.hpp"
 #include "eval/pose_error.hpp"
+#include "eval/trajectory_error.hpp"
 #include "fuse/capture_diagnosis.hpp"
 #include "fuse/cycle_check.hpp"
 #include "fuse/loop_closures.hpp"
@@ -934,29 +935,35 @@ TEST(CaptureDiagnosis, PairsWhoseTurnWasFreeGiveNoAngleButAdviceOnTheRoundPot) {
   EXPECT_NE(d.advice[0].find("too far to register"), std::string::npos) << d.advice[0];
 }
 
+// The capture benchmark's scan: a daylight greenhouse ring of `views` at 0.85 m, 1.3 m from
+// sugarcane plant `seed` (the sensor seeded alike), written into `dir`.
+Scan daylightGreenhouseRing(const fs::path& dir, uint64_t seed, int views) {
+  const auto plant = generatePlant(plantSpecies("sugarcane"), seed);
+  ScanSimulationOptions o;
+  o.sensor.setAmbientPreset("daylight");
+  o.surroundings = Surroundings::Greenhouse;
+  o.seed = seed;
+  OrbitPlan p = ringOf(views, 0.85);
+  p.radius = 1.3;
+  o.orbit = p;
+  return simulateScan(plant.model, &plant.traits, o, dir);
+}
+
 TEST(Reconstruction, AFourViewRingRegistersAllSixPairsAndClosesItsTriangles) {
   // The capture benchmark's daylight greenhouse ring of 4 views, sugarcane 2: its chain of three
   // pairs alone left three views 0.61 degrees / 10.1 mm off (no triangle to check, no second
   // path to average); with the diagonals and the ring's closure, 0.34 degrees / 5.4 mm.
   test::TempDir dir("fuse-ring4");
-  const auto plant = generatePlant(plantSpecies("sugarcane"), 2);
-  ScanSimulationOptions o;
-  o.sensor.setAmbientPreset("daylight");
-  o.surroundings = Surroundings::Greenhouse;
-  o.seed = 2;
-  OrbitPlan p = ringOf(4, 0.85);
-  p.radius = 1.3;
-  o.orbit = p;
-  const Scan scan = simulateScan(plant.model, &plant.traits, o, dir.path() / "scan");
+  const Scan scan = daylightGreenhouseRing(dir.path() / "scan", 2, 4);
   const Reconstruction rec = reconstructScan(scan, ReconstructionOptions{});
   EXPECT_EQ(rec.edges.size() + rec.rejected.size(), 6u) << "every pair of the four views tried";
   EXPECT_EQ(rec.cycle_check.triangles, 4);
   std::vector<Eigen::Isometry3d> truth;
   for (const auto& f : scan.frames) truth.push_back(*f.T_world_cam_truth);
-  const auto ev = evaluateReconstruction(rec.T_world_cam, truth, rec.registered, nullptr, nullptr, plant.model.mesh);
+  const TrajectoryError ev = trajectoryError(rec.T_world_cam, truth, rec.registered);
   EXPECT_EQ(std::count(rec.registered.begin(), rec.registered.end(), true), 4);
-  EXPECT_LT(ev.trajectory.max_rotation_deg, 0.5);
-  EXPECT_LT(ev.trajectory.max_translation_mm, 7.5);
+  EXPECT_LT(ev.max_rotation_deg, 0.5);
+  EXPECT_LT(ev.max_translation_mm, 7.5);
 }
 
 TEST(Reconstruction, ViewsFarApartAroundAPlantRegisterByATurnAboutItsAxis) {
@@ -967,14 +974,7 @@ TEST(Reconstruction, ViewsFarApartAroundAPlantRegisterByATurnAboutItsAxis) {
   // the 90-degree pairs 0.07-0.22 degrees / 4-6 mm either way); on the benchmark's 12-view rings,
   // sugarcane and maize pairs 90 degrees apart 167-179 degrees off without it.
   test::TempDir dir("fuse-wide");
-  const auto plant = generatePlant(plantSpecies("sugarcane"), 1);
-  ScanSimulationOptions o;
-  o.sensor.setAmbientPreset("daylight");
-  o.surroundings = Surroundings::Greenhouse;
-  OrbitPlan p = ringOf(4, 0.85);
-  p.radius = 1.3;
-  o.orbit = p;
-  const Scan scan = simulateScan(plant.model, &plant.traits, o, dir.path() / "scan");
+  const Scan scan = daylightGreenhouseRing(dir.path() / "scan", 1, 4);
   const ReconstructionOptions ro;
   Reconstruction scratch;
   const detail::PreparedScan ps = detail::prepareViews(scan, ro, scratch);
