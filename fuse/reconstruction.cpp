@@ -183,9 +183,14 @@ void takeSolution(const PoseGraphResult& g, const Scan& scan, Reconstruction& re
 }
 
 // The cycle check over the graph's edges: blamed edges marked, and a warning each.
-void checkEdgeCycles(const ReconstructionOptions& o, Reconstruction& rec) {
+std::vector<PoseGraphEdge> graphEdges(const Reconstruction& rec) {
   std::vector<PoseGraphEdge> edges;
   for (const auto& e : rec.edges) edges.push_back(e.edge);
+  return edges;
+}
+
+void checkEdgeCycles(const ReconstructionOptions& o, Reconstruction& rec) {
+  const std::vector<PoseGraphEdge> edges = graphEdges(rec);
   const CycleCheckResult c = checkCycles(edges, std::vector<bool>(edges.size(), true), o.cycle_check);
   rec.cycle_check.triangles = int(c.triangles.size());
   rec.cycle_check.failed = int(std::count_if(c.triangles.begin(), c.triangles.end(), [](const auto& t) { return t.failed; }));
@@ -261,8 +266,11 @@ Reconstruction reconstructScan(const Scan& scan, const ReconstructionOptions& o,
   ScanRegistration sr{scan, ps, o, rec};
   const OdometryChains odometry = runOdometry(sr, progress);
   clock.lap("odometry");
-  std::vector<bool> sweepable;  // knows where the plant stands: pairs at wide baselines register
-  for (const auto& v : views) sweepable.push_back(v.up && v.axis_point);
+  // Knows where the plant stands, and the registration sweeps the turn about it (gnc-icp, as
+  // register/gnc_icp.cpp proposes it): pairs at wide baselines register.
+  const bool sweeps = o.registration.method == RegistrationMethod::GncIcp && o.registration.gnc.plant_sweep_step_deg > 0;
+  std::vector<bool> sweepable;
+  for (const auto& v : views) sweepable.push_back(sweeps && v.up && v.axis_point);
   const std::vector<LoopCandidate> candidates = loopClosureCandidates(odometry, sweepable, o.loop_closures);
   for (size_t c = 0; c < candidates.size(); ++c) {
     const LoopCandidate& l = candidates[c];
@@ -278,10 +286,9 @@ Reconstruction reconstructScan(const Scan& scan, const ReconstructionOptions& o,
   if (o.floor_constraints && !ps.turntable)
     for (const auto& v : views) gi.floor_planes.push_back(v.floor);
   if (o.check_cycles) checkEdgeCycles(o, rec), clock.lap("cycle check");
-  std::vector<PoseGraphEdge> edges;
   std::vector<bool> unblamed;
-  for (const auto& e : rec.edges) edges.push_back(e.edge), unblamed.push_back(!e.cycle_inconsistent);
-  std::vector<Eigen::Isometry3d> T = joinChains(odometry, edges, unblamed);
+  for (const auto& e : rec.edges) unblamed.push_back(!e.cycle_inconsistent);
+  std::vector<Eigen::Isometry3d> T = joinChains(odometry, graphEdges(rec), unblamed);
   if (scan.hasKnownPoses()) {
     for (const auto& f : scan.frames) gi.priors.push_back(f.T_world_cam_known);
     for (size_t i = 0; i < n; ++i) T[i] = *scan.frames[i].T_world_cam_known;
