@@ -89,6 +89,7 @@ TEST(Traits, AConstructedPottedPlantMeasuresAsBuilt) {
     EXPECT_NEAR(it->area, truth.area(), 0.1 * truth.area());
     EXPECT_NEAR(it->inclination_deg, truth.inclination_deg, 5);
     EXPECT_NEAR(std::remainder(it->azimuth_deg - truth.azimuth_deg, 360.0), 0, 5);
+    EXPECT_EQ(it->petiole_length, 0.0);  // a blade from the stem
   }
   EXPECT_NEAR(m.leaf_area_m2, area, 0.1 * area);
   // Top view: the leaves' shadows (cos of their inclination) and the stem's disc.
@@ -104,6 +105,90 @@ TEST(Traits, AConstructedPottedPlantMeasuresAsBuilt) {
   EXPECT_NEAR(m.bounding_box_m.x(), extent.x(), 0.005);
   EXPECT_NEAR(m.bounding_box_m.y(), extent.y(), 0.005);
   EXPECT_NEAR(m.bounding_box_m.z(), kStemTop - kSoil, 0.005);
+}
+
+// Leaves that leave the stem side by side (a whorl) touch for their first centimetres, beyond
+// the stem's cut: one connected piece, told apart where it branches; a short spur off a blade (a
+// torn edge) is no leaf.
+TEST(Traits, LeavesLeavingTheStemTogetherAreToldApartAndASpurIsNoLeaf) {
+  PointCloud c;
+  addPot(c, kPotRadius, kRim, kSoil);
+  addStem(c, kStemRadius, kSoil, kStemTop);
+  const std::vector<FlatLeaf> together = {{0.60, 80, 30, 0.30, 0.04}, {0.60, 100, 40, 0.35, 0.04}};
+  for (const auto& l : together) addLeaf(c, l, kStemRadius);
+  addLeaf(c, {0.40, 270, 10, 0.30, 0.05}, kStemRadius);
+  // The spur: 3 cm on sideways from the edge of that blade's middle (half width 25 mm there).
+  const double tilt = 10 * M_PI / 180, y = -kStemRadius - 0.15 * std::cos(tilt), z = 0.40 + 0.15 * std::sin(tilt);
+  for (double x = 0.025; x < 0.055; x += kSpacing)
+    for (double dy = -0.005; dy <= 0.005; dy += kSpacing) addPoint(c, {x, y + dy, z}, {0, 0, 1});
+  const PlantMeasurement m = measurePlant(c);
+  ASSERT_EQ(m.leaves.size(), together.size() + 1);
+  for (const auto& truth : together) {
+    const auto it = std::min_element(m.leaves.begin(), m.leaves.end(), [&](const LeafMeasurement& a, const LeafMeasurement& b) {
+      return std::abs(std::remainder(a.azimuth_deg - truth.azimuth_deg, 360.0)) < std::abs(std::remainder(b.azimuth_deg - truth.azimuth_deg, 360.0));
+    });
+    SCOPED_TRACE("leaf at azimuth " + std::to_string(truth.azimuth_deg));
+    EXPECT_NEAR(std::remainder(it->azimuth_deg - truth.azimuth_deg, 360.0), 0, 10);
+    EXPECT_NEAR(it->length, truth.length, 0.1 * truth.length);
+    EXPECT_NEAR(it->area, truth.area(), 0.3 * truth.area());
+  }
+}
+
+// A broadleaf's leaf: a 3 cm petiole (3 mm thick), then its blade; length and area are the blade's.
+TEST(Traits, APetioleIsMeasuredApartFromTheBlade) {
+  PointCloud c;
+  addPot(c, kPotRadius, kRim, kSoil);
+  addStem(c, kStemRadius, kSoil, kStemTop);
+  constexpr double kPetiole = 0.03;
+  const FlatLeaf blade{0.40, 0, 15, 0.08, 0.04};
+  const double alpha = blade.inclination_deg * M_PI / 180;
+  const Eigen::Vector3d d(std::cos(alpha), 0, std::sin(alpha));
+  for (double u = 0; u < kPetiole; u += kSpacing)
+    for (double v = -0.0015; v <= 0.0015; v += kSpacing / 2) addPoint(c, Eigen::Vector3d(kStemRadius, v, blade.height) + u * d, {0, 0, 1});
+  FlatLeaf shifted = blade;
+  shifted.height += kPetiole * std::sin(alpha);
+  addLeaf(c, shifted, kStemRadius + kPetiole * std::cos(alpha));
+  const PlantMeasurement m = measurePlant(c);
+  ASSERT_EQ(m.leaves.size(), 1u);
+  const LeafMeasurement& l = m.leaves[0];
+  EXPECT_NEAR(l.petiole_length, kPetiole, 0.01);
+  EXPECT_NEAR(l.length, blade.length, 0.1 * blade.length);
+  EXPECT_NEAR(l.area, blade.area(), 0.15 * blade.area());
+  EXPECT_NEAR(l.insertion_height, blade.height - kSoil, 0.01);
+}
+
+// A fused model loses 2–3 mm petioles: blades that begin 3 cm off the stem, most of a plant's
+// leaves, are measured as blades on unseen petioles.
+TEST(Traits, BladesMostlyStartingOffTheStemHangOnUnseenPetioles) {
+  PointCloud c;
+  addPot(c, kPotRadius, kRim, kSoil);
+  addStem(c, kStemRadius, kSoil, kStemTop);
+  constexpr double kUnseen = 0.03;
+  const std::vector<FlatLeaf> blades = {{0.35, 0, 0, 0.09, 0.04}, {0.45, 120, 0, 0.08, 0.04}, {0.55, 240, 0, 0.10, 0.05}};
+  for (const auto& l : blades) addLeaf(c, l, kStemRadius + kUnseen);
+  const PlantMeasurement m = measurePlant(c);
+  ASSERT_EQ(m.leaves.size(), blades.size());
+  for (const auto& l : m.leaves) {
+    const auto truth = std::min_element(blades.begin(), blades.end(), [&](const FlatLeaf& a, const FlatLeaf& b) {
+      return std::abs(a.height - kSoil - l.insertion_height) < std::abs(b.height - kSoil - l.insertion_height);
+    });
+    EXPECT_NEAR(l.petiole_length, kUnseen, 0.01);
+    EXPECT_NEAR(l.length, truth->length, 0.1 * truth->length);
+    EXPECT_NEAR(l.area, truth->area(), 0.15 * truth->area());
+  }
+}
+
+// Two leaves whose blades cross (one rising, one drooping, on the same side) are one piece with
+// four arms: never four leaves.
+TEST(Traits, CrossingLeavesAreNotCutIntoTheirFourArms) {
+  PointCloud c;
+  addPot(c, kPotRadius, kRim, kSoil);
+  addStem(c, kStemRadius, kSoil, kStemTop);
+  addLeaf(c, {0.40, 90, 10, 0.35, 0.04}, kStemRadius);
+  addLeaf(c, {0.45, 90, -10, 0.35, 0.04}, kStemRadius);  // meets the first 14 cm out
+  const PlantMeasurement m = measurePlant(c);
+  EXPECT_GE(m.leaves.size(), 1u);
+  EXPECT_LE(m.leaves.size(), 2u);
 }
 
 TEST(Traits, WithoutAPotHeightsAreFromTheFloor) {

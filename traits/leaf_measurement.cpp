@@ -2,12 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
-#include <queue>
 #include <vector>
 
-#include "capture/flat_hash_index.hpp"
 #include "traits/organ_segmentation.hpp"
+#include "traits/voxel_graph.hpp"
 
 namespace plantrec {
 namespace {
@@ -18,53 +16,12 @@ constexpr double kWidthBin = 0.01;       // m of midrib per width slice
 constexpr double kAcrossStrip = 0.005;   // m: strips across the blade whose mean offsets trace its section
 constexpr double kMinCosine = 0.3;       // an upright leaf's cut part is taken at most 3.3x its horizontal gap
 constexpr double kInclinationRun = 0.05; // m of midrib the inclination is taken over (or a third of the leaf)
-
-struct LeafGraph {
-  std::vector<Eigen::Vector3d> node;          // voxel centroids
-  std::vector<std::vector<std::pair<uint32_t, double>>> edges;
-};
-
-LeafGraph buildGraph(const PointCloud& leaf) {
-  LeafGraph g;
-  FlatHashIndex index;
-  std::vector<Eigen::Vector3i> coords;
-  std::vector<Eigen::Vector3d> sum;
-  std::vector<int> count;
-  for (const auto& p : leaf.points) {
-    const Eigen::Vector3i c = (p.cast<double>() / kVoxel).array().floor().cast<int>();
-    const uint32_t id = index.insert(packVoxelKey(c.x(), c.y(), c.z()), uint32_t(coords.size()));
-    if (id == coords.size()) coords.push_back(c), sum.emplace_back(Eigen::Vector3d::Zero()), count.push_back(0);
-    sum[id] += p.cast<double>(), ++count[id];
-  }
-  for (size_t v = 0; v < coords.size(); ++v) g.node.push_back(sum[v] / count[v]);
-  g.edges.resize(coords.size());
-  for (uint32_t v = 0; v < coords.size(); ++v)
-    for (int dz = -kReach; dz <= kReach; ++dz)
-      for (int dy = -kReach; dy <= kReach; ++dy)
-        for (int dx = -kReach; dx <= kReach; ++dx) {
-          const Eigen::Vector3i n = coords[v] + Eigen::Vector3i(dx, dy, dz);
-          const uint32_t w = index.find(packVoxelKey(n.x(), n.y(), n.z()));
-          if (w != FlatHashIndex::kNone && w != v) g.edges[v].emplace_back(w, (g.node[v] - g.node[w]).norm());
-        }
-  return g;
-}
-
-// Dijkstra from `source`: distances and parents.
-void geodesics(const LeafGraph& g, uint32_t source, std::vector<double>& dist, std::vector<uint32_t>& parent) {
-  dist.assign(g.node.size(), std::numeric_limits<double>::infinity());
-  parent.assign(g.node.size(), source);
-  using Item = std::pair<double, uint32_t>;
-  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> queue;
-  dist[source] = 0;
-  queue.emplace(0.0, source);
-  while (!queue.empty()) {
-    const auto [d, v] = queue.top();
-    queue.pop();
-    if (d > dist[v]) continue;
-    for (const auto& [w, len] : g.edges[v])
-      if (d + len < dist[w]) dist[w] = d + len, parent[w] = v, queue.emplace(dist[w], w);
-  }
-}
+// A petiole: the midrib's first part narrower than this share of the blade's widest, for at least
+// kMinPetiole. Our generator's grass blades are 0.55 of their widest at the base
+// (sim/plant_generator.cpp, grassBladeWidth); a 2–3 mm petiole is under 0.1 of a 4–6 cm blade.
+constexpr double kPetioleWidthShare = 0.25;
+constexpr double kMinPetiole = 0.01;     // m
+constexpr double kCutSlack = 0.01;       // m beyond the stem's cut where a leaf seen to the stem starts (two graph voxels)
 
 // The midrib from the insertion to the tip, with arc length.
 struct Midrib {
@@ -76,7 +33,7 @@ struct Midrib {
   }
 };
 
-Midrib tracePath(const LeafGraph& g, const std::vector<uint32_t>& parent, uint32_t source, uint32_t tip) {
+Midrib tracePath(const VoxelGraph& g, const std::vector<uint32_t>& parent, uint32_t source, uint32_t tip) {
   Midrib m;
   std::vector<uint32_t> path;
   for (uint32_t v = tip; v != source; v = parent[v]) path.push_back(v);
@@ -152,12 +109,19 @@ std::vector<double> widthsAlong(const PointCloud& leaf, const Midrib& m) {
   return w;
 }
 
+// The width bins of a petiole at the midrib's start (0: none, the blade starts at the stem).
+size_t petioleBins(const std::vector<double>& w, double max_width) {
+  size_t k = 0;
+  while (k < w.size() && w[k] < kPetioleWidthShare * max_width) ++k;
+  return k < w.size() && double(k) * kWidthBin >= kMinPetiole ? k : 0;
+}
+
 }  // namespace
 
-LeafMeasurement measureLeaf(const PointCloud& leaf, const StemLine& stem, double reference_z) {
+LeafMeasurement measureLeaf(const PointCloud& leaf, const StemLine& stem, double stem_cut, double reference_z) {
   LeafMeasurement out;
   if (leaf.empty()) return out;
-  const LeafGraph g = buildGraph(leaf);
+  const VoxelGraph g = buildVoxelGraph(leaf, kVoxel, kReach);
   // Where it leaves the stem: the node nearest the stem's centre line.
   uint32_t source = 0;
   auto off_stem = [&](const Eigen::Vector3d& p) { return (p.head<2>() - stem.at(p.z()).head<2>()).norm(); };
@@ -165,13 +129,15 @@ LeafMeasurement measureLeaf(const PointCloud& leaf, const StemLine& stem, double
     if (off_stem(g.node[v]) < off_stem(g.node[source])) source = v;
   std::vector<double> dist;
   std::vector<uint32_t> parent;
-  geodesics(g, source, dist, parent);
+  geodesics(g, {source}, dist, parent);
   uint32_t tip = source;
   for (uint32_t v = 0; v < g.node.size(); ++v)
     if (std::isfinite(dist[v]) && dist[v] > dist[tip]) tip = v;
   const Midrib m = tracePath(g, parent, source, tip);
   const std::vector<double> w = widthsAlong(leaf, m);
-  for (double x : w) out.max_width = std::max(out.max_width, x), out.area += x * kWidthBin;
+  for (double x : w) out.max_width = std::max(out.max_width, x);
+  const size_t blade = petioleBins(w, out.max_width);
+  for (size_t k = blade; k < w.size(); ++k) out.area += w[k] * kWidthBin;
   out.insertion = g.node[source], out.tip = g.node[tip];
   const Eigen::Vector3d first = m.at(std::min(kInclinationRun, m.s.back() / 3)) - out.insertion;
   const double inclination = std::atan2(first.z(), first.head<2>().norm());
@@ -181,13 +147,25 @@ LeafMeasurement measureLeaf(const PointCloud& leaf, const StemLine& stem, double
   // that much lower.
   const double gap = std::max(0.0, off_stem(g.node[source]) - stem.radius);
   const double cut_length = gap / std::max(kMinCosine, std::cos(inclination));
-  out.length = m.s.back() + cut_length;
-  out.area += cut_length * w.front();
+  out.base_beyond_cut = off_stem(g.node[source]) > std::max(stem_cut, stem.radius) + kCutSlack;
+  if (blade > 0) {  // on a petiole: measured from where its blade begins (the cut part is petiole too)
+    out.petiole_length = std::min(m.s.back(), double(blade) * kWidthBin) + cut_length;
+    out.length = m.s.back() + cut_length - out.petiole_length;
+  } else {
+    out.length = m.s.back() + cut_length;
+    out.base_length = cut_length, out.base_area = cut_length * w.front();
+    out.area += out.base_area;
+  }
   out.insertion_height = out.insertion.z() - cut_length * std::sin(inclination) - reference_z;
   const Eigen::Vector3d out_dir = m.at(m.s.back() / 2) - stem.at(out.insertion.z());
   double az = std::atan2(out_dir.y(), out_dir.x()) * 180 / M_PI;
   out.azimuth_deg = az < 0 ? az + 360 : az;
   return out;
+}
+
+void takeBaseAsPetiole(LeafMeasurement& leaf) {
+  leaf.length -= leaf.base_length, leaf.area -= leaf.base_area, leaf.petiole_length += leaf.base_length;
+  leaf.base_length = leaf.base_area = 0;
 }
 
 }  // namespace plantrec

@@ -7,6 +7,7 @@
 #include "capture/median.hpp"
 #include "capture/preprocess.hpp"
 #include "traits/leaf_measurement.hpp"
+#include "traits/leaf_split.hpp"
 
 namespace plantrec {
 namespace {
@@ -125,11 +126,20 @@ OrganLabels segmentOrgans(const PointCloud& c, const SoilReference& ref, const O
   for (const auto& cluster : voxelClusters(free, o.leaf_gap, int(o.min_leaf_points))) {
     std::vector<size_t> idx;
     for (size_t k : cluster) idx.push_back(rest[k]);
-    const LeafMeasurement leaf = measureLeaf(c.select(idx), out.stem, ref.z);
-    if (leaf.length < o.min_leaf_length) continue;
-    for (size_t i : idx) out.organ[i] = Organ::Leaf, out.leaf[i] = int(out.leaves.size());
-    out.leaves.push_back(leaf);
+    const PointCloud piece = c.select(idx);
+    for (const auto& part : splitIntoLeaves(piece, out.stem, o.min_leaf_length, o.min_leaf_points, o.split)) {
+      const LeafMeasurement leaf = measureLeaf(piece.select(part), out.stem, cut, ref.z);
+      if (part.size() < o.min_leaf_points || leaf.length < o.min_leaf_length) continue;
+      for (size_t k : part) out.organ[idx[k]] = Organ::Leaf, out.leaf[idx[k]] = int(out.leaves.size());
+      out.leaves.push_back(leaf);
+    }
   }
+  // A plant most of whose leaves start beyond the stem's cut holds them on petioles: a
+  // broadleaf's, whose thin petioles the fused model lost.
+  const auto beyond = std::count_if(out.leaves.begin(), out.leaves.end(), [](const LeafMeasurement& l) { return l.base_beyond_cut; });
+  if (2 * size_t(beyond) > out.leaves.size())
+    for (auto& l : out.leaves)
+      if (l.base_beyond_cut) takeBaseAsPetiole(l);
   return out;
 }
 

@@ -1,6 +1,6 @@
 // A plant model (z up) split into organs: below the soil reference (pot, soil, floor), the stem
 // traced up from the soil as a chain of slice centres, and the leaves — what is left, in
-// connected pieces, each one leaf.
+// connected pieces, each split into the leaves it branches into (traits/leaf_split.hpp).
 #pragma once
 
 #include <Eigen/Core>
@@ -9,6 +9,7 @@
 
 #include "capture/point_cloud.hpp"
 #include "traits/leaf_measurement.hpp"
+#include "traits/leaf_split.hpp"
 #include "traits/soil_reference.hpp"
 
 namespace plantrec {
@@ -27,6 +28,7 @@ struct OrganOptions {
   double leaf_gap = 0.012;        // m: points this close belong to one leaf (cloud at 2 mm: 6 voxels)
   size_t min_leaf_points = 60;
   double min_leaf_length = 0.04;  // m along the midrib: shorter pieces are "other"
+  LeafSplitOptions split;         // a piece of touching leaves told apart (traits/leaf_split.hpp)
 };
 
 struct StemLine {

@@ -42,6 +42,7 @@ nlohmann::json traitsJson(const PlantMeasurement& m, const std::string& source) 
   auto& leaves = j["leaves"] = nlohmann::json::array();
   for (const auto& l : m.leaves)
     leaves.push_back({{"length_m", l.length},
+                      {"petiole_length_m", l.petiole_length},
                       {"max_width_m", l.max_width},
                       {"area_m2", l.area},
                       {"inclination_deg", l.inclination_deg},
