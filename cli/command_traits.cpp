@@ -54,8 +54,10 @@ void printTraits(const PlantMeasurement& m) {
   std::printf("  leaves          %zu, %.1f cm² in all\n", m.leaves.size(), 1e4 * m.leaf_area_m2);
   for (size_t k = 0; k < m.leaves.size(); ++k) {
     const LeafMeasurement& l = m.leaves[k];
-    std::printf("    leaf %-3zu      at %.3f m: length %.3f m, width %.1f mm, %.1f cm², inclination %.0f deg, azimuth %.0f deg\n", k,
+    std::printf("    leaf %-3zu      at %.3f m: length %.3f m, width %.1f mm, %.1f cm², inclination %.0f deg, azimuth %.0f deg", k,
                 l.insertion_height, l.length, 1000 * l.max_width, 1e4 * l.area, l.inclination_deg, l.azimuth_deg);
+    if (l.petiole_length > 0) std::printf(", on a %.0f mm petiole", 1000 * l.petiole_length);
+    std::printf("\n");
   }
   std::printf("  projected area  %.1f cm² (top view)\n", 1e4 * m.projected_area_m2);
   std::printf("  convex hull     %.2f litres\n", 1e3 * m.convex_hull_volume_m3);

@@ -204,6 +204,20 @@ TEST(Traits, WithoutAPotHeightsAreFromTheFloor) {
   EXPECT_EQ(m.leaves.size(), 0u);
 }
 
+// A model that holds more of one side of the pot's foot (floor kept beside it, one side seen
+// more): the median of the foot is off the pot's centre; the pot is found about the circle
+// through the foot, and heights are from its soil, not the floor.
+TEST(Traits, APotWhoseFootIsSeenMoreOnOneSideIsFound) {
+  PointCloud c = constructedPlant();
+  for (double x = kPotRadius + 0.01; x < 0.40; x += kSpacing)
+    for (double y = -0.15; y <= 0.15; y += kSpacing) addPoint(c, {x, y, 0.002}, {0, 0, 1});
+  const PlantMeasurement m = measurePlant(c);
+  EXPECT_EQ(m.reference.kind, SoilReferenceKind::PotSoil);
+  EXPECT_NEAR(m.reference.z, kSoil, 0.003);
+  EXPECT_NEAR(m.reference.axis.norm(), 0, 0.01);
+  EXPECT_NEAR(m.height_m, kStemTop - kSoil, 0.005);
+}
+
 TEST(Traits, ACircleFitGivesTheDiameterOfAnArc) {
   std::vector<Eigen::Vector2d> arc;
   for (double a = 0; a < M_PI / 2; a += 0.05) arc.emplace_back(0.3 + 0.015 * std::cos(a), -0.1 + 0.015 * std::sin(a));

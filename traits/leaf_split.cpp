@@ -95,7 +95,7 @@ LevelSetTree levelSetTree(const VoxelGraph& g, const std::vector<double>& dist, 
   // Subtree figures, farthest bands first (a child lies one band above its parent).
   std::vector<size_t> order(parts);
   std::iota(order.begin(), order.end(), 0);
-  std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return band_of_part[a] > band_of_part[b]; });
+  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return band_of_part[a] > band_of_part[b]; });
   for (size_t p : order) {
     const int q = t.parent[p];
     if (q < 0) continue;

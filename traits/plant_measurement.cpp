@@ -9,6 +9,7 @@
 #include <unordered_set>
 
 #include "capture/flat_hash_index.hpp"
+#include "capture/turntable_axis.hpp"
 
 namespace plantrec {
 namespace {
@@ -56,23 +57,8 @@ double projectedArea(const PointCloud& c, const std::vector<size_t>& idx, double
 }  // namespace
 
 std::optional<double> circleDiameter(const std::vector<Eigen::Vector2d>& pts) {
-  if (pts.size() < 3) return std::nullopt;
-  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
-  for (const auto& p : pts) mean += p;
-  mean /= double(pts.size());
-  Eigen::MatrixXd A(pts.size(), 3);
-  Eigen::VectorXd b(pts.size());
-  for (size_t i = 0; i < pts.size(); ++i) {
-    const Eigen::Vector2d q = pts[i] - mean;
-    A.row(long(i)) << q.x(), q.y(), 1.0;
-    b[long(i)] = -q.squaredNorm();
-  }
-  const auto qr = A.colPivHouseholderQr();
-  if (qr.rank() < 3) return std::nullopt;  // collinear points: no circle
-  const Eigen::Vector3d x = qr.solve(b);
-  const double r2 = 0.25 * (x[0] * x[0] + x[1] * x[1]) - x[2];
-  if (!(r2 > 0) || !std::isfinite(r2)) return std::nullopt;
-  return 2 * std::sqrt(r2);
+  const std::optional<Circle2d> c = fitCircle(pts);
+  return c ? std::optional<double>(2 * c->radius) : std::nullopt;
 }
 
 PointCloud surfaceSamples(const TriangleMesh& mesh, double spacing, uint64_t seed) {

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "capture/median.hpp"
+#include "capture/turntable_axis.hpp"
 
 namespace plantrec {
 namespace {
@@ -23,6 +24,7 @@ constexpr double kSoilDepth = 0.15;       // m below the rim the soil may lie
 constexpr double kSoilInner = 0.8;        // of the rim radius: soil points lie inside it
 constexpr double kStemClear = 0.03;       // m: the stalk base stands on the soil; not soil
 constexpr double kUpwardNormal = 0.8;     // n_z of a soil point
+constexpr double kWallNormal = 0.5;       // |n_z| of a wall's point below this
 constexpr size_t kMinSoilPoints = 30;
 
 struct Slice {
@@ -39,6 +41,28 @@ Slice sliceAt(std::vector<double> r, double inner) {
   const size_t on = size_t(std::count_if(r.begin(), r.end(), [&](double x) { return std::abs(x - s.radius) < kWallBand; }));
   s.wall = s.radius >= kMinPotRadius && s.radius <= kMaxPotRadius && double(on) >= kWallShare * double(r.size());
   return s;
+}
+
+// The highest slice of a pot's wall about `axis`, from the foot up (its radius in `radius`);
+// below 2: no pot.
+int potTop(const PointCloud& c, double floor_z, const Eigen::Vector2d& axis, double& radius) {
+  const int slices = int(kMaxPotHeight / kSlice);
+  std::vector<std::vector<double>> radii(static_cast<size_t>(slices));
+  for (const auto& p : c.points) {
+    const int k = int(std::floor((p.z() - floor_z) / kSlice));
+    if (k >= 0 && k < slices) radii[size_t(k)].push_back((p.head<2>().cast<double>() - axis).norm());
+  }
+  int top = -1;
+  radius = 0;
+  for (int k = 0; k < slices; ++k) {
+    const Slice s = sliceAt(radii[size_t(k)], top >= 0 ? kInnerShare * radius : 0.0);
+    if (!s.wall || (top >= 0 && std::abs(s.radius - radius) > kMaxRadiusStep)) {
+      if (k <= 1 && top < 0) continue;  // the foot's first centimetres may be thin or cut by the floor
+      break;
+    }
+    top = k, radius = s.radius;
+  }
+  return top;
 }
 
 }  // namespace
@@ -64,22 +88,21 @@ SoilReference findSoilReference(const PointCloud& c) {
     if (p.z() < ref.floor_z + kBaseBand) bx.push_back(p.x()), by.push_back(p.y());
   ref.axis = Eigen::Vector2d(median(bx), median(by));
   ref.z = ref.floor_z;
-  // Slices from the foot up: radii about the axis.
-  const int slices = int(kMaxPotHeight / kSlice);
-  std::vector<std::vector<double>> radii(static_cast<size_t>(slices));
-  for (const auto& p : c.points) {
-    const int k = int(std::floor((p.z() - ref.floor_z) / kSlice));
-    if (k >= 0 && k < slices) radii[size_t(k)].push_back((p.head<2>().cast<double>() - ref.axis).norm());
-  }
-  int top = -1;
   double radius = 0;
-  for (int k = 0; k < slices; ++k) {
-    const Slice s = sliceAt(radii[size_t(k)], top >= 0 ? kInnerShare * radius : 0.0);
-    if (!s.wall || (top >= 0 && std::abs(s.radius - radius) > kMaxRadiusStep)) {
-      if (k <= 1 && top < 0) continue;  // the foot's first centimetres may be thin or cut by the floor
-      break;
+  int top = potTop(c, ref.floor_z, ref.axis, radius);
+  // The median of the foot's points is off the pot's centre where the model holds more of one
+  // side of it (floor kept beside it, a side seen more): then the centre of a circle through the
+  // foot's upright surfaces.
+  if (top < 2 && c.hasNormals()) {
+    std::vector<Eigen::Vector2d> foot;
+    for (size_t i = 0; i < c.size(); ++i)
+      if (c.points[i].z() < ref.floor_z + kBaseBand && std::abs(c.normals[i].z()) < kWallNormal)
+        foot.emplace_back(c.points[i].x(), c.points[i].y());
+    const std::optional<Circle2d> circle = fitCircle(foot);
+    if (circle && circle->radius >= kMinPotRadius && circle->radius <= kMaxPotRadius) {
+      const int circle_top = potTop(c, ref.floor_z, circle->centre, radius);
+      if (circle_top >= 2) top = circle_top, ref.axis = circle->centre;
     }
-    top = k, radius = s.radius;
   }
   if (top < 2) return ref;  // no pot: the floor
   ref.pot_radius = radius;
