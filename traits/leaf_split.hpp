@@ -1,12 +1,13 @@
 // Leaves that touch, split apart. In a fused model the leaves that leave a whorl together (the
-// top of a maize or sugarcane plant) or cross one another are one connected piece; each leaf is
-// then a branch of that piece's skeleton. The skeleton is read off level sets of the geodesic
-// distance from where the piece leaves the stem (Verroust & Lazarus 2000, "Extracting skeletal
-// curves from 3D scattered data"): the points in a band of that distance form one connected part
-// on a single leaf, and several parts where the piece has branched. A branch that goes on beyond
-// its fork for the shortest leaf counted (OrganOptions::min_leaf_length) is a leaf of its own;
-// shorter ones (noise, a torn edge) stay with the leaf they leave. The part below the forks (shared by several leaves: the
-// spindle of rolled young leaves) goes to the leaf nearest along the surface.
+// top of a maize or sugarcane plant) are one connected piece; each leaf is then a branch of that
+// piece's skeleton. The skeleton is read off level sets of the geodesic distance from where the
+// piece leaves the stem (Verroust & Lazarus 2000, "Extracting skeletal curves from 3D scattered
+// data"): the points in a band of that distance form one connected part on a single leaf, and
+// several parts where the piece has branched. A branch that goes on beyond its fork for the
+// shortest leaf counted (OrganOptions::min_leaf_length) is a leaf of its own; shorter ones (noise,
+// a torn edge) stay with the leaf they leave. The part below the forks (shared by several leaves:
+// the spindle of rolled young leaves) goes to the leaf nearest along the surface. Two leaves that
+// cross (an X: one fork whose arm goes back to the stem) are not split there.
 #pragma once
 
 #include <cstddef>
