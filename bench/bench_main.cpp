@@ -1,5 +1,5 @@
 // plantrec_bench: the speed and accuracy targets of DESIGN.md, measured in one run and printed
-// as Markdown tables. `plantrec_bench [sim] [register] [fuse] [capture] [tsdf] [traits] [--seconds S] [--quick] [--threads N]`.
+// as Markdown tables. `plantrec_bench [sim] [register] [fuse] [capture] [tsdf] [traits] [speed] [--seconds S] [--quick] [--threads N]`.
 #include <omp.h>
 
 #include <CLI/CLI.hpp>
@@ -13,7 +13,7 @@ int main(int argc, char** argv) {
   plantrec::bench::BenchOptions opt;
   std::vector<std::string> sections;
   int threads = 0;
-  app.add_option("sections", sections, "which sections to run: sim, register, fuse, capture, tsdf, traits (default: all)");
+  app.add_option("sections", sections, "which sections to run: sim, register, fuse, capture, tsdf, traits, speed (default: all)");
   app.add_option("--seconds", opt.seconds, "time per measurement")->capture_default_str();
   app.add_flag("--quick", opt.quick, "smaller suites");
   app.add_option("--filter", opt.filter, "fuse, capture: only the scans whose name contains this text (e.g. 'noise', 'pepper, clutter'); register: 'table 2', 'suite' or 'bunny'");
@@ -38,6 +38,7 @@ int main(int argc, char** argv) {
     if (run("capture")) plantrec::bench::benchCapture(opt);
     if (run("tsdf")) plantrec::bench::benchTsdf(opt);
     if (run("traits")) plantrec::bench::benchTraits(opt);
+    if (run("speed")) plantrec::bench::benchSpeed(opt);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "plantrec_bench: error: %s\n", e.what());
     return 1;

@@ -60,5 +60,6 @@ void benchFusion(const BenchOptions& opt);
 void benchCapture(const BenchOptions& opt);
 void benchTsdf(const BenchOptions& opt);
 void benchTraits(const BenchOptions& opt);
+void benchSpeed(const BenchOptions& opt);
 
 }  // namespace plantrec::bench

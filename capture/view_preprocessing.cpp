@@ -2,6 +2,8 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "capture/parallel_for.hpp"
+
 namespace plantrec {
 
 PointCloud preprocessView(const Frame& frame, const Scan& scan, const ViewPreprocessingOptions& o,
@@ -55,7 +57,7 @@ FixedCameraViews preprocessFixedCameraViews(const std::vector<Frame>& frames, co
                                             const std::function<void(int, int)>& progress, TurntableAxisSearch axis_search) {
   FixedCameraViews out;
   out.views.resize(std::min(views, frames.size()));
-  std::vector<cv::Mat> kept, moving;
+  std::vector<cv::Mat> kept(frames.size()), moving(frames.size());
   // The first pass only decides which pixels stay (floor, range) and where up is. No normals,
   // and no statistical outlier removal: the second pass does both on what moves, and on the
   // whole frame (room, clutter) the outlier test took thin leaves for outliers. Bench fuse,
@@ -65,25 +67,28 @@ FixedCameraViews preprocessFixedCameraViews(const std::vector<Frame>& frames, co
   first_pass.normal_radius = 0;
   first_pass.remove_outliers = false;
   first_pass.isolate_plant = false;  // the static room must stay to be learnt; the second pass isolates
-  for (size_t i = 0; i < frames.size(); ++i) {
+  auto firstPass = [&](size_t i) {
     ViewPreprocessingReport report;
     const bool any = cv::countNonZero(frames[i].depth) > 0;
     const PointCloud first = any ? preprocessView(frames[i], scan, first_pass, &report) : PointCloud{};
     if (i < out.views.size()) out.views[i].up = report.up, out.views[i].floor = report.floor;
-    kept.push_back(keptDepth(frames[i], first, scan.depth_intrinsics));  // floor and far range gone (outliers stay: see first_pass)
-    moving.push_back(kept.back().clone());
-    if (progress) progress(int(i) + 1, int(frames.size()));
-  }
+    kept[i] = keptDepth(frames[i], first, scan.depth_intrinsics);  // floor and far range gone (outliers stay: see first_pass)
+    moving[i] = kept[i].clone();
+  };
+  parallelForEach(frames.size(), firstPass, [&](int done, int total) {
+    if (progress) progress(done, total);
+  });
   removeStaticBackground(moving, scan.depth_scale);
   ViewPreprocessingOptions second = options;
   second.remove_plane = false;
-  for (size_t i = 0; i < out.views.size(); ++i) {
+  auto secondPass = [&](size_t i) {
     Frame f = frames[i];
     f.depth = moving[i];
     out.views[i].cloud = cv::countNonZero(f.depth) ? preprocessView(f, scan, second) : PointCloud{};
     out.views[i].kept_depth = kept[i];
     out.views[i].moving_depth = keptDepth(f, out.views[i].cloud, scan.depth_intrinsics);
-  }
+  };
+  parallelForEach(out.views.size(), secondPass, [](int, int) {});
   if (axis_search == TurntableAxisSearch::FromStaticPoints && !frames.empty() && out.views[0].up) {
     Frame still = frames[0];
     still.depth = kept[0].clone();

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "capture/parallel_for.hpp"
 #include "capture/preprocess.hpp"
 #include "register/point_to_plane_icp.hpp"
 
@@ -45,22 +46,26 @@ MultiviewRefinementResult refineViewsAgainstModel(const std::vector<const PointC
   const double max_rad = o.max_correction_deg * M_PI / 180;
   const size_t anchor = size_t(std::find(registered.begin(), registered.end(), true) - registered.begin());
   for (int round = 0; round < o.rounds; ++round) {
+    // Every view against the others' poses of the round before: the views are independent.
     std::vector<Eigen::Isometry3d> next = out.T_world_cam;
-    for (size_t i = 0; i < n; ++i) {
-      if (grids[i].empty() || (o.fix_first && i == anchor)) continue;
+    std::vector<char> rejected(n, 0);
+    auto refine = [&](size_t i) {
+      if (grids[i].empty() || (o.fix_first && i == anchor)) return;
       const PointCloud model = modelAround(i, grids, out.T_world_cam, registered, o.overlap_max_angle_deg);
-      if (model.size() < 3) continue;
+      if (model.size() < 3) return;
       // ICP of view i onto the model finds A with A p ≈ q' in view i's frame: T_i ← T_i A.
       const IcpOutcome fit = pointToPlaneScale(grids[i], model, Eigen::Isometry3d::Identity(),
                                                IcpScale{o.voxel, o.max_distance, o.max_iterations});
       const Eigen::AngleAxisd rot(fit.T_target_source.rotation());
       if (!fit.T_target_source.matrix().allFinite() || std::abs(rot.angle()) > max_rad ||
           fit.T_target_source.translation().norm() > o.max_correction_m) {
-        ++out.corrections_rejected;
-        continue;
+        rejected[i] = 1;
+        return;
       }
       next[i] = out.T_world_cam[i] * fit.T_target_source;
-    }
+    };
+    parallelForEach(n, refine, [](int, int) {});
+    out.corrections_rejected += int(std::count(rejected.begin(), rejected.end(), 1));
     out.T_world_cam = next;
   }
   return out;

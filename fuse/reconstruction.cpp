@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "capture/input_error.hpp"
+#include "capture/parallel_for.hpp"
 #include "fuse/loop_closures.hpp"
 #include "fuse/view_preparation.hpp"
 #include "capture/stage_clock.hpp"
@@ -51,23 +52,38 @@ bool surroundingsMoved(const RegistrationResult& plant) {
          (c == VerdictReason::FewPointsCoincide || c == VerdictReason::SeenThrough);
 }
 
-// A pair registered on what registrationCloud gives. Where that was the surroundings, the plants
-// are assessed at the result: when the plant moved against what stood near it (a turntable read
-// as an orbit, a pot turned by hand), every view's surroundings are dropped and the pair is
-// registered on the plants alone.
-RegistrationResult registerViewPair(PreparedScan& ps, size_t src, size_t tgt, const RegistrationOptions& ro,
-                                    const RegistrationInputs& in, Reconstruction& rec) {
+// A pair registered on what registrationCloud gives (the views only read, so pairs may run on
+// several threads). Where that was the surroundings, the plants are assessed at the result:
+// `surroundings_moved` says the plant moved against what stood near it (a turntable read as an
+// orbit, a pot turned by hand).
+struct PairOutcome {
+  RegistrationResult result;
+  bool on_surroundings = false;
+  bool surroundings_moved = false;
+};
+
+PairOutcome registerOnViews(const PreparedScan& ps, size_t src, size_t tgt, const RegistrationOptions& ro,
+                            const RegistrationInputs& in) {
   const PreparedView &s = ps.views[src], &t = ps.views[tgt];
-  const bool on_surroundings = !s.surroundings.empty() || !t.surroundings.empty();
-  const RegistrationResult r = registerPair(detail::registrationCloud(s), detail::registrationCloud(t), ro, in);
-  if (!on_surroundings) return r;
-  RegistrationResult plant = r;  // the plants as preprocessed (on the fine grid, with normals): no second grid
+  PairOutcome out;
+  out.on_surroundings = !s.surroundings.empty() || !t.surroundings.empty();
+  out.result = registerPair(detail::registrationCloud(s), detail::registrationCloud(t), ro, in);
+  if (!out.on_surroundings) return out;
+  RegistrationResult plant = out.result;  // the plants as preprocessed (on the fine grid, with normals): no second grid
   assessAlignment(s.cloud, t.cloud, ro.quality, plant, in.target_view ? &*in.target_view : nullptr);
-  if (!surroundingsMoved(plant)) return r;
+  out.surroundings_moved = surroundingsMoved(plant);
+  return out;
+}
+
+// When the plant moved against its surroundings, every view's surroundings are dropped and the
+// pair is registered on the plants alone.
+RegistrationResult completeViewPair(PreparedScan& ps, size_t src, size_t tgt, const RegistrationOptions& ro,
+                                    const RegistrationInputs& in, PairOutcome outcome, Reconstruction& rec) {
+  if (!outcome.surroundings_moved) return std::move(outcome.result);
   for (auto& v : ps.views) v.surroundings = PointCloud{};
   rec.warnings.push_back("views " + std::to_string(src) + " and " + std::to_string(tgt) +
                          ": the plant moved against what stands near it (a turntable?): pairs registered on the plant alone");
-  return registerPair(s.cloud, t.cloud, ro, in);
+  return registerPair(ps.views[src].cloud, ps.views[tgt].cloud, ro, in);
 }
 
 // What the pair registrations of one scan share: each pair's options, and where its result goes.
@@ -77,10 +93,14 @@ struct ScanRegistration {
   const ReconstructionOptions& o;
   Reconstruction& rec;
 
-  RegistrationResult registerViews(size_t src, size_t tgt, const std::optional<Eigen::Isometry3d>& guess) {
+  RegistrationInputs inputs(size_t src, size_t tgt, const std::optional<Eigen::Isometry3d>& guess) const {
     RegistrationInputs in = detail::pairInputs(scan, ps.views[src], ps.views[tgt]);
     in.initial_guess = guess;
-    return registerViewPair(ps, src, tgt, o.registration, in, rec);
+    return in;
+  }
+  RegistrationResult registerViews(size_t src, size_t tgt, const std::optional<Eigen::Isometry3d>& guess) {
+    const RegistrationInputs in = inputs(src, tgt, guess);
+    return completeViewPair(ps, src, tgt, o.registration, in, registerOnViews(ps, src, tgt, o.registration, in), rec);
   }
   // Ok edges, and edges uncertain only through what noise lowers (fewer coinciding points,
   // noisier normals) while the free-space and overlap checks passed, go to the pose graph (which
@@ -124,6 +144,31 @@ OdometryChains runOdometry(ScanRegistration& sr, const Progress& progress) {
     progress("odometry", int(i), int(n) - 1);
   }
   return od;
+}
+
+// The loop closure candidates registered on all threads, then recorded in candidate order as one
+// thread would: after a pair has dropped the surroundings (completeViewPair), the later pairs
+// registered on them are registered again, on the plants alone.
+template <typename Progress>
+void registerLoopClosures(ScanRegistration& sr, const std::vector<LoopCandidate>& candidates, const Progress& progress) {
+  std::vector<PairOutcome> outcomes(candidates.size());
+  const RegistrationOptions& ro = sr.o.registration;
+  parallelForEach(
+      candidates.size(),
+      [&](size_t c) {
+        const LoopCandidate& l = candidates[c];
+        outcomes[c] = registerOnViews(sr.ps, l.source, l.target, ro, sr.inputs(l.source, l.target, l.guess));
+      },
+      [&](int d, int t) { progress("loop candidates", d, t); });  // tried; the summary counts those kept
+  bool dropped = false;
+  for (size_t c = 0; c < candidates.size(); ++c) {
+    const LoopCandidate& l = candidates[c];
+    const RegistrationInputs in = sr.inputs(l.source, l.target, l.guess);
+    if (dropped && outcomes[c].on_surroundings) outcomes[c] = registerOnViews(sr.ps, l.source, l.target, ro, in);
+    dropped = dropped || outcomes[c].surroundings_moved;
+    const RegistrationResult r = completeViewPair(sr.ps, l.source, l.target, ro, in, std::move(outcomes[c]), sr.rec);
+    sr.record(l.source, l.target, r, ScanRegistration::Pair::LoopClosure);
+  }
 }
 
 // Rounds of the view check: a view left out changes the solution, which is checked again.
@@ -271,12 +316,7 @@ Reconstruction reconstructScan(const Scan& scan, const ReconstructionOptions& o,
   const bool sweeps = o.registration.method == RegistrationMethod::GncIcp && o.registration.gnc.plant_sweep_step_deg > 0;
   std::vector<bool> sweepable;
   for (const auto& v : views) sweepable.push_back(sweeps && v.up && v.axis_point);
-  const std::vector<LoopCandidate> candidates = loopClosureCandidates(odometry, sweepable, o.loop_closures);
-  for (size_t c = 0; c < candidates.size(); ++c) {
-    const LoopCandidate& l = candidates[c];
-    sr.record(l.source, l.target, sr.registerViews(l.source, l.target, l.guess), ScanRegistration::Pair::LoopClosure);
-    progress("loop candidates", int(c) + 1, int(candidates.size()));  // tried; the summary counts those kept
-  }
+  registerLoopClosures(sr, loopClosureCandidates(odometry, sweepable, o.loop_closures), progress);
   addGivenEdges(in, rec);
   clock.lap("loop closures");
 

@@ -1,7 +1,9 @@
 // TsdfVolume::extractMesh: marching tetrahedra over both sides' TSDFs, then welding.
 #include <algorithm>
-#include <cmath>
+#include <array>
 #include <unordered_map>
+#include <cmath>
+#include <cstdint>
 #include <vector>
 
 #include "fuse/tsdf_blocks.hpp"
@@ -61,16 +63,17 @@ bool cubeAt(const TsdfVolume::Impl& s, const Eigen::Vector3i& g, int side, int m
 
 // The zero crossing of one tetrahedron into `mesh` (unwelded), facing free space.
 void emitTetrahedron(const Cube& c, const int* t, TriangleMesh& mesh) {
-  std::vector<Eigen::Vector3f> pts, cols;
+  std::array<Eigen::Vector3f, 4> pts, cols;  // a tetrahedron's crossing has 3 or 4 corners
+  size_t corners = 0;
   for (int a = 0; a < 4; ++a)
     for (int b = a + 1; b < 4; ++b) {
       const float sa = c.sd[t[a]], sb = c.sd[t[b]];
       if ((sa < 0) == (sb < 0)) continue;
       const float f = sa / (sa - sb);
-      pts.push_back(c.pos[t[a]] + f * (c.pos[t[b]] - c.pos[t[a]]));
-      cols.push_back(c.col[t[a]] + f * (c.col[t[b]] - c.col[t[a]]));
+      pts[corners] = c.pos[t[a]] + f * (c.pos[t[b]] - c.pos[t[a]]);
+      cols[corners++] = c.col[t[a]] + f * (c.col[t[b]] - c.col[t[a]]);
     }
-  if (pts.size() < 3) return;
+  if (corners < 3) return;
   // Outward (towards free space): along the tetrahedron's sdf gradient.
   Eigen::Vector3f grad = Eigen::Vector3f::Zero(), centre = Eigen::Vector3f::Zero();
   for (int a = 0; a < 4; ++a) centre += c.pos[t[a]] / 4;
@@ -88,29 +91,36 @@ void emitTetrahedron(const Cube& c, const int* t, TriangleMesh& mesh) {
     mesh.triangles.emplace_back(base, base + 1, base + 2);
   };
   emit(0, 1, 2);
-  if (pts.size() == 4) emit(1, 3, 2);  // the quad of a 2-2 split: edges (01,02,03,12,13,23) order
+  if (corners == 4) emit(1, 3, 2);  // the quad of a 2-2 split: edges (01,02,03,12,13,23) order
 }
 
 // Welding: the tetrahedra emit each crossing once per triangle; equal vertices (quantised by
-// kWeldQuantum) merge, so the mesh is connected and a third of the size.
-TriangleMesh weld(const TriangleMesh& mesh) {
+// kWeldQuantum) merge, so the mesh is connected and a third of the size. The parts are taken in
+// order, as one mesh.
+TriangleMesh weld(const std::vector<TriangleMesh>& parts) {
+  size_t vertices = 0;
+  for (const auto& p : parts) vertices += p.vertices.size();
   struct QuantisedHash {
     size_t operator()(const Eigen::Vector3i& q) const {
       return size_t(uint32_t(q.x())) * 73856093u ^ size_t(uint32_t(q.y())) * 19349663u ^ size_t(uint32_t(q.z())) * 83492791u;
     }
   };
   std::unordered_map<Eigen::Vector3i, int, QuantisedHash> index;  // exact quantised position -> welded vertex
+  index.reserve(vertices / 3);  // each welded vertex is emitted by about three triangles
   TriangleMesh welded;
-  std::vector<int> remap(mesh.vertices.size());
-  for (size_t i = 0; i < mesh.vertices.size(); ++i) {
-    const Eigen::Vector3i q = (mesh.vertices[i] * kWeldQuantum).array().round().cast<int>();
-    auto [it, fresh] = index.emplace(q, int(welded.vertices.size()));
-    if (fresh) welded.vertices.push_back(mesh.vertices[i]), welded.colors.push_back(mesh.colors[i]);
-    remap[i] = it->second;
-  }
-  for (const auto& t : mesh.triangles) {
-    const Eigen::Vector3i w(remap[size_t(t[0])], remap[size_t(t[1])], remap[size_t(t[2])]);
-    if (w[0] != w[1] && w[1] != w[2] && w[0] != w[2]) welded.triangles.push_back(w);
+  std::vector<int> remap;
+  for (const auto& part : parts) {
+    remap.resize(part.vertices.size());
+    for (size_t i = 0; i < part.vertices.size(); ++i) {
+      const Eigen::Vector3i q = (part.vertices[i] * kWeldQuantum).array().round().cast<int>();
+      const auto [it, fresh] = index.emplace(q, int(welded.vertices.size()));
+      if (fresh) welded.vertices.push_back(part.vertices[i]), welded.colors.push_back(part.colors[i]);
+      remap[i] = it->second;
+    }
+    for (const auto& t : part.triangles) {
+      const Eigen::Vector3i w(remap[size_t(t[0])], remap[size_t(t[1])], remap[size_t(t[2])]);
+      if (w[0] != w[1] && w[1] != w[2] && w[0] != w[2]) welded.triangles.push_back(w);
+    }
   }
   welded.computeVertexNormals();
   return welded;
@@ -118,16 +128,22 @@ TriangleMesh weld(const TriangleMesh& mesh) {
 
 }  // namespace
 
+// Each block (and side) is cut on its own thread into a mesh of its own; the parts are joined in
+// block order, so the mesh is the one a single thread makes.
 TriangleMesh TsdfVolume::extractMesh(int min_views) const {
   const Impl& s = *impl_;
-  TriangleMesh mesh;
-  Cube c;
-  for (int side = 0; side < (s.o.two_sided ? 2 : 1); ++side)
-    for (const Eigen::Vector3i& b : s.order)
-      for (int i = 0; i < kVoxels; ++i)
-        if (cubeAt(s, b * kB + voxelInBlock(i), side, min_views, c))
-          for (const auto& tet : kTetrahedra) emitTetrahedron(c, tet, mesh);
-  return weld(mesh);
+  const size_t blocks = s.order.size(), sides = s.o.two_sided ? 2 : 1;
+  std::vector<TriangleMesh> parts(sides * blocks);
+#pragma omp parallel for schedule(dynamic, 64)
+  for (long k = 0; k < long(parts.size()); ++k) {
+    const int side = int(size_t(k) / blocks);
+    const Eigen::Vector3i& b = s.order[size_t(k) % blocks];
+    Cube c;
+    for (int i = 0; i < kVoxels; ++i)
+      if (cubeAt(s, b * kB + voxelInBlock(i), side, min_views, c))
+        for (const auto& tet : kTetrahedra) emitTetrahedron(c, tet, parts[size_t(k)]);
+  }
+  return weld(parts);
 }
 
 }  // namespace plantrec

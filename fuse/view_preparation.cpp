@@ -6,6 +6,7 @@
 
 #include "capture/depth_to_cloud.hpp"
 #include "capture/input_error.hpp"
+#include "capture/parallel_for.hpp"
 #include "fuse/mesh_decimation.hpp"
 #include "fuse/plant_frame.hpp"
 #include "capture/pixel_rays.hpp"
@@ -36,6 +37,36 @@ constexpr size_t kTopPercentileDivisor = 50, kMinRingPoints = 50;
 // the stray points the merged views leave. Set with the first fusion; not tuned since.
 constexpr int kFusedOutlierK = 20;
 constexpr double kFusedOutlierAlpha = 2.0;
+
+// Frames are independent: each is read, then preprocessed, by one thread.
+template <typename Progress>
+void loadFrames(const Scan& scan, std::vector<PreparedView>& views, const Progress& progress) {
+  parallelForEach(
+      views.size(),
+      [&](size_t i) {
+        views[i].frame = loadFrame(scan, i);
+        views[i].raw_depth = views[i].frame.depth;
+      },
+      [&](int d, int t) { progress("load", d, t); });
+}
+
+template <typename Progress>
+void preprocessMovingCameraViews(const Scan& scan, const ViewPreprocessingOptions& p, std::vector<PreparedView>& views,
+                                 const Progress& progress) {
+  auto one = [&](size_t i) {
+    ViewPreprocessingReport report;
+    Frame& f = views[i].frame;
+    views[i].cloud = cv::countNonZero(f.depth) ? preprocessView(f, scan, p, &report) : PointCloud{};
+    if (report.up) views[i].up = report.up->cast<double>();
+    if (report.floor) views[i].floor = report.floor->cast<double>();
+    if (views[i].floor && p.isolate_plant) views[i].axis_point = plantAxisPoint(views[i].cloud, *views[i].floor);
+    if (double(report.surroundings.size()) > (1 + kMinSurroundingsShare) * double(views[i].cloud.size()))
+      views[i].surroundings = std::move(report.surroundings);
+    f.depth = keptDepth(f, views[i].cloud, scan.depth_intrinsics);
+  };
+  parallelForEach(views.size(), one, [&](int d, int t) { progress("preprocess", d, t); });
+}
+
 }  // namespace
 
 RegistrationInputs pairInputs(const Scan& scan, const PreparedView& source, const PreparedView& target) {
@@ -54,11 +85,7 @@ PreparedScan prepareViews(const Scan& scan, const ReconstructionOptions& o, Reco
   PreparedScan ps;
   std::vector<PreparedView>& views = ps.views;
   views.resize(n);
-  for (size_t i = 0; i < n; ++i) {
-    views[i].frame = loadFrame(scan, i);
-    views[i].raw_depth = views[i].frame.depth;
-    progress("load", int(i) + 1, int(n));
-  }
+  loadFrames(scan, views, progress);
   ViewPreprocessingOptions p = o.preprocessing;
   p.max_depth = o.max_depth;
   // A fixed camera (turntable): what stays in place from frame to frame (pot, turntable, room)
@@ -80,18 +107,7 @@ PreparedScan prepareViews(const Scan& scan, const ReconstructionOptions& o, Reco
       views[i].frame.depth = f.moving_depth;
     }
   } else {
-    for (size_t i = 0; i < n; ++i) {
-      ViewPreprocessingReport report;
-      Frame& f = views[i].frame;
-      views[i].cloud = cv::countNonZero(f.depth) ? preprocessView(f, scan, p, &report) : PointCloud{};
-      if (report.up) views[i].up = report.up->cast<double>();
-      if (report.floor) views[i].floor = report.floor->cast<double>();
-      if (views[i].floor && p.isolate_plant) views[i].axis_point = plantAxisPoint(views[i].cloud, *views[i].floor);
-      if (double(report.surroundings.size()) > (1 + kMinSurroundingsShare) * double(views[i].cloud.size()))
-        views[i].surroundings = std::move(report.surroundings);
-      f.depth = keptDepth(f, views[i].cloud, scan.depth_intrinsics);
-      progress("preprocess", int(i) + 1, int(n));
-    }
+    preprocessMovingCameraViews(scan, p, views, progress);
   }
   size_t with_depth = 0;
   for (size_t i = 0; i < n; ++i) {

@@ -21,7 +21,7 @@ function(plantrec_add_test name)
 endfunction()
 
 plantrec_add_test(test_capture SOURCES test_capture_camera.cpp test_capture_scan.cpp
-                  test_capture_preprocess.cpp test_capture_ply.cpp DEPS plantrec_capture)
+                  test_capture_preprocess.cpp test_capture_ply.cpp test_capture_pcl_parity.cpp DEPS plantrec_capture plantrec_pcl)
 plantrec_add_test(test_sim SOURCES test_sim_sensor.cpp test_sim_daylight.cpp test_sim_plants.cpp test_sim_scan.cpp
                   DEPS plantrec_sim OpenMP::OpenMP_CXX)
 plantrec_add_test(test_register SOURCES test_register.cpp

@@ -1,5 +1,6 @@
 // fuse/ and eval/: pose graph, fusion, the whole reconstruction against ground truth.
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <algorithm>
 #include <random>
@@ -658,6 +659,25 @@ TEST(Reconstruction, ASimulatedOrbitScanComesOutWithEveryViewWithinHalfADegreeAn
   const auto cev = evaluateReconstruction(truth, truth, {}, nullptr, &rec.ceiling->cloud,
                                           loadSurfaceModel(orbitScan() / "groundtruth/mesh.glb").mesh);
   EXPECT_GT(ev.cloud->scores[0].f, 0.97 * cev.cloud->scores[0].f);
+}
+
+TEST(Reconstruction, IsTheSameOnOneThreadAsOnTwo) {
+  // Views are preprocessed, loop closures registered and views refined on all threads, the mesh
+  // cut block by block: each on its own data, joined in a fixed order.
+  const Scan scan = openScan(orbitScan());
+  const int saved = omp_get_max_threads();
+  omp_set_num_threads(1);
+  const Reconstruction one = reconstructScan(scan, ReconstructionOptions{});
+  omp_set_num_threads(2);
+  const Reconstruction two = reconstructScan(scan, ReconstructionOptions{});
+  omp_set_num_threads(saved);
+  ASSERT_EQ(one.T_world_cam.size(), two.T_world_cam.size());
+  for (size_t i = 0; i < one.T_world_cam.size(); ++i)
+    EXPECT_TRUE(one.T_world_cam[i].matrix() == two.T_world_cam[i].matrix()) << "view " << i;
+  EXPECT_EQ(one.edges.size(), two.edges.size());
+  EXPECT_EQ(one.cloud.points, two.cloud.points);
+  EXPECT_EQ(one.mesh.vertices, two.mesh.vertices);
+  EXPECT_EQ(one.mesh.triangles, two.mesh.triangles);
 }
 
 TEST(Reconstruction, TheModelStandsUprightInThePlantFrameOnTheFloor) {

@@ -134,6 +134,20 @@ TEST(Traits, LeavesLeavingTheStemTogetherAreToldApartAndASpurIsNoLeaf) {
   }
 }
 
+namespace {
+// A blade (azimuth 0) at the end of a 3 mm wide strip `strip` long from the stem's surface, the
+// strip at the blade's inclination: a petiole, or a blade's base half hidden at the stem.
+void addBladeOnStrip(PointCloud& c, const FlatLeaf& blade, double strip) {
+  const double alpha = blade.inclination_deg * M_PI / 180;
+  const Eigen::Vector3d d(std::cos(alpha), 0, std::sin(alpha));
+  for (double u = 0; u < strip; u += kSpacing)
+    for (double v = -0.0015; v <= 0.0015; v += kSpacing / 2) addPoint(c, Eigen::Vector3d(kStemRadius, v, blade.height) + u * d, {0, 0, 1});
+  FlatLeaf shifted = blade;
+  shifted.height += strip * std::sin(alpha);
+  addLeaf(c, shifted, kStemRadius + strip * std::cos(alpha));
+}
+}  // namespace
+
 // A broadleaf's leaf: a 3 cm petiole (3 mm thick), then its blade; length and area are the blade's.
 TEST(Traits, APetioleIsMeasuredApartFromTheBlade) {
   PointCloud c;
@@ -141,13 +155,7 @@ TEST(Traits, APetioleIsMeasuredApartFromTheBlade) {
   addStem(c, kStemRadius, kSoil, kStemTop);
   constexpr double kPetiole = 0.03;
   const FlatLeaf blade{0.40, 0, 15, 0.08, 0.04};
-  const double alpha = blade.inclination_deg * M_PI / 180;
-  const Eigen::Vector3d d(std::cos(alpha), 0, std::sin(alpha));
-  for (double u = 0; u < kPetiole; u += kSpacing)
-    for (double v = -0.0015; v <= 0.0015; v += kSpacing / 2) addPoint(c, Eigen::Vector3d(kStemRadius, v, blade.height) + u * d, {0, 0, 1});
-  FlatLeaf shifted = blade;
-  shifted.height += kPetiole * std::sin(alpha);
-  addLeaf(c, shifted, kStemRadius + kPetiole * std::cos(alpha));
+  addBladeOnStrip(c, blade, kPetiole);
   const PlantMeasurement m = measurePlant(c);
   ASSERT_EQ(m.leaves.size(), 1u);
   const LeafMeasurement& l = m.leaves[0];
@@ -155,6 +163,27 @@ TEST(Traits, APetioleIsMeasuredApartFromTheBlade) {
   EXPECT_NEAR(l.length, blade.length, 0.1 * blade.length);
   EXPECT_NEAR(l.area, blade.area(), 0.15 * blade.area());
   EXPECT_NEAR(l.insertion_height, blade.height - kSoil, 0.01);
+}
+
+// A grass holds its blades on no petiole: one blade of three whose start looks narrow (half
+// hidden where it leaves the stem) is measured whole.
+TEST(Traits, OneNarrowStartAmongBladesOnTheStemIsNoPetiole) {
+  PointCloud c;
+  addPot(c, kPotRadius, kRim, kSoil);
+  addStem(c, kStemRadius, kSoil, kStemTop);
+  constexpr double kNarrow = 0.03;
+  const FlatLeaf narrow{0.40, 0, 15, 0.08, 0.04};
+  addBladeOnStrip(c, narrow, kNarrow);
+  addLeaf(c, FlatLeaf{0.50, 120, 0, 0.09, 0.04}, kStemRadius);
+  addLeaf(c, FlatLeaf{0.60, 240, 0, 0.10, 0.05}, kStemRadius);
+  const PlantMeasurement m = measurePlant(c);
+  ASSERT_EQ(m.leaves.size(), 3u);
+  for (const auto& l : m.leaves) {
+    EXPECT_EQ(l.petiole_length, 0.0) << "leaf at " << l.insertion_height;
+    if (std::abs(l.insertion_height - (narrow.height - kSoil)) < 0.01) {
+      EXPECT_NEAR(l.length, narrow.length + kNarrow, 0.1 * narrow.length);
+    }
+  }
 }
 
 // A fused model loses 2–3 mm petioles: blades that begin 3 cm off the stem, most of a plant's

@@ -137,7 +137,8 @@ LeafMeasurement measureLeaf(const PointCloud& leaf, const StemLine& stem, double
   const std::vector<double> w = widthsAlong(leaf, m);
   for (double x : w) out.max_width = std::max(out.max_width, x);
   const size_t blade = petioleBins(w, out.max_width);
-  for (size_t k = blade; k < w.size(); ++k) out.area += w[k] * kWidthBin;
+  for (size_t k = 0; k < w.size(); ++k) (k < blade ? out.narrow_area : out.area) += w[k] * kWidthBin;
+  out.narrow_length = std::min(m.s.back(), double(blade) * kWidthBin);
   out.insertion = g.node[source], out.tip = g.node[tip];
   const Eigen::Vector3d first = m.at(std::min(kInclinationRun, m.s.back() / 3)) - out.insertion;
   const double inclination = std::atan2(first.z(), first.head<2>().norm());
@@ -148,14 +149,10 @@ LeafMeasurement measureLeaf(const PointCloud& leaf, const StemLine& stem, double
   const double gap = std::max(0.0, off_stem(g.node[source]) - stem.radius);
   const double cut_length = gap / std::max(kMinCosine, std::cos(inclination));
   out.base_beyond_cut = off_stem(g.node[source]) > std::max(stem_cut, stem.radius) + kCutSlack;
-  if (blade > 0) {  // on a petiole: measured from where its blade begins (the cut part is petiole too)
-    out.petiole_length = std::min(m.s.back(), double(blade) * kWidthBin) + cut_length;
-    out.length = m.s.back() + cut_length - out.petiole_length;
-  } else {
-    out.length = m.s.back() + cut_length;
-    out.base_length = cut_length, out.base_area = cut_length * w.front();
-    out.area += out.base_area;
-  }
+  out.length = m.s.back() + cut_length;
+  out.base_length = cut_length;
+  out.base_area = cut_length * w.front();
+  out.area += out.narrow_area + out.base_area;
   out.insertion_height = out.insertion.z() - cut_length * std::sin(inclination) - reference_z;
   const Eigen::Vector3d out_dir = m.at(m.s.back() / 2) - stem.at(out.insertion.z());
   double az = std::atan2(out_dir.y(), out_dir.x()) * 180 / M_PI;
@@ -163,9 +160,14 @@ LeafMeasurement measureLeaf(const PointCloud& leaf, const StemLine& stem, double
   return out;
 }
 
-void takeBaseAsPetiole(LeafMeasurement& leaf) {
-  leaf.length -= leaf.base_length, leaf.area -= leaf.base_area, leaf.petiole_length += leaf.base_length;
-  leaf.base_length = leaf.base_area = 0;
+bool looksPetiolate(const LeafMeasurement& leaf) { return leaf.narrow_length > 0 || leaf.base_beyond_cut; }
+
+void takePetiole(LeafMeasurement& leaf) {
+  if (leaf.narrow_length <= 0 && !leaf.base_beyond_cut) return;
+  // A narrow start's petiole begins at the stem's surface (the cut part is petiole too).
+  const double length = leaf.base_length + leaf.narrow_length, area = leaf.base_area + leaf.narrow_area;
+  leaf.length -= length, leaf.area -= area, leaf.petiole_length += length;
+  leaf.base_length = leaf.base_area = leaf.narrow_length = leaf.narrow_area = 0;
 }
 
 }  // namespace plantrec

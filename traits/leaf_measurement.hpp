@@ -1,7 +1,8 @@
 // One leaf's traits from its points: the midrib as the longest geodesic path from where the leaf
 // leaves the stem over a voxel graph of the points, its length, the widest extent across it, the
 // blade's area as width integrated along it, its inclination and azimuth. A broadleaf's petiole
-// (the narrow start of the midrib) is measured apart: length and area are the blade's.
+// (the narrow start of the midrib, or its unseen base) is measured apart once the plant is known
+// to hold its leaves on petioles (takePetiole): length and area are then the blade's.
 #pragma once
 
 #include <Eigen/Core>
@@ -24,6 +25,10 @@ struct LeafMeasurement {
   // (straight on at the leaf's inclination), and whether the leaf starts beyond the stem's cut.
   double base_length = 0, base_area = 0;
   bool base_beyond_cut = false;
+  // The midrib's start narrower than a quarter of the blade's widest for at least a centimetre
+  // (0: none), counted in length and area: a broadleaf's petiole — or, on a grass, the blade's
+  // base half hidden where it leaves the stem.
+  double narrow_length = 0, narrow_area = 0;
   Eigen::Vector3d insertion = Eigen::Vector3d::Zero(), tip = Eigen::Vector3d::Zero();
 };
 
@@ -32,8 +37,12 @@ struct LeafMeasurement {
 // An empty cloud gives an empty measurement.
 LeafMeasurement measureLeaf(const PointCloud& leaf, const StemLine& stem, double stem_cut, double reference_z);
 
-// The unseen base taken as a petiole too thin to be seen (2–3 mm against a ToF pixel's 2.7 mm at
-// 1 m): out of the blade's length and area, into the petiole's length.
-void takeBaseAsPetiole(LeafMeasurement& leaf);
+// Whether the leaf looks as if it hangs on a petiole: a narrow start, or a start beyond the stem's cut.
+bool looksPetiolate(const LeafMeasurement& leaf);
+
+// The leaf's narrow start and the unseen base before it, or (with no narrow start, the leaf
+// starting beyond the stem's cut) its unseen base alone — a petiole too thin to be seen (2–3 mm
+// against a ToF pixel's 2.7 mm at 1 m) — out of the blade's length and area, into the petiole's.
+void takePetiole(LeafMeasurement& leaf);
 
 }  // namespace plantrec

@@ -134,12 +134,13 @@ OrganLabels segmentOrgans(const PointCloud& c, const SoilReference& ref, const O
       out.leaves.push_back(leaf);
     }
   }
-  // A plant most of whose leaves start beyond the stem's cut holds them on petioles: a
-  // broadleaf's, whose thin petioles the fused model lost.
-  const auto beyond = std::count_if(out.leaves.begin(), out.leaves.end(), [](const LeafMeasurement& l) { return l.base_beyond_cut; });
-  if (2 * size_t(beyond) > out.leaves.size())
-    for (auto& l : out.leaves)
-      if (l.base_beyond_cut) takeBaseAsPetiole(l);
+  // A plant most of whose leaves start narrow or beyond the stem's cut holds them on petioles: a
+  // broadleaf's, whose thin petioles the fused model shows narrow or lost. On a grass the few
+  // leaves that look so are blades half hidden where they leave the stem (sugarcane, 24 views:
+  // 2 of 10 leaves "on 26 mm petioles", their lengths -9 and -13 %).
+  const auto petiolate = std::count_if(out.leaves.begin(), out.leaves.end(), looksPetiolate);
+  if (2 * size_t(petiolate) > out.leaves.size())
+    for (auto& l : out.leaves) takePetiole(l);
   return out;
 }
 

@@ -1,0 +1,132 @@
+// Where the time of a reconstruction goes (the speed issue's targets): per preprocessing stage
+// per frame, one pair with global search, and a whole 24-view reconstruction stage by stage, on a
+// clean and a daylight-greenhouse scan. Times are medians on this machine, beside the targets.
+#include <algorithm>
+#include <cstdio>
+#include <string>
+
+#include "bench/bench_util.hpp"
+#include "capture/view_preprocessing.hpp"
+#include "fuse/reconstruction.hpp"
+#include "fuse/view_preparation.hpp"
+#include "register/registration.hpp"
+#include "sim/plant_generator.hpp"
+#include "sim/scan_simulation.hpp"
+
+namespace plantrec::bench {
+namespace {
+
+// The speed issue's targets, on 2 cores.
+constexpr double kTargetPreprocessMs = 15;        // per frame
+constexpr double kTargetPairMs = 50;              // ~10k-point plant views, global search
+constexpr double kTargetCleanReconstructionS = 3;  // 24 views -> mesh + cloud + report
+constexpr double kTargetNoisyReconstructionS = 6;
+
+struct SpeedScan {
+  const char* name;
+  Surroundings scene;
+  bool daylight;
+};
+
+Scan simulateTwoRings(const SpeedScan& c, const GeneratedPlant& plant, uint64_t seed, const std::filesystem::path& dir) {
+  ScanSimulationOptions so;
+  so.surroundings = c.scene;
+  so.seed = seed;
+  if (c.daylight) so.sensor.setAmbientPreset("daylight");
+  OrbitPlan p;
+  p.views_per_ring = 12;
+  p.ring_heights = {0.6, 1.2};
+  so.orbit = p;
+  std::filesystem::remove_all(dir);
+  return simulateScan(plant.model, &plant.traits, so, dir);
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+// Each stage of preprocessView, timed on its own over every frame (the reconstruction's options).
+void preprocessingStages(const Scan& scan, const ViewPreprocessingOptions& o) {
+  const char* names[] = {"load (depth + colour PNG)", "flying pixels", "depth to cloud", "plane removal",
+                         "voxel grid", "outlier removal", "normals (scene)", "aimed-at object", "whole preprocessView"};
+  constexpr size_t kStages = std::size(names);
+  std::vector<std::vector<double>> ms(kStages);
+  size_t points = 0;
+  for (size_t i = 0; i < scan.frames.size(); ++i) {
+    Frame f;
+    ms[0].push_back(1e3 * timeOnce([&] { f = loadFrame(scan, i); }));
+    Frame g = f;
+    ms[1].push_back(1e3 * timeOnce([&] { g.depth = removeFlyingPixels(f.depth, f.depth_scale, o.flying); }));
+    DepthToCloudOptions d;
+    d.min_depth = scan.min_depth;
+    d.max_depth = o.max_depth.value_or(scan.max_depth);
+    PointCloud c;
+    ms[2].push_back(1e3 * timeOnce([&] { c = depthToCloud(g, scan, d); }));
+    ms[3].push_back(1e3 * timeOnce([&] { c = removeDominantPlane(c, o.plane_distance).remaining; }));
+    ms[4].push_back(1e3 * timeOnce([&] { c = voxelDownsample(c, o.voxel_size); }));
+    ms[5].push_back(1e3 * timeOnce([&] { c = removeStatisticalOutliers(c, o.outlier_k, o.outlier_alpha); }));
+    ms[6].push_back(1e3 * timeOnce([&] { estimateNormals(c, o.normal_radius, Eigen::Vector3f::Zero()); }));
+    ms[7].push_back(1e3 * timeOnce([&] { c = keepAimedCluster(c, o.isolation_gap, o.isolation_merge_gap); }));
+    points += c.size();
+    ViewPreprocessingReport report;
+    ms[8].push_back(1e3 * timeOnce([&] { (void)preprocessView(f, scan, o, &report); }));
+  }
+  std::printf("| stage | median per frame | max |\n|---|---|---|\n");
+  for (size_t s = 0; s < kStages; ++s)
+    std::printf("| %s | %.1f ms | %.1f ms |\n", names[s], median(ms[s]), *std::max_element(ms[s].begin(), ms[s].end()));
+  std::printf("plant points per view after preprocessing: %zu (mean); target: preprocessing <= %.0f ms per frame\n\n",
+              points / std::max<size_t>(1, scan.frames.size()), kTargetPreprocessMs);
+}
+
+// Neighbouring views of the first ring (30° apart) registered as the reconstruction does, but
+// without the initial guess: the global search every time.
+void pairTimes(const Scan& scan, const ReconstructionOptions& o) {
+  Reconstruction scratch;
+  const detail::PreparedScan ps = detail::prepareViews(scan, o, scratch);
+  std::vector<double> ms;
+  size_t points = 0;
+  for (size_t i = 0; i + 1 < 12 && i + 1 < ps.views.size(); ++i) {
+    const auto in = detail::pairInputs(scan, ps.views[i + 1], ps.views[i]);
+    ms.push_back(1e3 * timeOnce([&] { (void)registerPair(ps.views[i + 1].cloud, ps.views[i].cloud, o.registration, in); }));
+    points += ps.views[i].cloud.size();
+  }
+  std::printf("| pairs 30 deg apart, global search (%zu, ~%zu points per view) | median %.0f ms | max %.0f ms | target %.0f ms |\n\n",
+              ms.size(), points / std::max<size_t>(1, ms.size()), median(ms), *std::max_element(ms.begin(), ms.end()),
+              kTargetPairMs);
+}
+
+void reconstructionStages(const Scan& scan, const ReconstructionOptions& o, double target_s) {
+  Reconstruction rec;
+  const double total = timeOnce([&] { rec = reconstructScan(scan, o); });
+  int registered = 0;
+  for (bool r : rec.registered) registered += r;
+  std::printf("| stage | seconds |\n|---|---|\n");
+  for (const auto& s : rec.times) std::printf("| %s | %.2f |\n", s.stage.c_str(), s.seconds);
+  std::printf("| **total** (%d/%zu views registered) | **%.2f** (target %.0f) |\n\n", registered, scan.frames.size(), total,
+              target_s);
+}
+
+}  // namespace
+
+void benchSpeed(const BenchOptions& opt) {
+  const std::vector<SpeedScan> scans{{"sugarcane 2x12, floor", Surroundings::Floor, false},
+                                     {"sugarcane 2x12, greenhouse daylight", Surroundings::Greenhouse, true}};
+  const std::filesystem::path root = std::filesystem::temp_directory_path() / "plantrec-bench-speed";
+  const GeneratedPlant plant = generatePlant(plantSpecies("sugarcane"), opt.seed + 30);
+  for (const SpeedScan& c : scans) {
+    if (std::string(c.name).find(opt.filter) == std::string::npos) continue;
+    const Scan scan = simulateTwoRings(c, plant, opt.seed, root / c.name);
+    ReconstructionOptions o;
+    o.registration.seed = opt.seed;
+    o.preprocessing.max_depth = o.max_depth;
+    std::printf("\n## Speed: %s (%zu views, %d threads)\n\n", c.name, scan.frames.size(), threads());
+    preprocessingStages(scan, o.preprocessing);
+    pairTimes(scan, o);
+    reconstructionStages(scan, o, c.daylight ? kTargetNoisyReconstructionS : kTargetCleanReconstructionS);
+    std::filesystem::remove_all(root / c.name);
+  }
+}
+
+}  // namespace plantrec::bench
