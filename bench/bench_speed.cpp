@@ -80,8 +80,8 @@ void preprocessingStages(const Scan& scan, const ViewPreprocessingOptions& o) {
               points / std::max<size_t>(1, scan.frames.size()), kTargetPreprocessMs);
 }
 
-// Neighbouring views of the first ring (30° apart) registered as the reconstruction does, but
-// without the initial guess: the global search every time.
+// Neighbouring views of the first ring (30° apart) registered as the reconstruction does (on
+// their surroundings where they keep any), but without the initial guess: the global search.
 void pairTimes(const Scan& scan, const ReconstructionOptions& o) {
   Reconstruction scratch;
   const detail::PreparedScan ps = detail::prepareViews(scan, o, scratch);
@@ -89,8 +89,9 @@ void pairTimes(const Scan& scan, const ReconstructionOptions& o) {
   size_t points = 0;
   for (size_t i = 0; i + 1 < 12 && i + 1 < ps.views.size(); ++i) {
     const auto in = detail::pairInputs(scan, ps.views[i + 1], ps.views[i]);
-    ms.push_back(1e3 * timeOnce([&] { (void)registerPair(ps.views[i + 1].cloud, ps.views[i].cloud, o.registration, in); }));
-    points += ps.views[i].cloud.size();
+    const PointCloud &source = detail::registrationCloud(ps.views[i + 1]), &target = detail::registrationCloud(ps.views[i]);
+    ms.push_back(1e3 * timeOnce([&] { (void)registerPair(source, target, o.registration, in); }));
+    points += target.size();
   }
   std::printf("| pairs 30 deg apart, global search (%zu, ~%zu points per view) | median %.0f ms | max %.0f ms | target %.0f ms |\n\n",
               ms.size(), points / std::max<size_t>(1, ms.size()), median(ms), *std::max_element(ms.begin(), ms.end()),

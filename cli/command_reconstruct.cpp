@@ -226,7 +226,7 @@ void runReconstruct(const ReconstructArgs& a) {
                    {"seed", a.seed}, {"isolate_plant", !a.no_isolate}, {"remove_plane", !a.keep_plane},
                    {"floor_constraints", !a.no_floor}, {"ceiling", !a.no_ceiling}}}};
   // The traits are measured and written while the model is written (both only read `rec`, and
-  // write files of their own): 24-view sugarcane, writing 2.2 -> 1.6 s.
+  // write files of their own): 24-view sugarcane, writing 2.9 -> 2.4 s.
   std::string no_traits;
   auto measuring = std::async(std::launch::async, [&] { return writeTraits(rec, out_folder.path(), no_traits); });
   writeReconstruction(out_folder.path(), rec, scan, ev ? &evj : nullptr, &provenance);

@@ -160,6 +160,10 @@ LeafMeasurement measureLeaf(const PointCloud& leaf, const StemLine& stem, double
   return out;
 }
 
+double bladeLength(const LeafMeasurement& leaf) {
+  return leaf.narrow_length > 0 ? leaf.length - leaf.base_length - leaf.narrow_length : leaf.length;
+}
+
 bool looksPetiolate(const LeafMeasurement& leaf) { return leaf.narrow_length > 0 || leaf.base_beyond_cut; }
 
 void takePetiole(LeafMeasurement& leaf) {

@@ -37,6 +37,10 @@ struct LeafMeasurement {
 // An empty cloud gives an empty measurement.
 LeafMeasurement measureLeaf(const PointCloud& leaf, const StemLine& stem, double stem_cut, double reference_z);
 
+// The length beyond a narrow start (the whole length without one): what tells a leaf from a
+// fragment, petiole or not.
+double bladeLength(const LeafMeasurement& leaf);
+
 // Whether the leaf looks as if it hangs on a petiole: a narrow start, or a start beyond the stem's cut.
 bool looksPetiolate(const LeafMeasurement& leaf);
 

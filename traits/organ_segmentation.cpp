@@ -129,7 +129,7 @@ OrganLabels segmentOrgans(const PointCloud& c, const SoilReference& ref, const O
     const PointCloud piece = c.select(idx);
     for (const auto& part : splitIntoLeaves(piece, out.stem, o.min_leaf_length, o.min_leaf_points, o.split)) {
       const LeafMeasurement leaf = measureLeaf(piece.select(part), out.stem, cut, ref.z);
-      if (part.size() < o.min_leaf_points || leaf.length < o.min_leaf_length) continue;
+      if (part.size() < o.min_leaf_points || bladeLength(leaf) < o.min_leaf_length) continue;  // a fragment
       for (size_t k : part) out.organ[idx[k]] = Organ::Leaf, out.leaf[idx[k]] = int(out.leaves.size());
       out.leaves.push_back(leaf);
     }
