@@ -151,22 +151,20 @@ OdometryChains runOdometry(ScanRegistration& sr, const Progress& progress) {
 // registered on them are registered again, on the plants alone.
 template <typename Progress>
 void registerLoopClosures(ScanRegistration& sr, const std::vector<LoopCandidate>& candidates, const Progress& progress) {
-  std::vector<PairOutcome> outcomes(candidates.size());
   const RegistrationOptions& ro = sr.o.registration;
+  std::vector<RegistrationInputs> inputs;
+  for (const LoopCandidate& l : candidates) inputs.push_back(sr.inputs(l.source, l.target, l.guess));
+  std::vector<PairOutcome> outcomes(candidates.size());
   parallelForEach(
       candidates.size(),
-      [&](size_t c) {
-        const LoopCandidate& l = candidates[c];
-        outcomes[c] = registerOnViews(sr.ps, l.source, l.target, ro, sr.inputs(l.source, l.target, l.guess));
-      },
+      [&](size_t c) { outcomes[c] = registerOnViews(sr.ps, candidates[c].source, candidates[c].target, ro, inputs[c]); },
       [&](int d, int t) { progress("loop candidates", d, t); });  // tried; the summary counts those kept
   bool dropped = false;
   for (size_t c = 0; c < candidates.size(); ++c) {
     const LoopCandidate& l = candidates[c];
-    const RegistrationInputs in = sr.inputs(l.source, l.target, l.guess);
-    if (dropped && outcomes[c].on_surroundings) outcomes[c] = registerOnViews(sr.ps, l.source, l.target, ro, in);
+    if (dropped && outcomes[c].on_surroundings) outcomes[c] = registerOnViews(sr.ps, l.source, l.target, ro, inputs[c]);
     dropped = dropped || outcomes[c].surroundings_moved;
-    const RegistrationResult r = completeViewPair(sr.ps, l.source, l.target, ro, in, std::move(outcomes[c]), sr.rec);
+    const RegistrationResult r = completeViewPair(sr.ps, l.source, l.target, ro, inputs[c], std::move(outcomes[c]), sr.rec);
     sr.record(l.source, l.target, r, ScanRegistration::Pair::LoopClosure);
   }
 }
