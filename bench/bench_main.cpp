@@ -1,5 +1,5 @@
 // plantrec_bench: the speed and accuracy targets of DESIGN.md, measured in one run and printed
-// as Markdown tables. `plantrec_bench [sim] [register] [fuse] [capture] [tsdf] [traits] [speed] [--seconds S] [--quick] [--threads N]`.
+// as Markdown tables. `plantrec_bench [sim] [register] [fuse] [capture] [noise] [tsdf] [traits] [speed] [--seconds S] [--quick] [--threads N]`.
 #include <omp.h>
 
 #include <CLI/CLI.hpp>
@@ -13,12 +13,12 @@ int main(int argc, char** argv) {
   plantrec::bench::BenchOptions opt;
   std::vector<std::string> sections;
   int threads = 0;
-  app.add_option("sections", sections, "which sections to run: sim, register, fuse, capture, tsdf, traits, speed (default: all)");
+  app.add_option("sections", sections, "which sections to run: sim, register, fuse, capture, noise, tsdf, traits, speed (default: all)");
   app.add_option("--seconds", opt.seconds, "time per measurement")->capture_default_str();
   app.add_flag("--quick", opt.quick, "smaller suites");
   app.add_option("--filter", opt.filter, "fuse, capture: only the scans whose name contains this text (e.g. 'noise', 'pepper, clutter'); register: 'table 2', 'suite' or 'bunny'");
   app.add_option("--methods", opt.methods, "register suite: the methods to run, comma-separated")->capture_default_str();
-  app.add_option("--plants", opt.plants, "capture: seeded plants per species (seeds --seed, --seed + 1, ...)")
+  app.add_option("--plants", opt.plants, "capture, noise: seeded plants per species (seeds --seed, --seed + 1, ...)")
       ->capture_default_str()->check(CLI::Range(1, 50));
   app.add_flag("--list-pairs", opt.list_pairs,
                "capture: list every wrong or flagged pair with its figures and those of the true pose (on stderr)");
@@ -36,6 +36,7 @@ int main(int argc, char** argv) {
     if (run("register")) plantrec::bench::benchRegistration(opt);
     if (run("fuse")) plantrec::bench::benchFusion(opt);
     if (run("capture")) plantrec::bench::benchCapture(opt);
+    if (run("noise")) plantrec::bench::benchNoise(opt);
     if (run("tsdf")) plantrec::bench::benchTsdf(opt);
     if (run("traits")) plantrec::bench::benchTraits(opt);
     if (run("speed")) plantrec::bench::benchSpeed(opt);

@@ -58,6 +58,7 @@ void benchSimulatorRealism(const BenchOptions& opt);
 void benchRegistration(const BenchOptions& opt);
 void benchFusion(const BenchOptions& opt);
 void benchCapture(const BenchOptions& opt);
+void benchNoise(const BenchOptions& opt);
 void benchTsdf(const BenchOptions& opt);
 void benchTraits(const BenchOptions& opt);
 void benchSpeed(const BenchOptions& opt);

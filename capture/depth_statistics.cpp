@@ -50,13 +50,24 @@ double windowNoise(const std::vector<double>& mm, int width, int u0, int v0, int
   return std::sqrt(ssr / count) * std::sqrt(count / (count - 3));  // std · √(49/46)
 }
 
+// Every window of the grid that counts: f(noise, mean depth), both in millimetres.
+template <typename F>
+void forEachWindow(const std::vector<double>& mm, int width, int height, const DepthStatisticsDefinition& def, const F& f) {
+  const int n = def.window;
+  for (int v0 = 0; v0 + n <= height; v0 += n)
+    for (int u0 = 0; u0 + n <= width; u0 += n) {
+      double mean = 0;
+      const double noise = windowNoise(mm, width, u0, v0, n, def.max_window_residual, &mean);
+      if (noise >= 0) f(noise, mean);
+    }
+}
 
 }  // namespace
 
 void DepthStatisticsAccumulator::add(const cv::Mat& depth, double depth_scale) {
   if (depth.type() != CV_16UC1) throw std::invalid_argument("depth statistics need a 16-bit single-channel depth image");
   if (!(depth_scale > 0) || !std::isfinite(depth_scale)) throw std::invalid_argument("depth scale must be positive");
-  const int W = depth.cols, H = depth.rows, n = def_.window;
+  const int W = depth.cols, H = depth.rows;
   const std::vector<double> mm = toMillimetres(depth, depth_scale);
   auto at = [&](int u, int v) { return u < 0 || v < 0 || u >= W || v >= H ? 0.0 : mm[size_t(v) * size_t(W) + size_t(u)]; };
   ++frames_;
@@ -79,14 +90,10 @@ void DepthStatisticsAccumulator::add(const cv::Mat& depth, double depth_scale) {
       ++discontinuity_;
       if (d > lo + def_.between_margin && d < hi - def_.between_margin) ++between_;
     }
-  for (int v0 = 0; v0 + n <= H; v0 += n)
-    for (int u0 = 0; u0 + n <= W; u0 += n) {
-      double mean = 0;
-      const double noise = windowNoise(mm, W, u0, v0, n, def_.max_window_residual, &mean);
-      if (noise < 0) continue;
-      for (size_t b = 0; b < kNoiseBands.size(); ++b)
-        if (mean >= 1000 * kNoiseBands[b].lo && mean < 1000 * kNoiseBands[b].hi) window_noise_[b].push_back(noise);
-    }
+  forEachWindow(mm, W, H, def_, [&](double noise, double mean) {
+    for (size_t b = 0; b < kNoiseBands.size(); ++b)
+      if (mean >= 1000 * kNoiseBands[b].lo && mean < 1000 * kNoiseBands[b].hi) window_noise_[b].push_back(noise);
+  });
 }
 
 DepthStatistics DepthStatisticsAccumulator::result() const {
@@ -108,6 +115,18 @@ DepthStatistics computeDepthStatistics(const cv::Mat& depth, double depth_scale)
   DepthStatisticsAccumulator acc;
   acc.add(depth, depth_scale);
   return acc.result();
+}
+
+std::optional<double> localDepthNoise(const cv::Mat& depth, double depth_scale, double lo_m, double hi_m, size_t min_windows,
+                                      const DepthStatisticsDefinition& def) {
+  if (depth.type() != CV_16UC1) throw std::invalid_argument("depth noise needs a 16-bit single-channel depth image");
+  if (!(depth_scale > 0) || !std::isfinite(depth_scale)) throw std::invalid_argument("depth scale must be positive");
+  std::vector<double> noise;
+  forEachWindow(toMillimetres(depth, depth_scale), depth.cols, depth.rows, def, [&](double w, double mean) {
+    if (mean >= 1000 * lo_m && mean < 1000 * hi_m) noise.push_back(w);
+  });
+  if (noise.size() < std::max<size_t>(min_windows, 1)) return std::nullopt;
+  return median(noise) / 1000;
 }
 
 std::string depthStatisticsToJson(const DepthStatistics& s) {

@@ -69,4 +69,9 @@ class DepthStatisticsAccumulator {
 
 DepthStatistics computeDepthStatistics(const cv::Mat& depth, double depth_scale = 1000);
 
+// The local noise of one frame in metres (the same windows and fit as above): the median over
+// the windows whose mean depth lies in [lo_m, hi_m); empty with fewer than `min_windows` there.
+std::optional<double> localDepthNoise(const cv::Mat& depth, double depth_scale, double lo_m, double hi_m, size_t min_windows,
+                                      const DepthStatisticsDefinition& definition = {});
+
 }  // namespace plantrec

@@ -2,6 +2,7 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "capture/depth_smoothing.hpp"
 #include "capture/parallel_for.hpp"
 
 namespace plantrec {
@@ -16,6 +17,12 @@ PointCloud preprocessView(const Frame& frame, const Scan& scan, const ViewPrepro
   DepthToCloudOptions d;
   d.min_depth = o.min_depth.value_or(scan.min_depth);
   d.max_depth = o.max_depth.value_or(scan.max_depth);
+  if (o.depth_smoothing_in_sigmas > 0 || report) {
+    const std::optional<double> noise = frameDepthNoise(frame.depth, frame.depth_scale, d.min_depth, d.max_depth);
+    if (noise && *noise > 0 && o.depth_smoothing_in_sigmas > 0)
+      f.depth = smoothDepth(f.depth, frame.depth_scale, o.depth_smoothing_in_sigmas * *noise);
+    if (report) report->depth_noise = noise;
+  }
   PointCloud cloud = depthToCloud(f, scan, d);
   note("depth to cloud", cloud);
   if (o.crop) cloud = cropBox(cloud, *o.crop), note("crop box", cloud);

@@ -18,6 +18,10 @@ struct ViewPreprocessingOptions {
   std::optional<double> min_depth, max_depth;  // metres; default: the scan's sensor range
   std::optional<Eigen::AlignedBox3f> crop;     // camera frame; background removal by range
   bool remove_flying_pixels = true;
+  // Edge-preserving (bilateral) smoothing of the depth image before it becomes a cloud
+  // (capture/depth_smoothing.hpp), its range σ this many times the frame's measured noise
+  // (frameDepthNoise); 0: none.
+  double depth_smoothing_in_sigmas = 0;
   FlyingPixelOptions flying;
   bool remove_plane = false;                   // floor/table
   double plane_distance = 0.01;
@@ -50,6 +54,7 @@ struct ViewPreprocessingReport {
   std::optional<Eigen::Vector3f> up;       // the removed plane's normal, facing the camera
   std::optional<Eigen::Vector4f> floor;    // the removed plane, n·x + d = 0 with n = up (d > 0)
   double floor_sigma = 0;                  // m: the noise of the view on it (robust σ of its residuals)
+  std::optional<double> depth_noise;       // m: frameDepthNoise of the recorded frame (empty: too few flat windows)
   PointCloud surroundings;                 // keep_surroundings: the scene before isolation, with normals
 };
 

@@ -33,6 +33,7 @@ struct ReconstructArgs {
   uint64_t seed = RegistrationOptions{}.seed;
   int mesh_min_views = ReconstructionOptions{}.mesh_min_views;
   double decimate = ReconstructionOptions{}.mesh_decimation_cell;
+  double depth_smoothing = ReconstructionOptions{}.preprocessing.depth_smoothing_in_sigmas;
   bool no_ceiling = false, no_isolate = false, static_background = false, keep_plane = false, no_axis_restore = false, no_floor = false;
 };
 
@@ -189,6 +190,7 @@ void runReconstruct(const ReconstructArgs& a) {
   if (a.static_background) o.static_background = true;
   if (a.keep_plane) o.preprocessing.remove_plane = false;
   if (a.no_isolate) o.preprocessing.isolate_plant = false;
+  o.preprocessing.depth_smoothing_in_sigmas = a.depth_smoothing;
   o.mesh_min_views = a.mesh_min_views;
   o.mesh_decimation_cell = a.decimate;
   o.restore_axis = !a.no_axis_restore;
@@ -222,7 +224,7 @@ void runReconstruct(const ReconstructArgs& a) {
       {"version", kVersion},
       {"command_line", commandLine()},
       {"options", {{"method", a.method}, {"voxel_m", a.voxel}, {"fine_voxel_m", a.fine_voxel}, {"tsdf_voxel_m", a.tsdf_voxel},
-                   {"truncation_m", a.truncation}, {"max_depth_m", a.max_depth}, {"mesh_min_views", a.mesh_min_views}, {"mesh_decimation_cell_m", a.decimate},
+                   {"depth_smoothing_sigmas", a.depth_smoothing}, {"truncation_m", a.truncation}, {"max_depth_m", a.max_depth}, {"mesh_min_views", a.mesh_min_views}, {"mesh_decimation_cell_m", a.decimate},
                    {"seed", a.seed}, {"isolate_plant", !a.no_isolate}, {"remove_plane", !a.keep_plane},
                    {"floor_constraints", !a.no_floor}, {"ceiling", !a.no_ceiling}}}};
   // The traits are measured and written while the model is written (both only read `rec`, and
@@ -321,6 +323,10 @@ void addReconstructCommand(CLI::App& app) {
   cmd->add_flag("--no-isolate", a.no_isolate,
                 "keep everything in range, not only the object the cameras are aimed at (the plant and its pot)");
   cmd->add_flag("--keep-plane", a.keep_plane, "do not remove the dominant plane (rooms: the floor is part of the scene)");
+  cmd->add_option("--depth-smoothing", a.depth_smoothing,
+                  "edge-preserving depth smoothing before registration, its range this many times each frame's measured noise (0 = off)")
+      ->capture_default_str()
+      ->check(finiteIn(0, 10));
   cmd->add_option("--mesh-min-views", a.mesh_min_views, "mesh only where at least this many views saw the surface")
       ->capture_default_str()
       ->check(CLI::Range(1, 255));

@@ -85,6 +85,8 @@ ViewPreprocessingOptions preprocessingOf(const RegisterArgs& a) {
   p.keep_central_cluster = a.central_cluster;
   p.isolate_plant = a.isolate_plant;
   if (a.isolate_plant) p.voxel_size = ReconstructionOptions{}.preprocessing.voxel_size;
+  // A pair's depth is smoothed as the reconstruction smooths it (its noise: each frame's own).
+  p.depth_smoothing_in_sigmas = ReconstructionOptions{}.preprocessing.depth_smoothing_in_sigmas;
   p.cluster_tolerance = kCentralClusterTolerance;
   return p;
 }

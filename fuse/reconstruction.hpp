@@ -34,6 +34,14 @@ struct ReconstructionOptions {
     // capture, a pepper in daylight clutter, pairs 30° apart: 0.3–8° off on the plant alone,
     // 0.01–0.1° with its surroundings. Not for turntables (their background does not turn).
     preprocessing.keep_surroundings = true;
+    // Depth smoothed before it becomes a cloud (capture/depth_smoothing.hpp), the range σ 2.5x
+    // each frame's measured noise: as the noise grows, the fine fit's own optimum drifts off the
+    // truth (thin leaves' edges in a thick noise slab), and smoothing brings it back. Bench noise
+    // (30° greenhouse pairs, 2 plants of 3 species; the fine fit started at the truth, median
+    // error), raw -> smoothed: indoor 0.6 -> 0.6 mm, indoor 3x noise 2.9 -> 1.3, daylight
+    // 2.9 -> 2.5, daylight 3x 6.4 -> 2.9, 6x 10.6 -> 4.0 mm (12 mm measured noise). A range of
+    // 4x the noise: as 2.5x within 0.3 mm (1 plant each).
+    preprocessing.depth_smoothing_in_sigmas = 2.5;
     // Finer than a single pair's default (4 mm): the rotation error of a view moves the plant
     // by error × distance, and the pairwise errors carry a bias that grows with the grid.
     // Bench fuse, fine voxel 3 / 2 mm: ATE 0.70 / 0.53 mm (2x12 orbit),
@@ -121,6 +129,9 @@ struct Reconstruction {
   // equal ones, the one with the lowest view). Its first view is the world's anchor.
   std::vector<std::vector<int>> components;
   int floor_views = 0;                         // registered views whose floor plane the pose graph used
+  // m, per view: the recorded frame's depth noise (capture/depth_smoothing.hpp, frameDepthNoise;
+  // empty: too few flat windows) — a real Kinect v2 in a daylight greenhouse: 6–10 mm.
+  std::vector<std::optional<double>> depth_noise;
   bool turntable = false;
   // Turntable scans: the static pixels about the axis brought back for the fusion
   // (ReconstructionOptions::restore_axis); empty when no axis was found or none was looked for.

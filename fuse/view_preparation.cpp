@@ -4,6 +4,7 @@
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
+#include "capture/depth_smoothing.hpp"
 #include "capture/depth_to_cloud.hpp"
 #include "capture/input_error.hpp"
 #include "capture/parallel_for.hpp"
@@ -59,6 +60,7 @@ void preprocessMovingCameraViews(const Scan& scan, const ViewPreprocessingOption
     views[i].cloud = cv::countNonZero(f.depth) ? preprocessView(f, scan, p, &report) : PointCloud{};
     if (report.up) views[i].up = report.up->cast<double>();
     if (report.floor) views[i].floor = report.floor->cast<double>();
+    views[i].noise = report.depth_noise;
     if (views[i].floor && p.isolate_plant) views[i].axis_point = plantAxisPoint(views[i].cloud, *views[i].floor);
     if (double(report.surroundings.size()) > (1 + kMinSurroundingsShare) * double(views[i].cloud.size()))
       views[i].surroundings = std::move(report.surroundings);
@@ -109,6 +111,17 @@ PreparedScan prepareViews(const Scan& scan, const ReconstructionOptions& o, Reco
   } else {
     preprocessMovingCameraViews(scan, p, views, progress);
   }
+  // The noise of every recorded frame (orbits measured it while smoothing), for the report.
+  parallelForEach(
+      n,
+      [&](size_t i) {
+        if (!views[i].noise && !views[i].raw_depth.empty())
+          views[i].noise = frameDepthNoise(views[i].raw_depth, scan.depth_scale, p.min_depth.value_or(scan.min_depth),
+                                           p.max_depth.value_or(scan.max_depth));
+      },
+      [](int, int) {});
+  rec.depth_noise.clear();
+  for (const auto& v : views) rec.depth_noise.push_back(v.noise);
   size_t with_depth = 0;
   for (size_t i = 0; i < n; ++i) {
     with_depth += !views[i].cloud.empty();

@@ -25,6 +25,8 @@ struct PreparedView {
   cv::Mat raw_depth;      // as recorded, for the free-space test
   cv::Mat with_static;    // turntable: kept depth before the static background went
   PointCloud surroundings;  // camera frame, with normals: the plant with what stood near it (orbits; empty: nothing did)
+  // m: the recorded frame's depth noise (capture/depth_smoothing.hpp, frameDepthNoise; orbits).
+  std::optional<double> noise;
 };
 
 // What a view is registered on: its surroundings where preprocessing kept them, else its cloud.

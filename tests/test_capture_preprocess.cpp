@@ -4,6 +4,7 @@
 #include <cmath>
 #include <random>
 
+#include "capture/depth_smoothing.hpp"
 #include "capture/plant_axis.hpp"
 #include "capture/preprocess.hpp"
 #include "capture/turntable_axis.hpp"
@@ -42,6 +43,42 @@ PointCloud daylightFloor(unsigned seed, float height, float z0, float z1, float 
 }
 
 }  // namespace
+
+// A 512x424 frame (mm): a wall 1.2 m away on the left half, one 1.5 m away on the right, each
+// with Gaussian noise `sigma` m, and a 20x20 hole (no measurement) in the left half.
+cv::Mat twoWalls(double sigma, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> noise(0, sigma);
+  cv::Mat d(424, 512, CV_16UC1);
+  for (int v = 0; v < d.rows; ++v)
+    for (int u = 0; u < d.cols; ++u) d.at<uint16_t>(v, u) = uint16_t(std::lround(1000 * ((u < 256 ? 1.2 : 1.5) + noise(rng))));
+  d(cv::Rect(100, 200, 20, 20)).setTo(0);
+  return d;
+}
+
+TEST(DepthSmoothing, TheNoiseIsMeasuredAndAveragedOutWhileTheEdgeAndTheHoleStay) {
+  const double sigma = 0.008;  // the daylight greenhouse's 6-9 mm
+  const cv::Mat d = twoWalls(sigma, 3);
+  const std::optional<double> measured = frameDepthNoise(d, 1000, 0.5, 2.5);
+  ASSERT_TRUE(measured.has_value());
+  EXPECT_NEAR(*measured, sigma, 0.1 * sigma);
+  // Beyond the window: none of it in range.
+  EXPECT_FALSE(frameDepthNoise(d, 1000, 2.0, 3.0).has_value());
+  const cv::Mat s = smoothDepth(d, 1000, 2.5 * *measured);
+  const std::optional<double> after = frameDepthNoise(s, 1000, 0.5, 2.5);
+  ASSERT_TRUE(after.has_value());
+  EXPECT_LT(*after, 0.5 * sigma);
+  int between = 0;  // no pixel smoothed into the 30 cm between the walls
+  for (int v = 0; v < s.rows; ++v)
+    for (int u = 250; u < 262; ++u) between += s.at<uint16_t>(v, u) > 1260 && s.at<uint16_t>(v, u) < 1440;
+  EXPECT_EQ(between, 0);
+  EXPECT_EQ(cv::countNonZero(s(cv::Rect(100, 200, 20, 20))), 0);  // the hole stays empty
+  EXPECT_EQ(cv::countNonZero(s), cv::countNonZero(d));
+  double next_to_hole = 0;  // and does not pull its neighbours: still 1.2 m on average
+  for (int v = 200; v < 220; ++v) next_to_hole += s.at<uint16_t>(v, 99) + s.at<uint16_t>(v, 120);
+  EXPECT_NEAR(next_to_hole / 40, 1200, 3);
+  EXPECT_THROW(smoothDepth(d, 1000, 0), std::invalid_argument);
+}
 
 TEST(CropBox, KeepsExactlyThePointsInsideTheBox) {
   PointCloud c;

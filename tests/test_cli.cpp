@@ -1,5 +1,6 @@
 // cli/: the plantrec command as a user runs it.
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <set>
 #include <sstream>
@@ -240,6 +241,14 @@ TEST(Cli, ASparseScanIsToldWhatTheMeshMissesAndTheFilesSayTheirFrameAndUnits) {
   const std::string report = readFileBytes(dir / "o" / "report.json");
   for (const char* key : {"\"surface_seen_once_share\"", "\"dropped_views\"", "\"advice\"", "\"rejected_pairs\"", "\"cause\""})
     EXPECT_NE(report.find(key), std::string::npos) << key;
+  // Each view's measured depth noise: a clean (indoor) Kinect v2 about 1.3 m away, 1-3 mm.
+  const nlohmann::json noise = nlohmann::json::parse(report).at("depth_noise_mm");
+  ASSERT_EQ(noise.size(), 4u) << noise.dump();
+  for (const auto& z : noise) {
+    ASSERT_TRUE(z.is_number()) << noise.dump();
+    EXPECT_GT(z.get<double>(), 1.0);
+    EXPECT_LT(z.get<double>(), 3.0);
+  }
   for (const char* file : {"mesh.ply", "cloud.ply"}) {
     const std::string ply = readFileBytes(dir / "o" / file).substr(0, 400);
     EXPECT_NE(ply.find("comment units: metres"), std::string::npos) << file;
@@ -248,13 +257,14 @@ TEST(Cli, ASparseScanIsToldWhatTheMeshMissesAndTheFilesSayTheirFrameAndUnits) {
 }
 
 TEST(Cli, AFailedReconstructionListsExactlyTheFilesItWrote) {
-  // A potted pepper, 4 views 90 degrees apart in a daylight greenhouse: its views are left out
-  // (the pot's turn is free; measured, 1 of 4 registered: no model, exit status 3), so there is no
-  // mesh — and the summary must not claim one.
+  // A potted pepper, 4 views 90 degrees apart in a daylight greenhouse, its depth not smoothed:
+  // its views are left out (the pot's turn is free; measured, 1 of 4 registered: no model, exit
+  // status 3; smoothed, 3 of 4 register), so there is no mesh — and the summary must not claim one.
   test::TempDir dir("cli-failed");
   ASSERT_EQ(test::runPlantrec("simulate --species pepper --scene greenhouse --ambient daylight --views 4 --rings 0.85 "
                               "--radius 1.1 --look-at 0.3 -o '" + (dir / "s").string() + "'").exit_code, 0);
-  const auto r = test::runPlantrec("reconstruct '" + (dir / "s").string() + "' -o '" + (dir / "o").string() + "' --no-ceiling");
+  const auto r = test::runPlantrec("reconstruct '" + (dir / "s").string() + "' -o '" + (dir / "o").string() +
+                                   "' --no-ceiling --depth-smoothing 0");
   ASSERT_EQ(r.exit_code, 3) << r.output;
   EXPECT_NE(r.output.find("left out"), std::string::npos) << r.output;
   const std::string key = "wrote " + (dir / "o").string() + "/{";

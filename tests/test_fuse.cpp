@@ -972,7 +972,8 @@ Scan daylightGreenhouseRing(const fs::path& dir, uint64_t seed, int views) {
 TEST(Reconstruction, AFourViewRingRegistersAllSixPairsAndClosesItsTriangles) {
   // The capture benchmark's daylight greenhouse ring of 4 views, sugarcane 2: its chain of three
   // pairs alone left three views 0.61 degrees / 10.1 mm off (no triangle to check, no second
-  // path to average); with the diagonals and the ring's closure, 0.34 degrees / 5.4 mm.
+  // path to average); with the diagonals and the ring's closure, 0.34 degrees / 5.4 mm (on the
+  // smoothed depth, bench capture: 0.15 degrees / 4.2 mm).
   test::TempDir dir("fuse-ring4");
   const Scan scan = daylightGreenhouseRing(dir.path() / "scan", 2, 4);
   const Reconstruction rec = reconstructScan(scan, ReconstructionOptions{});
@@ -990,8 +991,9 @@ TEST(Reconstruction, ViewsFarApartAroundAPlantRegisterByATurnAboutItsAxis) {
   // Four views of a daylight greenhouse sugarcane (the capture benchmark's ring): views 90 and
   // 180 degrees apart share few matching features; the plant's axis, found in each view, and
   // the floor's up leave one unknown, the turn, which the sweep searches. Measured: here the
-  // 180-degree pair 2 -> 0 is 172.5 degrees off without the sweep (1.06 degrees / 17 mm with it,
-  // the 90-degree pairs 0.07-0.22 degrees / 4-6 mm either way); on the benchmark's 12-view rings,
+  // 180-degree pair 2 -> 0 is 172.5 degrees off without the sweep (with it 1.06 degrees / 17 mm
+  // on raw depth, 0.98 degrees / 8.9 mm on the smoothed depth; the 90-degree pair 1 -> 0 0.16
+  // degrees / 3.3 mm); on the benchmark's 12-view rings,
   // sugarcane and maize pairs 90 degrees apart 167-179 degrees off without it.
   test::TempDir dir("fuse-wide");
   const Scan scan = daylightGreenhouseRing(dir.path() / "scan", 1, 4);
@@ -1011,4 +1013,45 @@ TEST(Reconstruction, ViewsFarApartAroundAPlantRegisterByATurnAboutItsAxis) {
     EXPECT_LT(e.translation_mm, opposite ? 30.0 : 10.0) << src << " -> " << tgt;
     EXPECT_NE(r.verdict, Verdict::Failed) << src << " -> " << tgt << ": " << r.reason;
   }
+}
+
+TEST(Reconstruction, SmoothedDepthKeepsTheFineFitNearTheTruthAtThreeTimesDaylightNoise) {
+  // A daylight greenhouse ring of sugarcane 1 at three times the preset's axial noise (about
+  // 9 mm measured, the independent greenhouse-like scans' 6-9 mm): the fine fit started at the
+  // true pose of 30-degree neighbours ends far from it on the raw depth (the leaves' edges in a
+  // thick noise slab), near it on depth smoothed by 2.5 times each frame's measured noise.
+  // Measured here: median 4.9 mm raw, 2.8 mm smoothed (bench noise, 3 species: 6.8 / 3.0 mm).
+  test::TempDir dir("fuse-noisy");
+  const auto plant = generatePlant(plantSpecies("sugarcane"), 1);
+  ScanSimulationOptions so;
+  so.sensor.setAmbientPreset("daylight");
+  so.sensor.noise_scale = 3;
+  so.surroundings = Surroundings::Greenhouse;
+  OrbitPlan p = ringOf(12, 0.85);
+  p.radius = 1.3;
+  so.orbit = p;
+  const Scan scan = simulateScan(plant.model, &plant.traits, so, dir.path() / "scan");
+  auto medianErrorFromTheTruth = [&](double smoothing_in_sigmas) {
+    ReconstructionOptions ro;
+    ro.preprocessing.depth_smoothing_in_sigmas = smoothing_in_sigmas;
+    Reconstruction scratch;
+    const detail::PreparedScan ps = detail::prepareViews(scan, ro, scratch);
+    std::vector<double> mm;
+    for (int i = 1; i < 12; i += 2) {
+      const auto &s = ps.views[size_t(i)], &t = ps.views[size_t(i - 1)];
+      EXPECT_TRUE(s.noise && *s.noise > 0.006 && *s.noise < 0.012) << "view " << i << " noise " << s.noise.value_or(-1);
+      RegistrationInputs in = detail::pairInputs(scan, s, t);
+      const Eigen::Isometry3d truth =
+          scan.frames[size_t(i - 1)].T_world_cam_truth->inverse() * *scan.frames[size_t(i)].T_world_cam_truth;
+      in.initial_guess = truth;
+      const RegistrationResult r = registerPair(detail::registrationCloud(s), detail::registrationCloud(t), ro.registration, in);
+      mm.push_back(poseError(r.T_target_source, truth).translation_mm);
+    }
+    std::sort(mm.begin(), mm.end());
+    return mm[mm.size() / 2];
+  };
+  const double raw = medianErrorFromTheTruth(0);
+  const double smoothed = medianErrorFromTheTruth(ReconstructionOptions{}.preprocessing.depth_smoothing_in_sigmas);
+  EXPECT_LT(smoothed, 4.0) << "raw " << raw;
+  EXPECT_LT(smoothed, 0.7 * raw) << "raw " << raw;
 }
