@@ -37,6 +37,18 @@ struct ReconstructArgs {
   bool no_ceiling = false, no_isolate = false, static_background = false, keep_plane = false, no_axis_restore = false, no_floor = false;
 };
 
+// The views' measured depth noise: median and range (a Kinect v2 indoors about 2 mm, in a
+// daylight greenhouse 6-10 mm).
+void printDepthNoise(const Reconstruction& rec) {
+  std::vector<double> mm;
+  for (const auto& z : rec.depth_noise)
+    if (z) mm.push_back(1000 * *z);
+  if (mm.empty()) return;
+  std::sort(mm.begin(), mm.end());
+  std::printf("  depth noise    %.1f mm (views %.1f-%.1f; indoors about 2, a daylight greenhouse 6-10)\n", mm[mm.size() / 2], mm.front(),
+              mm.back());
+}
+
 void printModel(const char* name, const ModelError& m) {
   std::printf("  %-14s chamfer %.2f mm", name, m.chamfer_mm);
   for (const auto& s : m.scores) std::printf(" | F@%.0fmm %.3f (P %.3f R %.3f)", s.tau_mm, s.f, s.precision, s.recall);
@@ -99,6 +111,7 @@ void printReconstructionSummary(const std::string& folder, const Scan& scan, con
   if (rec.diagnosis.neighbour_angle_deg)
     std::printf("  neighbours     about %.0f deg apart, %.0f %% overlap (median of the pairs in frame order)\n",
                 *rec.diagnosis.neighbour_angle_deg, 100 * rec.diagnosis.neighbour_overlap.value_or(0));
+  printDepthNoise(rec);
   std::printf("  floor          %s\n", rec.floor_views > 0 ? ("one plane for " + std::to_string(rec.floor_views) + " views in the pose graph").c_str()
                                                             : "not used (turntable, no floor seen, or --no-floor)");
   if (rec.isolation.applied)

@@ -25,7 +25,8 @@ struct PreparedView {
   cv::Mat raw_depth;      // as recorded, for the free-space test
   cv::Mat with_static;    // turntable: kept depth before the static background went
   PointCloud surroundings;  // camera frame, with normals: the plant with what stood near it (orbits; empty: nothing did)
-  // m: the recorded frame's depth noise (capture/depth_smoothing.hpp, frameDepthNoise; orbits).
+  // m: the recorded frame's depth noise (capture/depth_smoothing.hpp, frameDepthNoise; empty: too
+  // few flat windows). Orbits measure it while smoothing, turntables after their preprocessing.
   std::optional<double> noise;
 };
 

@@ -238,6 +238,7 @@ TEST(Cli, ASparseScanIsToldWhatTheMeshMissesAndTheFilesSayTheirFrameAndUnits) {
   EXPECT_NE(r.output.find("of the surface seen by one view only"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("advice"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("neighbours     about 90 deg apart"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("depth noise    "), std::string::npos) << r.output;
   const std::string report = readFileBytes(dir / "o" / "report.json");
   for (const char* key : {"\"surface_seen_once_share\"", "\"dropped_views\"", "\"advice\"", "\"rejected_pairs\"", "\"cause\""})
     EXPECT_NE(report.find(key), std::string::npos) << key;
