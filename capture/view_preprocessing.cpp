@@ -19,7 +19,7 @@ PointCloud preprocessView(const Frame& frame, const Scan& scan, const ViewPrepro
   d.max_depth = o.max_depth.value_or(scan.max_depth);
   if (o.depth_smoothing_in_sigmas > 0 || report) {
     const std::optional<double> noise = frameDepthNoise(frame.depth, frame.depth_scale, d.min_depth, d.max_depth);
-    if (noise && *noise > 0 && o.depth_smoothing_in_sigmas > 0)
+    if (noise && *noise > 0 && *noise >= o.depth_smoothing_min_noise && o.depth_smoothing_in_sigmas > 0)
       f.depth = smoothDepth(f.depth, frame.depth_scale, o.depth_smoothing_in_sigmas * *noise);
     if (report) report->depth_noise = noise;
   }

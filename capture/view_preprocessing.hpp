@@ -22,6 +22,11 @@ struct ViewPreprocessingOptions {
   // (capture/depth_smoothing.hpp), its range σ this many times the frame's measured noise
   // (frameDepthNoise); 0: none.
   double depth_smoothing_in_sigmas = 0;
+  // Frames measured calmer than this are not smoothed: below it the fine fit from the truth is
+  // within 0.6-1.3 mm unsmoothed (bench noise, indoor and 3x indoor), and smoothing blends leaves
+  // a few millimetres apart (bench traits --quick, sorghum at 2x noise, 5.2 mm measured: leaf
+  // length error 4.5 -> 19.3 %, leaf count exact 50 -> 0 %). A daylight greenhouse: 6-10 mm.
+  double depth_smoothing_min_noise = 0.006;  // m
   FlyingPixelOptions flying;
   bool remove_plane = false;                   // floor/table
   double plane_distance = 0.01;

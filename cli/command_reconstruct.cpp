@@ -337,7 +337,7 @@ void addReconstructCommand(CLI::App& app) {
                 "keep everything in range, not only the object the cameras are aimed at (the plant and its pot)");
   cmd->add_flag("--keep-plane", a.keep_plane, "do not remove the dominant plane (rooms: the floor is part of the scene)");
   cmd->add_option("--depth-smoothing", a.depth_smoothing,
-                  "edge-preserving depth smoothing before registration, its range this many times each frame's measured noise (0 = off)")
+                  "edge-preserving smoothing of frames noisier than 6 mm before registration, its range this many times the frame's measured noise (0 = off)")
       ->capture_default_str()
       ->check(finiteIn(0, 10));
   cmd->add_option("--mesh-min-views", a.mesh_min_views, "mesh only where at least this many views saw the surface")

@@ -40,7 +40,8 @@ struct ReconstructionOptions {
     // (30° greenhouse pairs, 2 plants of 3 species; the fine fit started at the truth, median
     // error), raw -> smoothed: indoor 0.6 -> 0.6 mm, indoor 3x noise 2.9 -> 1.3, daylight
     // 2.9 -> 2.5, daylight 3x 6.4 -> 2.9, 6x 10.6 -> 4.0 mm (12 mm measured noise). A range of
-    // 4x the noise: as 2.5x within 0.3 mm (1 plant each).
+    // 4x the noise: as 2.5x within 0.3 mm (1 plant each). Only frames noisier than
+    // preprocessing.depth_smoothing_min_noise (6 mm): calmer ones lose traits to it.
     preprocessing.depth_smoothing_in_sigmas = 2.5;
     // Finer than a single pair's default (4 mm): the rotation error of a view moves the plant
     // by error × distance, and the pairwise errors carry a bias that grows with the grid.
