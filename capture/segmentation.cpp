@@ -8,6 +8,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <cmath>
 #include <limits>
 
 #include "capture/flat_hash_index.hpp"
@@ -29,6 +30,15 @@ constexpr size_t kMinBinPoints = 50;     // fewer: the bin takes the σ of all o
 // band in 10 mm noise) keeps whatever tilt the sample had — measured on daylight floors, 0.1–0.65°
 // per view, where the refitted planes are within a few hundredths of a degree.
 constexpr int kPlaneRefits = 3;
+// A floor or table hides what lies behind it: a plane that points are seen through — behind its
+// band, in the directions its own points fill — is not a support but a cut through the plant
+// (no floor in view: RANSAC finds a leaf, the soil or the pot's front, and everything behind it
+// went). Directions on a grid of kSeenThroughCell (x/z, y/z; ~4 Kinect pixels). Measured (share
+// of the band's points), simulated floors in the greenhouse, room, clutter and turntable scenes,
+// indoor and daylight: 0–0.15 %; planes RANSAC found with no floor in view (a sugarcane, a
+// potted pepper): 0.66–8.3 %.
+constexpr double kSeenThroughCell = 0.01;
+constexpr double kMaxSeenThroughShare = 0.005;
 constexpr int kMinClusterPoints = 50;
 constexpr double kAimConeDeg = 10;       // a cluster the optical axis passes this near is aimed at
 constexpr double kFragmentShare = 0.1;   // aimed-at clusters under this share of the largest are fragments
@@ -72,6 +82,32 @@ PlaneNoise planeNoiseByRange(const PointCloud& cloud, const Eigen::Vector4f& pla
   for (size_t b = 0; b < bins.size(); ++b)
     if (bins[b].size() >= kMinBinPoints) n.per_bin[b] = madSigma(bins[b]);
   return n;
+}
+
+// The share (of the band's points) of points behind the band whose direction from the camera is
+// one the band's own points fill: seen through the plane. Directions as cells of a bitmap over
+// the band's extent.
+double seenThroughShare(const PointCloud& cloud, const Eigen::Vector4f& plane, const std::vector<double>& band) {
+  auto cell = [](const Eigen::Vector3f& p) {
+    return Eigen::Vector2i(int(std::floor(p.x() / p.z() / kSeenThroughCell)), int(std::floor(p.y() / p.z() / kSeenThroughCell)));
+  };
+  auto side = [&](size_t i) { return plane.head<3>().dot(cloud.points[i]) + plane[3]; };  // > 0: the camera's side
+  std::vector<size_t> in_band;
+  Eigen::AlignedBox2i box;
+  for (size_t i = 0; i < cloud.size(); ++i)
+    if (cloud.points[i].z() > 0 && std::abs(side(i)) <= band[i]) in_band.push_back(i), box.extend(cell(cloud.points[i]));
+  if (in_band.empty()) return 0.0;
+  const Eigen::Vector2i size = box.sizes() + Eigen::Vector2i::Ones();
+  std::vector<bool> covered(size_t(size.x()) * size_t(size.y()), false);
+  auto at = [&](const Eigen::Vector2i& k) { return size_t(k.y() - box.min().y()) * size_t(size.x()) + size_t(k.x() - box.min().x()); };
+  for (size_t i : in_band) covered[at(cell(cloud.points[i]))] = true;
+  size_t through = 0;
+  for (size_t i = 0; i < cloud.size(); ++i) {
+    if (cloud.points[i].z() <= 0 || side(i) >= -band[i]) continue;
+    const Eigen::Vector2i k = cell(cloud.points[i]);
+    through += box.contains(k) && covered[at(k)];
+  }
+  return double(through) / double(in_band.size());
 }
 
 // The weighted least-squares plane (centroid and smallest principal axis of the weighted
@@ -122,10 +158,13 @@ PlaneRemovalResult removeDominantPlane(const PointCloud& cloud, double distance,
   for (int k = 0; k < kPlaneRefits; ++k) plane = refitPlane(finite, plane, sample_noise);
   const PlaneNoise noise = planeNoiseByRange(finite, plane);
   result.residual_sigma = noise.overall;
+  std::vector<double> band(finite.size());
+  for (size_t i = 0; i < finite.size(); ++i) band[i] = std::max(distance, kPlaneBandSigmas * noise.at(finite.points[i].norm()));
+  const double through = seenThroughShare(finite, plane, band);
+  if (through > kMaxSeenThroughShare) return result;
   std::vector<size_t> keep;
   for (size_t i = 0; i < finite.size(); ++i)
-    if (plane.head<3>().dot(finite.points[i]) + plane[3] > std::max(distance, kPlaneBandSigmas * noise.at(finite.points[i].norm())))
-      keep.push_back(i);
+    if (plane.head<3>().dot(finite.points[i]) + plane[3] > band[i]) keep.push_back(i);
   result.removed = finite.size() - keep.size();
   result.remaining = finite.select(keep);
   result.plane = plane;

@@ -8,7 +8,7 @@
 namespace plantrec {
 
 PointCloud preprocessView(const Frame& frame, const Scan& scan, const ViewPreprocessingOptions& o,
-                          ViewPreprocessingReport* report) {
+                          ViewPreprocessingReport* report, std::optional<double> recorded_noise) {
   auto note = [&](const char* stage, const PointCloud& c) {
     if (report) report->stages.push_back({stage, c.size()});
   };
@@ -18,7 +18,8 @@ PointCloud preprocessView(const Frame& frame, const Scan& scan, const ViewPrepro
   d.min_depth = o.min_depth.value_or(scan.min_depth);
   d.max_depth = o.max_depth.value_or(scan.max_depth);
   if (o.depth_smoothing_in_sigmas > 0 || report) {
-    const std::optional<double> noise = frameDepthNoise(frame.depth, frame.depth_scale, d.min_depth, d.max_depth);
+    const std::optional<double> noise =
+        recorded_noise ? recorded_noise : frameDepthNoise(frame.depth, frame.depth_scale, d.min_depth, d.max_depth);
     if (noise && *noise > 0 && *noise >= o.depth_smoothing_min_noise && o.depth_smoothing_in_sigmas > 0)
       f.depth = smoothDepth(f.depth, frame.depth_scale, o.depth_smoothing_in_sigmas * *noise);
     if (report) report->depth_noise = noise;
@@ -78,7 +79,7 @@ FixedCameraViews preprocessFixedCameraViews(const std::vector<Frame>& frames, co
     ViewPreprocessingReport report;
     const bool any = cv::countNonZero(frames[i].depth) > 0;
     const PointCloud first = any ? preprocessView(frames[i], scan, first_pass, &report) : PointCloud{};
-    if (i < out.views.size()) out.views[i].up = report.up, out.views[i].floor = report.floor;
+    if (i < out.views.size()) out.views[i].up = report.up, out.views[i].floor = report.floor, out.views[i].depth_noise = report.depth_noise;
     kept[i] = keptDepth(frames[i], first, scan.depth_intrinsics);  // floor and far range gone (outliers stay: see first_pass)
     moving[i] = kept[i].clone();
   };
@@ -91,7 +92,9 @@ FixedCameraViews preprocessFixedCameraViews(const std::vector<Frame>& frames, co
   auto secondPass = [&](size_t i) {
     Frame f = frames[i];
     f.depth = moving[i];
-    out.views[i].cloud = cv::countNonZero(f.depth) ? preprocessView(f, scan, second) : PointCloud{};
+    // Smoothed as the recorded frame's noise says (the masked frame's own flat windows are few,
+    // and not the same from frame to frame).
+    out.views[i].cloud = cv::countNonZero(f.depth) ? preprocessView(f, scan, second, nullptr, out.views[i].depth_noise) : PointCloud{};
     out.views[i].kept_depth = kept[i];
     out.views[i].moving_depth = keptDepth(f, out.views[i].cloud, scan.depth_intrinsics);
   };

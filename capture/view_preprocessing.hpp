@@ -66,9 +66,11 @@ struct ViewPreprocessingReport {
 // Runs the stages in this order: flying pixels (on the depth image), depth -> cloud with the
 // range limits, crop box, dominant plane, central cluster, voxel grid, outliers, the aimed-at
 // object (isolate_plant), normals (before the isolation with keep_surroundings: the plant's
-// points keep the normals they have in the scene).
+// points keep the normals they have in the scene). `recorded_noise`: the frame's noise measured
+// on its recorded depth (frameDepthNoise) where `frame` holds only part of it (a mask of what
+// moves): the smoothing follows that, not the noise of what is left; empty: measured here.
 PointCloud preprocessView(const Frame& frame, const Scan& scan, const ViewPreprocessingOptions& options,
-                          ViewPreprocessingReport* report = nullptr);
+                          ViewPreprocessingReport* report = nullptr, std::optional<double> recorded_noise = std::nullopt);
 
 // The frame's depth at the pixels whose points survived preprocessing (dilated by a pixel).
 cv::Mat keptDepth(const Frame& frame, const PointCloud& cloud, const CameraIntrinsics& K);
@@ -79,6 +81,7 @@ struct PreprocessedView {
   std::optional<Eigen::Vector4f> floor;  // the floor plane (n = up), as ViewPreprocessingReport::floor
   cv::Mat kept_depth;    // preprocessFixedCameraViews: the depth its first pass kept (static parts too)
   cv::Mat moving_depth;  // ... and the depth behind `cloud` (keptDepth of the second pass)
+  std::optional<double> depth_noise;  // m: frameDepthNoise of the recorded frame (the first pass's)
 };
 
 // Views from a fixed camera (a turntable): each frame preprocessed whole first (the floor's

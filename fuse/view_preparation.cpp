@@ -4,7 +4,6 @@
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
-#include "capture/depth_smoothing.hpp"
 #include "capture/depth_to_cloud.hpp"
 #include "capture/input_error.hpp"
 #include "capture/parallel_for.hpp"
@@ -107,19 +106,13 @@ PreparedScan prepareViews(const Scan& scan, const ReconstructionOptions& o, Reco
       if (f.floor) views[i].floor = f.floor->cast<double>();  // for the plant frame only (not the pose graph)
       views[i].with_static = f.kept_depth;
       views[i].frame.depth = f.moving_depth;
+      views[i].noise = f.depth_noise;
     }
   } else {
     preprocessMovingCameraViews(scan, p, views, progress);
   }
-  // The noise of every recorded frame (orbits measured it while smoothing), for the report.
-  parallelForEach(
-      n,
-      [&](size_t i) {
-        if (!views[i].noise && !views[i].raw_depth.empty())
-          views[i].noise = frameDepthNoise(views[i].raw_depth, scan.depth_scale, p.min_depth.value_or(scan.min_depth),
-                                           p.max_depth.value_or(scan.max_depth));
-      },
-      [](int, int) {});
+  // The noise of every recorded frame, as its preprocessing measured it (empty: too few flat
+  // windows, or no depth), for the report.
   rec.depth_noise.clear();
   for (const auto& v : views) rec.depth_noise.push_back(v.noise);
   size_t with_depth = 0;

@@ -80,6 +80,38 @@ TEST(DepthSmoothing, TheNoiseIsMeasuredAndAveragedOutWhileTheEdgeAndTheHoleStay)
   EXPECT_THROW(smoothDepth(d, 1000, 0), std::invalid_argument);
 }
 
+TEST(DepthSmoothing, AMaskedFrameIsSmoothedAsItsRecordedNoiseSays) {
+  // A turntable's second pass sees only what moves: here strips 5 px wide, where no 7x7 window
+  // fits, so the masked frame's own noise cannot be measured. Given the recorded frame's, it is
+  // smoothed as that frame would be.
+  Scan s;
+  s.depth_intrinsics = kinectV2DepthIntrinsics();
+  s.min_depth = 0.5, s.max_depth = 2.5;
+  Frame recorded;
+  recorded.depth = twoWalls(0.008, 5);
+  const std::optional<double> noise = frameDepthNoise(recorded.depth, 1000, 0.5, 2.5);
+  ASSERT_TRUE(noise.has_value());
+  Frame masked = recorded;
+  masked.depth = recorded.depth.clone();
+  for (int u = 0; u < masked.depth.cols; ++u)
+    if (u % 8 >= 5) masked.depth.col(u).setTo(0);
+  EXPECT_FALSE(frameDepthNoise(masked.depth, 1000, 0.5, 2.5).has_value());
+  ViewPreprocessingOptions o;
+  o.depth_smoothing_in_sigmas = 2.5;
+  o.remove_flying_pixels = false, o.remove_outliers = false, o.normal_radius = 0;
+  auto nearWallSpread = [](const PointCloud& c) {  // std of z on the near wall (1.2 m)
+    double sum = 0, sq = 0;
+    size_t n = 0;
+    for (const auto& p : c.points)
+      if (p.z() < 1.35f) sum += p.z(), sq += double(p.z()) * p.z(), ++n;
+    return std::sqrt(sq / double(n) - (sum / double(n)) * (sum / double(n)));
+  };
+  const double raw = nearWallSpread(preprocessView(masked, s, o));
+  const double smoothed = nearWallSpread(preprocessView(masked, s, o, nullptr, noise));
+  EXPECT_GT(raw, 0.9 * 0.008);  // not smoothed: its own noise is unknown
+  EXPECT_LT(smoothed, 0.6 * raw);
+}
+
 TEST(CropBox, KeepsExactlyThePointsInsideTheBox) {
   PointCloud c;
   for (int i = 0; i < 10; ++i) c.points.emplace_back(float(i), 0.f, 0.f);
@@ -154,6 +186,25 @@ TEST(PlaneRemoval, TheFloorGoesAndTheObjectOnItStays) {
   EXPECT_NEAR(std::abs((*r.plane)[2]), 1.0f, 1e-2f);
   EXPECT_EQ(r.remaining.size(), 2000u);
   EXPECT_EQ(r.removed, 40000u);
+}
+
+TEST(PlaneRemoval, WithNoFloorInViewAPlaneThroughTheObjectTakesNothing) {
+  // No floor in view (a plant before a dark cloth, beyond the sensor's range): the largest plane
+  // is the object's own — a broad leaf facing the camera, half the points — with a pot behind
+  // it. The pot is seen through the leaf's plane (beyond the leaf, in its directions): the plane
+  // is no support, and nothing is removed (before: the leaf and everything behind it, 95 % of
+  // the view).
+  PointCloud c;
+  for (int i = 0; i < 60; ++i)
+    for (int j = 0; j < 60; ++j) c.points.emplace_back(-0.15f + 0.005f * float(i), -0.15f + 0.005f * float(j), 1.0f);
+  for (int k = 0; k < 3000; ++k) {
+    const float a = float(M_PI) * float(k % 60) / 59, h = 0.004f * float(k / 60);  // the pot's front half, r 0.12 m
+    c.points.emplace_back(0.12f * std::cos(a), -0.1f + h, 1.25f - 0.12f * std::sin(a));
+  }
+  const auto r = removeDominantPlane(c, 0.01);
+  EXPECT_FALSE(r.plane.has_value());
+  EXPECT_EQ(r.removed, 0u);
+  EXPECT_EQ(r.remaining.size(), c.size());
 }
 
 TEST(PlaneRemoval, AFloorNoisierTheFartherItIsGoesWholeAtEveryRange) {

@@ -969,6 +969,24 @@ Scan daylightGreenhouseRing(const fs::path& dir, uint64_t seed, int views) {
   return simulateScan(plant.model, &plant.traits, o, dir);
 }
 
+TEST(Reconstruction, APlantWithNoFloorInViewKeepsItsPointsAndRegisters) {
+  // A sugarcane with nothing around it (no floor: a plant before a dark cloth), 12 views in one
+  // ring. The largest plane RANSAC finds runs through the plant; taken for a floor, it took
+  // everything behind it (up to 90 % of a view's points) and 3 of 12 views registered.
+  test::TempDir dir("fuse-nofloor");
+  const auto plant = generatePlant(plantSpecies("sugarcane"), 2);
+  ScanSimulationOptions o;
+  o.surroundings = Surroundings::None;
+  o.seed = 2;
+  o.orbit = ringOf(12, 0.85);
+  const Scan scan = simulateScan(plant.model, &plant.traits, o, dir.path() / "scan");
+  const Reconstruction rec = reconstructScan(scan, ReconstructionOptions{});
+  const TrajectoryError ev = trajectoryError(rec.T_world_cam, truthOf(scan), rec.registered);
+  EXPECT_EQ(std::count(rec.registered.begin(), rec.registered.end(), true), 12);
+  EXPECT_LT(ev.max_rotation_deg, 0.5);
+  EXPECT_LT(ev.max_translation_mm, 3.0);
+}
+
 TEST(Reconstruction, AFourViewRingRegistersAllSixPairsAndClosesItsTriangles) {
   // The capture benchmark's daylight greenhouse ring of 4 views, sugarcane 2: its chain of three
   // pairs alone left three views 0.61 degrees / 10.1 mm off (no triangle to check, no second

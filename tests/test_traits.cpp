@@ -207,6 +207,37 @@ TEST(Traits, BladesMostlyStartingOffTheStemHangOnUnseenPetioles) {
   }
 }
 
+// The top of a grass: the stem ends where its last leaf rises out of it, rolled (a U across, as
+// a young sugarcane or maize leaf leaves the whorl). A horizontal slice of that leaf is as round
+// as a stem's, so the trace would follow it up and take it for stem; it leaves the stem's line,
+// and there the stem ends.
+TEST(Traits, TheStemEndsWhereARolledLeafLeavesItsLine) {
+  PointCloud c;
+  addPot(c, kPotRadius, kRim, kSoil);
+  constexpr double kTop = 0.60, kLength = 0.25, kRoll = 0.008;
+  addStem(c, kStemRadius, kSoil, kTop);
+  addLeaf(c, {0.40, 200, 30, 0.30, 0.05}, kStemRadius);
+  for (double inclination : {50.0, 70.0}) {  // a leaf 40° off the stem's line, and a steep one
+    PointCloud plant = c;
+    const double alpha = inclination * M_PI / 180;
+    const Eigen::Vector3d d(std::cos(alpha), 0, std::sin(alpha)), e(0, 1, 0), up = d.cross(e).normalized();
+    for (double u = 0; u <= kLength; u += kSpacing)
+      for (double t = 0.25 * M_PI; t <= 1.75 * M_PI; t += kSpacing / kRoll) {  // open towards `up`
+        const Eigen::Vector3d radial = std::sin(t) * e - std::cos(t) * up;
+        addPoint(plant, Eigen::Vector3d(0, 0, kTop) + u * d + kRoll * radial, radial);
+      }
+    SCOPED_TRACE("inclination " + std::to_string(inclination));
+    const PlantMeasurement m = measurePlant(plant);
+    EXPECT_NEAR(m.stem_height_m, kTop - kSoil, 0.04);
+    ASSERT_EQ(m.leaves.size(), 2u);
+    const auto rolled = std::max_element(m.leaves.begin(), m.leaves.end(), [](const auto& a, const auto& b) {
+      return a.insertion_height < b.insertion_height;
+    });
+    EXPECT_NEAR(rolled->length, kLength, 0.15 * kLength);
+    EXPECT_NEAR(rolled->inclination_deg, inclination, 10);
+  }
+}
+
 // Two leaves whose blades cross (one rising, one drooping, on the same side) are one piece with
 // four arms: never four leaves.
 TEST(Traits, CrossingLeavesAreNotCutIntoTheirFourArms) {
