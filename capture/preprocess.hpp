@@ -55,7 +55,9 @@ struct PlaneRemovalResult {
 // `min_share` of the points: every point behind it (seen from the camera) and within a band in
 // front of it of max(distance, 3 σ) — σ the robust spread of the points near it at that range
 // (0.25 m bins), so that the speckled floor of a daylight frame, noisier the farther it is
-// (σ 5–15 mm), goes as a whole, not as a cloud of outliers.
+// (σ 5–15 mm), goes as a whole, not as a cloud of outliers. A plane that points are seen
+// through (behind its band, in the directions its own points fill: no support but a cut through
+// an object, when no floor is in view) removes nothing and comes back empty.
 PlaneRemovalResult removeDominantPlane(const PointCloud& cloud, double distance = 0.01,
                                        double min_share = 0.1, int iterations = 1000);
 

@@ -119,14 +119,15 @@ bool roundAt(const PointCloud& c, const Eigen::Vector2d& centre, double z0, doub
   return std::count(hit.begin(), hit.end(), true) >= kMinRoundSectors;
 }
 
-// The stem carried on up its line from its traced top while the stalk is seen round it.
-void extendThroughWhorl(const PointCloud& c, const OrganOptions& o, StemLine& s) {
+// The stem carried on up its line from its traced top, below `max_z`, while the stalk is seen
+// round it.
+void extendThroughWhorl(const PointCloud& c, const OrganOptions& o, double max_z, StemLine& s) {
   if (s.centres.size() <= kStemBaseSlices || !(s.radius > 0)) return;
   const Eigen::Vector2d lean = baseLean(s.centres);
-  for (int k = 0; k < 1000; ++k) {
+  for (;;) {
     const Eigen::Vector2d centre = s.centres.back().head<2>() + lean;
     const double z0 = s.centres.back().z() + 0.5 * o.stem_slice;
-    if (!roundAt(c, centre, z0, o.stem_slice, s.radius)) break;
+    if (z0 >= max_z || !roundAt(c, centre, z0, o.stem_slice, s.radius)) break;
     s.centres.emplace_back(centre.x(), centre.y(), z0 + 0.5 * o.stem_slice);
   }
 }
@@ -170,7 +171,7 @@ StemLine traceStem(const PointCloud& c, const SoilReference& ref, const OrganOpt
     }
   }
   s.centres.resize(std::min(s.centres.size(), line.endOf(s.centres.size())));
-  extendThroughWhorl(c, o, s);
+  extendThroughWhorl(c, o, ref.z + kMaxStemHeight, s);
   if (!s.centres.empty()) s.top_z = s.centres.back().z() + 0.5 * o.stem_slice;
   return s;
 }
