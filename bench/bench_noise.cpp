@@ -1,9 +1,10 @@
 // Pairs against the noise each view shows: neighbouring pairs 30 degrees apart of 12-view
 // greenhouse rings, from indoor light to daylight and beyond it (the noise scale), with each
 // view's measured noise (capture/depth_smoothing.hpp, frameDepthNoise), the figures of the true
-// pose — what a right alignment looks like at that noise —, where the fine fit ends when started
-// at the truth (its own optimum: no search can do better), and how often the registration comes
-// out right and accepted, or wrong and accepted.
+// pose — what a right alignment looks like at that noise —, where the registration ends when given
+// the truth as its initial guess (the fine fit's own optimum, where the guess fits: no search can
+// do better; a guess the verdict refuses, as a pepper's unconstrained turn, is searched from
+// scratch), and how often the registration comes out right and accepted, or wrong and accepted.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -44,11 +45,7 @@ ScanSimulationOptions noiseScanOptions(const char* species, const NoiseCase& c, 
   return so;
 }
 
-double quantile(std::vector<double> v, double q) {
-  if (v.empty()) return NAN;
-  std::sort(v.begin(), v.end());
-  return v[std::min(v.size() - 1, size_t(q * double(v.size())))];
-}
+double quantileOrNan(const std::vector<double>& v, double q) { return v.empty() ? NAN : quantile(v, q); }
 
 struct NoiseRow {
   std::vector<double> noise_mm, inliers, normals, free_space, found_mm, from_truth_mm;
@@ -97,7 +94,7 @@ void benchNoise(const BenchOptions& opt) {
   std::printf("\n## Pairs against measured noise: 30 deg pairs of 12-view greenhouse rings, %d plant(s) of %zu species (%d threads)\n\n",
               opt.plants, species.size(), threads());
   std::printf("| light, noise scale | view noise, median (p10-p90) | at the truth: inlier ratio median / p10 | normal agreement "
-              "median / p10 | free space median / p90 | truth accepted | started at the truth: right, median error | found: median "
+              "median / p10 | free space median / p90 | truth accepted | guessed the truth: right, median error | found: median "
               "error | right and accepted | wrong | wrong accepted |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
   const ReconstructionOptions o;
@@ -115,10 +112,10 @@ void benchNoise(const BenchOptions& opt) {
     auto pct = [&](int k) { return 100.0 * k / std::max(1, row.pairs); };
     std::printf("| %s x%g | %.1f mm (%.1f-%.1f) | %.3f / %.3f | %.2f / %.2f | %.3f / %.3f | %.0f %% | %.0f %%, %.1f mm | %.1f mm "
                 "| %.0f %% | %d | %d |\n",
-                c.ambient, c.noise_scale, quantile(row.noise_mm, 0.5), quantile(row.noise_mm, 0.1), quantile(row.noise_mm, 0.9),
-                quantile(row.inliers, 0.5), quantile(row.inliers, 0.1), quantile(row.normals, 0.5), quantile(row.normals, 0.1),
-                quantile(row.free_space, 0.5), quantile(row.free_space, 0.9), pct(row.truth_accepted), pct(row.from_truth_right),
-                quantile(row.from_truth_mm, 0.5), quantile(row.found_mm, 0.5), pct(row.right_accepted), row.wrong, row.wrong_accepted);
+                c.ambient, c.noise_scale, quantileOrNan(row.noise_mm, 0.5), quantileOrNan(row.noise_mm, 0.1), quantileOrNan(row.noise_mm, 0.9),
+                quantileOrNan(row.inliers, 0.5), quantileOrNan(row.inliers, 0.1), quantileOrNan(row.normals, 0.5), quantileOrNan(row.normals, 0.1),
+                quantileOrNan(row.free_space, 0.5), quantileOrNan(row.free_space, 0.9), pct(row.truth_accepted), pct(row.from_truth_right),
+                quantileOrNan(row.from_truth_mm, 0.5), quantileOrNan(row.found_mm, 0.5), pct(row.right_accepted), row.wrong, row.wrong_accepted);
     std::fflush(stdout);
   }
   std::printf("\nthe real recording (../shared/data/kinect-v2-greenhouse/stats.json): 6.3 mm at 0.8-1.5 m; independent greenhouse-like "

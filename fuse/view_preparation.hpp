@@ -26,7 +26,8 @@ struct PreparedView {
   cv::Mat with_static;    // turntable: kept depth before the static background went
   PointCloud surroundings;  // camera frame, with normals: the plant with what stood near it (orbits; empty: nothing did)
   // m: the recorded frame's depth noise (capture/depth_smoothing.hpp, frameDepthNoise; empty: too
-  // few flat windows). Orbits measure it while smoothing, turntables after their preprocessing.
+  // few flat windows), as preprocessing measured it (turntables: in their first pass, on the
+  // whole frame).
   std::optional<double> noise;
 };
 
