@@ -31,7 +31,12 @@ struct QualityOptions {
   // Measured at the true poses of simulated neighbouring views 30–90° apart (8–12-view rings;
   // indoor, 2x noise, greenhouse daylight): sugarcane and maize pairs lose 0.32–0.78 of their
   // inliers under a 10° turn about the freest vertical; pot-dominated peppers −0.01–0.12 — and
-  // register 0.4–17° off, with every other figure as good as at the truth.
+  // register 0.4–17° off, with every other figure as good as at the truth. With the axis at the
+  // plant's (the floor known), pairs 30° and 60° apart (daylight, 13 twelve-view scans: peppers
+  // from 0.85 m and 1.3 m in the greenhouse and among clutter, sugarcane and maize): of 33 called
+  // ok at 0.20–0.30, 23 were off by more than 1° / 5 mm (peppers seen from above: 0.4–1.8°,
+  // 5–27 mm); but right sugarcane pairs of the indoor two-ring orbit lie there too (0.21, 0.25:
+  // a line at 0.3 left a view of it out), so the line stays at 0.2.
   double turn_probe_deg = 10;
   double min_turn_sharpness = 0.2;
 };

@@ -75,7 +75,7 @@ RegistrationResult registerPair(const PointCloud& source_in, const PointCloud& t
     case RegistrationMethod::GncIcp: r = registerGncIcp(source, target, o, in); break;
   }
   r.method = registrationMethodName(o.method);
-  if (in.target_up) checkTurnConstraint(source, target, *in.target_up, o.quality, r);
+  if (in.target_up) checkTurnConstraint(source, target, *in.target_up, in.target_axis_point, o.quality, r);
   return r;
 }
 
@@ -89,7 +89,7 @@ RegistrationResult assessPose(const PointCloud& source_in, const PointCloud& tar
   // On the fine grid as gnc-icp assesses its own results.
   assessAlignment(onGrid(source, o.fine_voxel, o.gnc), onGrid(target, o.fine_voxel, o.gnc), o.quality, r,
                   in.target_view ? &*in.target_view : nullptr);
-  if (in.target_up) checkTurnConstraint(source, target, *in.target_up, o.quality, r);
+  if (in.target_up) checkTurnConstraint(source, target, *in.target_up, in.target_axis_point, o.quality, r);
   return r;
 }
 

@@ -21,13 +21,21 @@ constexpr double kAxisSearchStep = 0.06;       // m
 // then known to about ±2 %, far finer than the gap between free (< 0.12) and fixed (> 0.32) turns.
 constexpr size_t kMaxCheckedPoints = 1000;
 
-// The candidate axes: verticals on a grid about the target points' horizontal median.
-std::vector<Eigen::Vector3d> candidateAxisPoints(const PointCloud& target, const Eigen::Vector3d& up) {
+// The candidate axes: verticals on a grid about the plant's axis where it is known, else about
+// the target points' horizontal median (with the surroundings in the cloud, the median may lie
+// far from the plant: the pot's axis then is off the grid, and every turn looks fixed).
+std::vector<Eigen::Vector3d> candidateAxisPoints(const PointCloud& target, const Eigen::Vector3d& up,
+                                                 const std::optional<Eigen::Vector3d>& plant_axis_point) {
   const Eigen::Vector3d a = up.unitOrthogonal(), b = up.cross(a);
-  std::vector<double> u, v;
-  u.reserve(target.size()), v.reserve(target.size());
-  for (const auto& p : target.points) u.push_back(a.dot(p.cast<double>())), v.push_back(b.dot(p.cast<double>()));
-  const Eigen::Vector3d centre = upperMedian(u) * a + upperMedian(v) * b;
+  Eigen::Vector3d centre;
+  if (plant_axis_point) {
+    centre = a.dot(*plant_axis_point) * a + b.dot(*plant_axis_point) * b;
+  } else {
+    std::vector<double> u, v;
+    u.reserve(target.size()), v.reserve(target.size());
+    for (const auto& p : target.points) u.push_back(a.dot(p.cast<double>())), v.push_back(b.dot(p.cast<double>()));
+    centre = upperMedian(u) * a + upperMedian(v) * b;
+  }
   const int steps = int(std::lround(kAxisSearchHalfWidth / kAxisSearchStep));
   std::vector<Eigen::Vector3d> out;
   for (int i = -steps; i <= steps; ++i)
@@ -57,7 +65,7 @@ size_t inliersAfterTurn(const PointCloud& source, const VoxelHashMap& map, const
 }  // namespace
 
 std::optional<double> turnSharpness(const PointCloud& source, const PointCloud& target, const Eigen::Isometry3d& T, const Eigen::Vector3d& up_in,
-                                     const QualityOptions& o, double stop_below) {
+                                     const QualityOptions& o, const std::optional<Eigen::Vector3d>& plant_axis_point, double stop_below) {
   if (source.empty() || target.empty() || !(up_in.norm() > 0)) return std::nullopt;
   const Eigen::Vector3d up = up_in.normalized();
   const VoxelHashMap map(target.points, o.inlier_distance);
@@ -69,7 +77,7 @@ std::optional<double> turnSharpness(const PointCloud& source, const PointCloud& 
   // then the other way about it.
   size_t turned = 0;
   Eigen::Vector3d freest = Eigen::Vector3d::Zero();
-  for (const Eigen::Vector3d& c : candidateAxisPoints(target, up)) {
+  for (const Eigen::Vector3d& c : candidateAxisPoints(target, up, plant_axis_point)) {
     const size_t n = inliersAfterTurn(src, map, T, c, up, d);
     if (n > turned) turned = n, freest = c;
     if (1.0 - double(turned) / double(at) < stop_below) break;  // free enough: the rest cannot change the verdict
@@ -78,9 +86,9 @@ std::optional<double> turnSharpness(const PointCloud& source, const PointCloud& 
   return 1.0 - double(turned) / double(at);
 }
 
-void checkTurnConstraint(const PointCloud& source, const PointCloud& target, const Eigen::Vector3d& up, const QualityOptions& o,
-                         RegistrationResult& r) {
-  r.turn_sharpness = turnSharpness(source, target, r.T_target_source, up, o, o.min_turn_sharpness);
+void checkTurnConstraint(const PointCloud& source, const PointCloud& target, const Eigen::Vector3d& up,
+                         const std::optional<Eigen::Vector3d>& plant_axis_point, const QualityOptions& o, RegistrationResult& r) {
+  r.turn_sharpness = turnSharpness(source, target, r.T_target_source, up, o, plant_axis_point, o.min_turn_sharpness);
   if (r.verdict == Verdict::Failed || !r.turn_sharpness || *r.turn_sharpness >= o.min_turn_sharpness) return;
   char buf[200];
   std::snprintf(buf, sizeof buf,

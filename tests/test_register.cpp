@@ -173,7 +173,7 @@ TEST(TurnConstraint, APotFitsTurnedAndIsFlaggedWhileAPlantWithLeavesIsNot) {
   EXPECT_LT(*pot_sharpness, 0.1);
   RegistrationResult r;
   r.verdict = Verdict::Ok;
-  checkTurnConstraint(pot, pot, up, QualityOptions{}, r);
+  checkTurnConstraint(pot, pot, up, std::nullopt, QualityOptions{}, r);
   EXPECT_EQ(r.verdict, Verdict::Uncertain);
   EXPECT_EQ(r.cause, VerdictReason::TurnUnconstrained);
   // A sugarcane pair 30 degrees apart registers with its turn well fixed.
@@ -187,6 +187,32 @@ TEST(TurnConstraint, APotFitsTurnedAndIsFlaggedWhileAPlantWithLeavesIsNot) {
   RegistrationInputs no_up = plant.inputs(source, target);
   no_up.target_up.reset();
   EXPECT_FALSE(registerPair(source.cloud, target.cloud, {}, no_up).turn_sharpness.has_value());
+}
+
+TEST(TurnConstraint, TheTurnIsProbedAboutThePlantsAxisWhereItIsKnown) {
+  // A pot seen from the side (axis x = 0, z = 1, y down) beside a larger flat, level plate 35 cm
+  // to its right (a bench top): the cloud's median lies on the plate, far from the pot. About
+  // the pot's axis the pair turns freely (the pot is round, the plate slides in its own plane);
+  // about any vertical near the plate the pot swings away and the turn looks fixed.
+  PointCloud cloud;
+  for (int i = 0; i < 360; ++i)
+    for (int k = 0; k < 20; ++k) {
+      const double a = M_PI * i / 360.0;
+      cloud.points.emplace_back(float(0.1 * std::cos(a)), float(0.1 - 0.01 * k), float(1.0 - 0.1 * std::sin(a)));
+    }
+  for (int i = 0; i < 120; ++i)
+    for (int k = 0; k < 120; ++k) cloud.points.emplace_back(float(0.2 + 0.005 * i), 0.1f, float(0.7 + 0.005 * k));
+  const Eigen::Vector3d up(0, -1, 0), pot_axis(0, 0, 1);
+  const QualityOptions o;
+  const auto about_median = turnSharpness(cloud, cloud, Eigen::Isometry3d::Identity(), up, o);
+  const auto about_pot = turnSharpness(cloud, cloud, Eigen::Isometry3d::Identity(), up, o, pot_axis);
+  ASSERT_TRUE(about_median && about_pot);
+  EXPECT_GT(*about_median, o.min_turn_sharpness) << "the test needs a median off the pot's axis";
+  EXPECT_LT(*about_pot, o.min_turn_sharpness);
+  RegistrationResult r;
+  r.verdict = Verdict::Ok;
+  checkTurnConstraint(cloud, cloud, up, pot_axis, o, r);
+  EXPECT_EQ(r.cause, VerdictReason::TurnUnconstrained);
 }
 
 TEST(Registration, PlainIcpRecoversASmallMotion) {

@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "capture/random.hpp"
 #include "eval/trait_error.hpp"
 #include "sim/plant_generator.hpp"
 #include "traits/plant_measurement.hpp"
@@ -105,6 +106,26 @@ TEST(Traits, AConstructedPottedPlantMeasuresAsBuilt) {
   EXPECT_NEAR(m.bounding_box_m.x(), extent.x(), 0.005);
   EXPECT_NEAR(m.bounding_box_m.y(), extent.y(), 0.005);
   EXPECT_NEAR(m.bounding_box_m.z(), kStemTop - kSoil, 0.005);
+}
+
+TEST(Traits, ABladeScatteredAsAFusedCloudKeepsItsWidthAndArea) {
+  // A fused cloud's points scatter about the blade by a millimetre or two (each view's noise, the
+  // views' residual misalignment, flying pixels at the rim): the blade's outermost points lie
+  // beyond its edges, and the section across it zigzags. Widths and areas stay within 10 %.
+  PointCloud c = constructedPlant();
+  SeededRng rng(7);
+  constexpr double kScatter = 0.0015;  // m, each axis
+  for (auto& p : c.points) p += Eigen::Vector3d(rng.normal(), rng.normal(), rng.normal()).cast<float>() * float(kScatter);
+  const PlantMeasurement m = measurePlant(c);
+  ASSERT_EQ(m.leaves.size(), kLeaves.size());
+  for (const auto& truth : kLeaves) {
+    const auto it = std::min_element(m.leaves.begin(), m.leaves.end(), [&](const LeafMeasurement& a, const LeafMeasurement& b) {
+      return std::abs(a.insertion_height - (truth.height - kSoil)) < std::abs(b.insertion_height - (truth.height - kSoil));
+    });
+    SCOPED_TRACE("leaf at " + std::to_string(truth.height));
+    EXPECT_NEAR(it->max_width, truth.width, 0.1 * truth.width);
+    EXPECT_NEAR(it->area, truth.area(), 0.1 * truth.area());
+  }
 }
 
 // Leaves that leave the stem side by side (a whorl) touch for their first centimetres, beyond

@@ -14,6 +14,7 @@ constexpr double kVoxel = 0.005;         // m: graph nodes (the cloud is at 2 mm
 constexpr int kReach = 2;                // voxels: edges reach ±2 voxels (10–17 mm), across the clusters' 12 mm gaps
 constexpr double kWidthBin = 0.01;       // m of midrib per width slice
 constexpr double kAcrossStrip = 0.005;   // m: strips across the blade whose mean offsets trace its section
+constexpr double kEdgeWindow = 0.003;    // m: the window the density at a blade's edge is counted in
 constexpr double kMinCosine = 0.3;       // an upright leaf's cut part is taken at most 3.3x its horizontal gap
 constexpr double kInclinationRun = 0.05; // m of midrib the inclination is taken over (or a third of the leaf)
 // A petiole: the midrib's first part narrower than this share of the blade's widest, for at least
@@ -47,24 +48,51 @@ Midrib tracePath(const VoxelGraph& g, const std::vector<uint32_t>& parent, uint3
   return m;
 }
 
+// Where the blade's edges lie along u: where the points' density, counted over a kEdgeWindow
+// sliding in from either end, first reaches half the blade's inner density (that of its middle
+// 90 %) — the half-height of an edge blurred by the scatter (the views' noise and residual
+// misalignment, flying pixels at the rim), where the extremes lie 2–3 scatter widths beyond it.
+std::pair<double, double> bladeEdges(std::vector<double> a) {
+  std::sort(a.begin(), a.end());
+  const size_t n = a.size(), k = n / 20;
+  const double inner = a[n - 1 - k] - a[k];
+  if (!(inner > kEdgeWindow)) return {a.front(), a.back()};
+  const double half = 0.5 * double(n - 2 * k) / inner * kEdgeWindow;  // points a window holds at half density
+  auto from = [&](auto begin, auto end, double sign) {
+    for (auto it = begin, jt = begin; it != end; ++it) {
+      while (jt != end && sign * (*jt - *it) < kEdgeWindow) ++jt;
+      if (double(jt - it) >= half) return *it;
+    }
+    return *begin;
+  };
+  return {from(a.begin(), a.end(), 1.0), from(a.rbegin(), a.rend(), -1.0)};
+}
+
 // The blade's width across one slice, unfolded: the offsets from the midrib averaged in strips of
 // kAcrossStrip along the widest direction u, and the length of the polyline through the strips'
-// means plus the half strips beyond its ends — a folded or curled blade (maize, sugarcane fold
-// along the midrib) is wider than its chord.
+// means plus the half strips beyond its ends (bladeEdges) — a folded or curled blade (maize,
+// sugarcane fold along the midrib) is wider than its chord. The means are smoothed over three
+// strips first: a fused cloud samples the curved blade unevenly, and the polyline through raw
+// means zigzags (+1.2–3.4 mm of mean leaf width on six grass reconstructions of 24 views).
 double widthAcross(const std::vector<Eigen::Vector3d>& offsets, const Eigen::Vector3d& u) {
-  double lo = 0, hi = 0;
-  for (const auto& d : offsets) lo = std::min(lo, u.dot(d)), hi = std::max(hi, u.dot(d));
+  std::vector<double> along;
+  for (const auto& d : offsets) along.push_back(u.dot(d));
+  auto [lo, hi] = bladeEdges(along);
+  lo = std::min(lo, 0.0), hi = std::max(hi, 0.0);
   const int strips = int(std::ceil((hi - lo) / kAcrossStrip));
   if (strips < 3) return hi - lo;
   std::vector<Eigen::Vector3d> sum(size_t(strips), Eigen::Vector3d::Zero());
   std::vector<int> count(size_t(strips), 0);
   for (const auto& d : offsets) {
-    const size_t k = std::min(size_t(strips - 1), size_t((u.dot(d) - lo) / kAcrossStrip));
+    const size_t k = size_t(std::clamp((u.dot(d) - lo) / kAcrossStrip, 0.0, double(strips - 1)));  // beyond the edges: the outer strips
     sum[k] += d, ++count[k];
   }
   std::vector<Eigen::Vector3d> mean;
   for (size_t k = 0; k < sum.size(); ++k)
     if (count[k]) mean.push_back(sum[k] / count[k]);
+  std::vector<Eigen::Vector3d> sm = mean;
+  for (size_t k = 1; k + 1 < mean.size(); ++k) sm[k] = 0.25 * mean[k - 1] + 0.5 * mean[k] + 0.25 * mean[k + 1];
+  mean = sm;
   double length = (u.dot(mean.front()) - lo) + (hi - u.dot(mean.back()));
   for (size_t k = 1; k < mean.size(); ++k) length += (mean[k] - mean[k - 1]).norm();
   return length;
