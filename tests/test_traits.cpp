@@ -112,7 +112,7 @@ TEST(Traits, ABladeScatteredAsAFusedCloudKeepsItsWidthAndArea) {
   // A fused cloud's points scatter about the blade by a millimetre or two (each view's noise, the
   // views' residual misalignment, flying pixels at the rim): the blade's outermost points lie 2–3
   // scatter widths beyond its edges. Widths and areas stay within 10 % (from the extremes the
-  // areas were 11–13 % over).
+  // areas were 10–13 % over).
   PointCloud c = constructedPlant();
   SeededRng rng(7);
   constexpr double kScatter = 0.0015;  // m, each axis

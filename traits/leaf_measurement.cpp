@@ -15,6 +15,7 @@ constexpr int kReach = 2;                // voxels: edges reach ±2 voxels (10�
 constexpr double kWidthBin = 0.01;       // m of midrib per width slice
 constexpr double kAcrossStrip = 0.005;   // m: strips across the blade whose mean offsets trace its section
 constexpr double kEdgeWindow = 0.003;    // m: the window the density at a blade's edge is counted in
+constexpr size_t kOuterShareInverse = 20; // the blade's inner density from all but its outer 1/20 each side
 constexpr double kMinCosine = 0.3;       // an upright leaf's cut part is taken at most 3.3x its horizontal gap
 constexpr double kInclinationRun = 0.05; // m of midrib the inclination is taken over (or a third of the leaf)
 // A petiole: the midrib's first part narrower than this share of the blade's widest, for at least
@@ -54,7 +55,7 @@ Midrib tracePath(const VoxelGraph& g, const std::vector<uint32_t>& parent, uint3
 // misalignment, flying pixels at the rim), where the extremes lie 2–3 scatter widths beyond it.
 std::pair<double, double> bladeEdges(std::vector<double> a) {
   std::sort(a.begin(), a.end());
-  const size_t n = a.size(), k = n / 20;
+  const size_t n = a.size(), k = n / kOuterShareInverse;
   const double inner = a[n - 1 - k] - a[k];
   if (!(inner > kEdgeWindow)) return {a.front(), a.back()};
   const double half = 0.5 * double(n - 2 * k) / inner * kEdgeWindow;  // points a window holds at half density
@@ -66,6 +67,13 @@ std::pair<double, double> bladeEdges(std::vector<double> a) {
     return *begin;
   };
   return {from(a.begin(), a.end(), 1.0), from(a.rbegin(), a.rend(), -1.0)};
+}
+
+// The strips' means smoothed over three, [1 2 1] / 4; the ends stay.
+std::vector<Eigen::Vector3d> smoothed(const std::vector<Eigen::Vector3d>& m) {
+  std::vector<Eigen::Vector3d> out = m;
+  for (size_t k = 1; k + 1 < m.size(); ++k) out[k] = 0.25 * m[k - 1] + 0.5 * m[k] + 0.25 * m[k + 1];
+  return out;
 }
 
 // The blade's width across one slice, unfolded: the offsets from the midrib averaged in strips of
@@ -90,9 +98,7 @@ double widthAcross(const std::vector<Eigen::Vector3d>& offsets, const Eigen::Vec
   std::vector<Eigen::Vector3d> mean;
   for (size_t k = 0; k < sum.size(); ++k)
     if (count[k]) mean.push_back(sum[k] / count[k]);
-  std::vector<Eigen::Vector3d> sm = mean;
-  for (size_t k = 1; k + 1 < mean.size(); ++k) sm[k] = 0.25 * mean[k - 1] + 0.5 * mean[k] + 0.25 * mean[k + 1];
-  mean = sm;
+  mean = smoothed(mean);
   double length = (u.dot(mean.front()) - lo) + (hi - u.dot(mean.back()));
   for (size_t k = 1; k < mean.size(); ++k) length += (mean[k] - mean[k - 1]).norm();
   return length;
