@@ -1,7 +1,8 @@
 // Real-looking captures (the daylight preset, greenhouse and clutter scenes, a broadleaf plant
 // beside the grasses): how often neighbouring pairs 30/60/90 degrees apart come out right, how
 // often a wrong one is flagged, and whole reconstructions of 12 views 30 degrees apart and 4
-// views 90 degrees apart — with the views the report calls registered that are in fact off.
+// views 90 degrees apart (and a pepper's 12 from 1.3 m, looked down on) — with the views the
+// report calls registered that are in fact off.
 #include <algorithm>
 #include <cstdio>
 #include <string>
@@ -26,7 +27,13 @@ struct CaptureCase {
   Surroundings scene;
   const char* scene_name;
   int views;  // one ring
+  // The ring 1.3 m high, 0.8 m out, aimed at 0.25 m: a small plant looked down on, as people
+  // stand over a bench. Its flat leaves seen from above leave the turn about the stem free.
+  bool from_above = false;
 };
+std::string caseName(const CaptureCase& c) {
+  return std::string(c.species) + ", " + c.scene_name + ", " + std::to_string(c.views) + " views" + (c.from_above ? " from 1.3 m" : "");
+}
 
 ScanSimulationOptions captureOptions(const CaptureCase& c, uint64_t seed) {
   ScanSimulationOptions so;
@@ -36,9 +43,9 @@ ScanSimulationOptions captureOptions(const CaptureCase& c, uint64_t seed) {
   OrbitPlan p;
   p.views_per_ring = c.views;
   const bool small = std::string(c.species) == "pepper";  // 30 cm over its pot: closer, aimed lower
-  p.ring_heights = {0.85};
-  p.radius = small ? 1.1 : 1.3;
-  p.look_at = Eigen::Vector3d(0, 0, small ? 0.3 : 0.45);
+  p.ring_heights = {c.from_above ? 1.3 : 0.85};
+  p.radius = c.from_above ? 0.8 : small ? 1.1 : 1.3;
+  p.look_at = Eigen::Vector3d(0, 0, c.from_above ? 0.25 : small ? 0.3 : 0.45);
   so.orbit = p;
   return so;
 }
@@ -113,9 +120,10 @@ void printReconstruction(const CaptureCase& c, uint64_t seed, const GeneratedPla
   const bool measured = registered >= 2;
   char worst[64] = "-";
   if (measured) std::snprintf(worst, sizeof worst, "%.2f deg, %.1f mm", ev.trajectory.max_rotation_deg, ev.trajectory.max_translation_mm);
-  std::printf("| %s %llu, %s, %d views | %d/%zu | %s | %s | %.3f (%.3f) | %.1f s |\n", c.species, (unsigned long long)seed,
-              c.scene_name, c.views, registered, scan.frames.size(), measured ? std::to_string(off).c_str() : "-", worst, ev.cloud->scores[0].f,
-              cev.cloud->scores[0].f, seconds);
+  std::string label = caseName(c);
+  label.insert(label.find(','), " " + std::to_string(seed));
+  std::printf("| %s | %d/%zu | %s | %s | %.3f (%.3f) | %.1f s |\n", label.c_str(), registered, scan.frames.size(),
+              measured ? std::to_string(off).c_str() : "-", worst, ev.cloud->scores[0].f, cev.cloud->scores[0].f, seconds);
 }
 
 }  // namespace
@@ -125,12 +133,13 @@ void benchCapture(const BenchOptions& opt) {
   for (const char* species : {"sugarcane", "maize", "pepper"})
     for (auto [scene, name] : {std::pair{Surroundings::Greenhouse, "greenhouse"}, std::pair{Surroundings::Clutter, "clutter"}})
       for (int views : {12, 4}) cases.push_back({species, scene, name, views});
+  cases.push_back({"pepper", Surroundings::Greenhouse, "greenhouse", 12, true});
   if (opt.quick) cases.resize(2);
-  auto name = [](const CaptureCase& c) { return std::string(c.species) + ", " + c.scene_name + ", " + std::to_string(c.views) + " views"; };
-  cases.erase(std::remove_if(cases.begin(), cases.end(), [&](const CaptureCase& c) { return name(c).find(opt.filter) == std::string::npos; }),
+  cases.erase(std::remove_if(cases.begin(), cases.end(), [&](const CaptureCase& c) { return caseName(c).find(opt.filter) == std::string::npos; }),
               cases.end());
   const std::filesystem::path root = std::filesystem::temp_directory_path() / "plantrec-bench-capture";
-  std::printf("\n## Real-looking captures: daylight preset, one ring 0.85 m high, %d plant(s) per species%s%s (%d threads)\n\n", opt.plants,
+  std::printf("\n## Real-looking captures: daylight preset, one ring 0.85 m high (and a pepper's from 1.3 m), %d plant(s) per species%s%s"
+              " (%d threads)\n\n", opt.plants,
               opt.no_plant_axis_sweep ? ", without the plant axis sweep" : "",
               opt.no_wide_loop_closures ? ", without wide loop closures" : "", threads());
   std::printf("| scan | views registered | registered views off > 1 deg / 5 mm | worst registered view | F@5mm cloud (ceiling) | time |\n");
@@ -140,11 +149,12 @@ void benchCapture(const BenchOptions& opt) {
   for (const CaptureCase& c : cases)
     for (uint64_t seed = opt.seed; seed < opt.seed + uint64_t(opt.plants); ++seed) {
       const GeneratedPlant plant = generatePlant(plantSpecies(c.species), seed);
-      const std::filesystem::path dir = root / (std::string(c.species) + std::to_string(seed) + "-" + c.scene_name + "-" + std::to_string(c.views));
+      const std::filesystem::path dir = root / (std::string(c.species) + std::to_string(seed) + "-" + c.scene_name + "-" +
+                                                std::to_string(c.views) + (c.from_above ? "-above" : ""));
       std::filesystem::remove_all(dir);
       const Scan scan = simulateScan(plant.model, &plant.traits, captureOptions(c, seed), dir);
       printReconstruction(c, seed, plant, scan, o);
-      if (c.views == 12)
+      if (c.views == 12 && !c.from_above)  // the pair table's rings are the 0.85 m ones
         for (int k = 0; k < 3; ++k) tallyPairs(scan, k + 1, tally[k], o, opt.list_pairs);
       std::filesystem::remove_all(dir);
     }

@@ -46,7 +46,7 @@ Fit fitOf(const std::vector<Sample>& s) {
 
 // One column of the table: a source of models (truth mesh, clean, 2x noise).
 struct Column {
-  std::vector<Sample> height, stem_diameter, leaf_length_rel, leaf_area_total, leaf_area_rel, leaf_width_rel;
+  std::vector<Sample> height, stem_diameter, leaf_length_rel, leaf_area_total, leaf_area_rel, leaf_width_rel, projected_area_rel;
   int plants = 0, count_exact = 0, failures = 0;
   double leaves_matched = 0, leaves_true = 0;
   void add(const PlantMeasurement& m, const PlantTraits& t) {
@@ -57,6 +57,7 @@ struct Column {
     count_exact += e.leaf_count == e.true_leaf_count;
     leaf_area_total.push_back({m.leaf_area_m2, t.totalLeafArea()});
     leaf_area_rel.push_back({m.leaf_area_m2 / t.totalLeafArea() - 1, 0});
+    if (e.projected_area_error) projected_area_rel.push_back({*e.projected_area_error / t.projected_area, 0});
     leaves_true += double(t.leaves.size());
     leaves_matched += double(e.leaves.size());
     for (const auto& l : e.leaves) {
@@ -148,6 +149,7 @@ void benchTraits(const BenchOptions& opt) {
       const Fit r = fitOf(c.leaf_area_total);
       return c.plants ? cell(fitOf(c.leaf_area_rel), 100, "%", false) + " (R² " + std::to_string(r.r2).substr(0, 4) + ")" : std::string("-");
     });
+    row("projected area (top view)", "5 %", [](const Column& c) { return cell(fitOf(c.projected_area_rel), 100, "%", false); });
     row("failed", "0", [](const Column& c) { return std::to_string(c.failures); });
   }
 }

@@ -101,6 +101,9 @@ void printTraitErrors(const PlantMeasurement& m, const PlantTraits& t) {
                 1e4 * l.area_error, 1000 * l.insertion_error);
   std::printf("  leaf area       %+.1f cm² (%+.0f %% of %.1f cm²)\n", 1e4 * e.leaf_area_error, 100 * e.leaf_area_error / std::max(1e-12, t.totalLeafArea()),
               1e4 * t.totalLeafArea());
+  if (e.projected_area_error)
+    std::printf("  projected area  %+.1f cm² (%+.0f %% of %.1f cm²)\n", 1e4 * *e.projected_area_error,
+                100 * *e.projected_area_error / t.projected_area, 1e4 * t.projected_area);
 }
 
 void addTraitsCommand(CLI::App& app) {

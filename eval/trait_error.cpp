@@ -72,6 +72,7 @@ TraitError compareTraits(const PlantMeasurement& m, const PlantTraits& t, double
   TraitError e;
   e.height_error = m.height_m - t.height;
   if (const auto d = trueStemDiameterAt(t, stem_height); d && m.stem_diameter_m) e.stem_diameter_error = *m.stem_diameter_m - *d;
+  if (t.projected_area > 0) e.projected_area_error = m.projected_area_m2 - t.projected_area;
   e.leaf_count = int(m.leaves.size());
   e.true_leaf_count = int(t.leaves.size());
   e.leaf_area_error = m.leaf_area_m2 - t.totalLeafArea();

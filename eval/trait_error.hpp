@@ -21,6 +21,7 @@ struct TraitError {
   std::optional<double> stem_diameter_error;   // m, against the internode at the measuring height
   int leaf_count = 0, true_leaf_count = 0;
   double leaf_area_error = 0;                  // m², total
+  std::optional<double> projected_area_error;  // m², where the truth knows it
   std::vector<LeafMatch> leaves;               // matched pairs
 };
 

@@ -22,8 +22,14 @@ std::string pairText(const ReconstructionEdge& e) {
          (e.pairwise.reason.empty() ? "" : " (" + e.pairwise.reason + ")");
 }
 
+// Why a registered pair did not place its views: the cycle check or the pose graph.
+const char* graphRefusal(const ReconstructionEdge& e) {
+  if (e.cycle_inconsistent) return "failed every triangle of views through it (cycle check)";
+  return "contradicted the other pairs (pose graph)";
+}
+
 // Why the views of group g (not the model's) were left out: the pairs tried between them and
-// the model, rejected by their verdict or by the pose graph.
+// the model, rejected by their verdict, the cycle check or the pose graph.
 std::string whyLeftOut(const Reconstruction& rec, int g) {
   std::vector<bool> in_group(rec.registered.size(), false);
   for (int v : rec.components[size_t(g)]) in_group[size_t(v)] = true;
@@ -32,12 +38,12 @@ std::string whyLeftOut(const Reconstruction& rec, int g) {
     return (a && rec.registered[size_t(e.edge.target)]) || (b && rec.registered[size_t(e.edge.source)]);
   };
   std::string why = "no kept pair with the model's views";
-  std::vector<std::string> tried;
+  std::vector<std::string> tried;  // the pairs that were in the graph first: they nearly placed the group
+  for (const auto& e : rec.edges)
+    if (across(e) && !e.kept)
+      tried.push_back(std::to_string(e.edge.source) + " -> " + std::to_string(e.edge.target) + " " + graphRefusal(e));
   for (const auto& e : rec.rejected)
     if (across(e)) tried.push_back(pairText(e));
-  for (const auto& e : rec.edges)
-    if (across(e) && !e.kept) tried.push_back(std::to_string(e.edge.source) + " -> " + std::to_string(e.edge.target) +
-                                              " contradicted the other pairs (pose graph)");
   if (tried.empty()) return why + "; none was tried (no view of the model looked the same way)";
   why += ": ";
   for (size_t i = 0; i < tried.size() && i < 2; ++i) why += (i ? "; " : "") + tried[i];

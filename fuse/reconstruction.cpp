@@ -315,6 +315,7 @@ Reconstruction reconstructScan(const Scan& scan, const ReconstructionOptions& o,
   std::vector<bool> sweepable;
   for (const auto& v : views) sweepable.push_back(sweeps && v.up && v.axis_point);
   registerLoopClosures(sr, loopClosureCandidates(odometry, sweepable, o.loop_closures), progress);
+  if (!ps.turntable && !scan.hasKnownPoses()) checkScanTurns(o.scan_turns, rec);
   addGivenEdges(in, rec);
   clock.lap("loop closures");
 

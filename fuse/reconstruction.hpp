@@ -15,6 +15,7 @@
 #include "fuse/loop_closures.hpp"
 #include "fuse/multiview_refinement.hpp"
 #include "fuse/plant_frame.hpp"
+#include "fuse/scan_turn_check.hpp"
 #include "fuse/plant_isolation.hpp"
 #include "fuse/pose_graph.hpp"
 #include "fuse/tsdf_volume.hpp"
@@ -72,6 +73,9 @@ struct ReconstructionOptions {
   // Bench fuse, 2x noise: F@5mm 0.922 -> 0.941 (ceiling 0.947). Orbit scans; a turntable's
   // camera does not move against its floor.
   bool floor_constraints = true;
+  // After the pairs, their turn figures taken together (fuse/scan_turn_check.hpp): a scan whose
+  // pairs mostly leave the turn free keeps no pair near the line. Orbit scans.
+  ScanTurnCheckOptions scan_turns;
   // Before the pose graph, every triangle of views: an edge its triangles contradict is left out.
   bool check_cycles = true;
   CycleCheckOptions cycle_check;

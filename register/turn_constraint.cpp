@@ -86,6 +86,14 @@ std::optional<double> turnSharpness(const PointCloud& source, const PointCloud& 
   return 1.0 - double(turned) / double(at);
 }
 
+void markTurnUnconstrained(RegistrationResult& r, const std::string& why) {
+  if (r.verdict == Verdict::Failed) return;
+  if (r.verdict == Verdict::Ok) r.cause = VerdictReason::TurnUnconstrained, r.reason = why;
+  else r.reason += "; " + why;
+  r.verdict = Verdict::Uncertain;
+  r.doubts.push_back(VerdictReason::TurnUnconstrained);
+}
+
 void checkTurnConstraint(const PointCloud& source, const PointCloud& target, const Eigen::Vector3d& up,
                          const std::optional<Eigen::Vector3d>& plant_axis_point, const QualityOptions& o, RegistrationResult& r) {
   r.turn_sharpness = turnSharpness(source, target, r.T_target_source, up, o, plant_axis_point, o.min_turn_sharpness);
@@ -95,10 +103,7 @@ void checkTurnConstraint(const PointCloud& source, const PointCloud& target, con
                 "the turn about the vertical axis is barely constrained (sharpness %.2f: the overlap is round about it, "
                 "a pot or a stem)",
                 *r.turn_sharpness);
-  if (r.verdict == Verdict::Ok) r.cause = VerdictReason::TurnUnconstrained, r.reason = buf;
-  else r.reason += std::string("; ") + buf;
-  r.verdict = Verdict::Uncertain;
-  r.doubts.push_back(VerdictReason::TurnUnconstrained);
+  markTurnUnconstrained(r, buf);
 }
 
 }  // namespace plantrec

@@ -7,6 +7,7 @@
 
 #include <Eigen/Geometry>
 #include <optional>
+#include <string>
 
 #include "capture/point_cloud.hpp"
 #include "register/alignment_quality.hpp"
@@ -26,6 +27,9 @@ std::optional<double> turnSharpness(const PointCloud& source, const PointCloud& 
                                      const Eigen::Vector3d& up_in_target, const QualityOptions& options,
                                      const std::optional<Eigen::Vector3d>& plant_axis_point = std::nullopt,
                                      double stop_below = -1e9);
+
+// Makes a result that is not failed uncertain (TurnUnconstrained), `why` its reason.
+void markTurnUnconstrained(RegistrationResult& r, const std::string& why);
 
 // Sets r.turn_sharpness; a result that is not failed becomes uncertain (TurnUnconstrained)
 // when it is below options.min_turn_sharpness.

@@ -206,7 +206,7 @@ std::string traitsSection(const json& t, const json& truth) {
     << traitRow("stem height, cm", "stem_height_m", numberAt(t, {"stem_height_m"}), 100, 1)
     << traitRow("leaf count", "leaf_count", numberAt(t, {"leaf_count"}), 1, 0, numberAt(g, {"leaf_count"}))
     << traitRow("leaf area, cm²", "leaf_area_m2", numberAt(t, {"leaf_area_m2"}), 1e4, 1, numberAt(g, {"total_leaf_area"}))
-    << traitRow("projected area (top view), cm²", "projected_area_m2", numberAt(t, {"projected_area_m2"}), 1e4, 1)
+    << traitRow("projected area (top view), cm²", "projected_area_m2", numberAt(t, {"projected_area_m2"}), 1e4, 1, numberAt(g, {"projected_area"}))
     << traitRow("convex hull volume, dm³", "convex_hull_volume_m3", numberAt(t, {"convex_hull_volume_m3"}), 1e3, 2) << "</table>\n";
   if (t.contains("leaves") && !t["leaves"].empty()) s << "<h3>Leaves</h3>\n" << leafTable(t["leaves"]);
   return s.str();

@@ -131,6 +131,7 @@ GeneratedPlant generateBroadleafPlant(const PlantSpecies& sp, uint64_t seed, dou
   }
   addPot(sp, detail, out.model);
   for (const auto& v : out.model.mesh.vertices) out.traits.height = std::max(out.traits.height, double(v.z()));
+  out.traits.projected_area = topViewArea(out.model);
   return out;
 }
 

@@ -196,6 +196,7 @@ GeneratedPlant generatePlant(const PlantSpecies& sp, uint64_t seed, double detai
     addLeaf(stalk, first + i, i, grassLeaf(sp, rng, i, leaves, azimuth0, twist_sign), detail, sides, out);
   addPot(sp, detail, out.model);
   for (const auto& v : out.model.mesh.vertices) out.traits.height = std::max(out.traits.height, double(v.z()));
+  out.traits.projected_area = topViewArea(out.model);
   return out;
 }
 

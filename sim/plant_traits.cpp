@@ -2,6 +2,8 @@
 #include "capture/input_error.hpp"
 
 #include <nlohmann/json.hpp>
+#include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 #include "capture/atomic_file.hpp"
@@ -14,6 +16,57 @@ double PlantTraits::totalLeafArea() const {
   return a;
 }
 
+namespace {
+
+bool isPlantPart(const SurfaceModel& model, size_t t) {
+  const int id = model.mesh.object_ids.empty() ? -1 : model.mesh.object_ids[t];
+  if (id < 0 || size_t(id) >= model.part_names.size()) return true;
+  const std::string& name = model.part_names[size_t(id)];
+  return name.rfind("pot", 0) != 0 && name.rfind("soil", 0) != 0;
+}
+
+// Marks the cells of `covered` (row-major over `box`, `cell` apart) whose centres lie in the
+// triangle's projection: the signs of the three edge functions agree (either winding).
+void rasteriseTriangle(const Eigen::Vector2d p[3], const Eigen::AlignedBox2d& box, double cell, int columns,
+                       std::vector<unsigned char>& covered) {
+  const double area2 = (p[1] - p[0]).x() * (p[2] - p[0]).y() - (p[1] - p[0]).y() * (p[2] - p[0]).x();
+  if (area2 == 0) return;
+  const double sign = area2 > 0 ? 1 : -1;
+  const Eigen::Vector2d lo = p[0].cwiseMin(p[1]).cwiseMin(p[2]), hi = p[0].cwiseMax(p[1]).cwiseMax(p[2]);
+  const int x0 = int(std::floor((lo.x() - box.min().x()) / cell)), x1 = int(std::floor((hi.x() - box.min().x()) / cell));
+  const int y0 = int(std::floor((lo.y() - box.min().y()) / cell)), y1 = int(std::floor((hi.y() - box.min().y()) / cell));
+  for (int y = std::max(0, y0); y <= y1; ++y)
+    for (int x = std::max(0, x0); x <= std::min(columns - 1, x1); ++x) {
+      const Eigen::Vector2d c = box.min() + cell * Eigen::Vector2d(x + 0.5, y + 0.5);
+      bool inside = true;
+      for (int k = 0; k < 3 && inside; ++k) {
+        const Eigen::Vector2d e = p[(k + 1) % 3] - p[k], d = c - p[k];
+        inside = sign * (e.x() * d.y() - e.y() * d.x()) >= 0;
+      }
+      if (inside) covered[size_t(y) * size_t(columns) + size_t(x)] = 1;
+    }
+}
+
+}  // namespace
+
+double topViewArea(const SurfaceModel& model, double cell) {
+  if (!(cell > 0)) throw std::invalid_argument("topViewArea: the cell must be positive");
+  Eigen::AlignedBox2d box;
+  for (size_t t = 0; t < model.mesh.triangles.size(); ++t)
+    if (isPlantPart(model, t))
+      for (int k = 0; k < 3; ++k) box.extend(model.mesh.vertices[size_t(model.mesh.triangles[t][k])].head<2>().cast<double>());
+  if (box.isEmpty()) return 0;
+  const int columns = int(std::ceil(box.sizes().x() / cell)) + 1, rows = int(std::ceil(box.sizes().y() / cell)) + 1;
+  std::vector<unsigned char> covered(size_t(columns) * size_t(rows), 0);
+  for (size_t t = 0; t < model.mesh.triangles.size(); ++t) {
+    if (!isPlantPart(model, t)) continue;
+    Eigen::Vector2d p[3];
+    for (int k = 0; k < 3; ++k) p[k] = model.mesh.vertices[size_t(model.mesh.triangles[t][k])].head<2>().cast<double>();
+    rasteriseTriangle(p, box, cell, columns, covered);
+  }
+  return double(std::count(covered.begin(), covered.end(), 1)) * cell * cell;
+}
+
 void writeTraitsJson(const std::filesystem::path& path, const PlantTraits& t) {
   nlohmann::json j;
   j["species"] = t.species;
@@ -24,6 +77,7 @@ void writeTraitsJson(const std::filesystem::path& path, const PlantTraits& t) {
   j["internode_length"] = t.internode_length;
   j["leaf_count"] = t.leaves.size();
   j["total_leaf_area"] = t.totalLeafArea();
+  j["projected_area"] = t.projected_area;
   auto& leaves = j["leaves"] = nlohmann::json::array();
   for (const auto& l : t.leaves)
     leaves.push_back({{"length", l.length},
@@ -44,6 +98,7 @@ PlantTraits readTraitsJson(const std::filesystem::path& path) {
     t.height = j.at("height").get<double>();
     t.stalk_diameter = j.at("stalk_diameter").get<std::vector<double>>();
     t.internode_length = j.at("internode_length").get<std::vector<double>>();
+    t.projected_area = j.value("projected_area", 0.0);  // 0: not known (files written before it was)
     for (const auto& l : j.at("leaves"))
       t.leaves.push_back({l.at("length").get<double>(), l.at("width").get<double>(), l.at("area").get<double>(),
                           l.value("insertion_height", 0.0), l.value("azimuth_deg", 0.0), l.value("inclination_deg", 0.0)});

@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "capture/surface_model.hpp"
+
 namespace plantrec {
 
 struct LeafTraits {
@@ -23,8 +25,14 @@ struct PlantTraits {
   std::vector<double> stalk_diameter;    // per internode, at its middle, m
   std::vector<double> internode_length;  // m
   std::vector<LeafTraits> leaves;
+  double projected_area = 0;  // the plant (not pot, not soil) seen from above, m² (topViewArea)
   double totalLeafArea() const;
 };
+
+// The area the plant's parts cover seen from straight above: the union of their triangles
+// projected onto the ground, rasterised at cell centres `cell` apart (a cell counts when its
+// centre is inside: unbiased at the edges). Parts named pot* and soil* are not the plant.
+double topViewArea(const SurfaceModel& model, double cell = 0.001);
 
 void writeTraitsJson(const std::filesystem::path& path, const PlantTraits& traits);
 PlantTraits readTraitsJson(const std::filesystem::path& path);

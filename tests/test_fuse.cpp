@@ -543,6 +543,43 @@ TEST(Reconstruction, ASmallPlantAmongBoxesRegistersOnWhatStandsNearIt) {
   EXPECT_LT(double(outside), 0.02 * double(rec.cloud.size())) << outside << " of " << rec.cloud.size() << " points away from the plant";
 }
 
+TEST(ScanTurnCheck, AScanWhosePairsMostlyLeaveTheTurnFreeRaisesTheLine) {
+  EXPECT_FALSE(freeTurnScanLine({0.21, 0.25, 0.6, 0.7, 0.8}).has_value()) << "the geometry fixes this scan's turns";
+  EXPECT_FALSE(freeTurnScanLine({0.18, 0.19, 0.22}).has_value()) << "too few pairs to say";
+  const auto line = freeTurnScanLine({0.16, 0.18, 0.19, 0.21, 0.24, 0.6});
+  ASSERT_TRUE(line.has_value());
+  EXPECT_GT(*line, 0.24);
+}
+
+TEST(Reconstruction, ASmallBroadleafLookedDownOnRegistersNoViewWrongly) {
+  // A 30 cm pepper in an open daylight greenhouse from 1.3 m up, 0.8 m out: its flat leaves seen
+  // from above turn onto themselves, and its pairs' turn sharpness sits round the pair line
+  // (0.16-0.24). Measured without the scan-level check: 10 of 12 views registered, all 10 off
+  // by more than 1 deg / 5 mm (the worst 1.5 deg / 17 mm).
+  test::TempDir dir("fuse-pepper-from-above");
+  const auto plant = generatePlant(plantSpecies("pepper"), 1);
+  ScanSimulationOptions o;
+  o.sensor.setAmbientPreset("daylight");
+  o.surroundings = Surroundings::Greenhouse;
+  o.seed = 1;
+  OrbitPlan p;
+  p.views_per_ring = 12;
+  p.ring_heights = {1.3};
+  p.radius = 0.8;
+  p.look_at = Eigen::Vector3d(0, 0, 0.25);
+  o.orbit = p;
+  const Scan scan = simulateScan(plant.model, &plant.traits, o, dir.path() / "scan");
+  const auto truth = truthOf(scan);
+  const Reconstruction rec = reconstructScan(scan, ReconstructionOptions{});
+  const auto ev = trajectoryError(rec.T_world_cam, truth, rec.registered);
+  for (const PoseError& e : ev.per_view) {
+    EXPECT_LT(e.rotation_deg, 1.0);
+    EXPECT_LT(e.translation_mm, 5.0);
+  }
+  EXPECT_TRUE(std::any_of(rec.warnings.begin(), rec.warnings.end(),
+                          [](const std::string& w) { return w.find("barely constrained in this scan") != std::string::npos; }));
+}
+
 TEST(Reconstruction, APlantThatTurnsAgainstItsSurroundingsIsRegisteredOnItsOwn) {
   // A turntable scan read as an orbit (the static room stays, the plant turns): at a pose that
   // fits the room, the plants' own assessment tells that the plant moved against what stood near

@@ -37,6 +37,31 @@ TEST(PlantGenerator, SugarcaneHasTheStructureItsTraitsDescribe) {
   EXPECT_NEAR(p.model.mesh.bounds().max().z(), t.height, 1e-6);
 }
 
+TEST(PlantTraits, TheTopViewAreaIsThePlantsShadowFromAbove) {
+  // A 10 cm square tilted 60° (shadow 0.005 m²), a second square half over it (adds 0.0025 m²
+  // of its 0.005), and a pot part under both that is not the plant.
+  auto square = [](double x0, double tilt_deg) {
+    TriangleMesh m;
+    const double c = 0.1 * std::cos(tilt_deg * M_PI / 180), s = 0.1 * std::sin(tilt_deg * M_PI / 180);
+    m.vertices = {{float(x0), 0, 0}, {float(x0 + 0.1), 0, 0}, {float(x0 + 0.1), float(c), float(s)}, {float(x0), float(c), float(s)}};
+    m.triangles = {{0, 1, 2}, {0, 3, 2}};  // either winding
+    return m;
+  };
+  SurfaceModel model;
+  model.addPart("leaf_00", square(0, 60), {});
+  TriangleMesh flat = square(0.05, 0);
+  for (auto& v : flat.vertices) v.y() *= 0.5f, v.z() = 0.2f;
+  model.addPart("leaf_01", flat, {});
+  TriangleMesh pot = square(-0.5, 0);
+  for (auto& v : pot.vertices) v *= 10.0f;
+  model.addPart("pot", pot, {});
+  EXPECT_NEAR(topViewArea(model), 0.005 + 0.0025, 2e-4);
+  // The generator writes it: a sugarcane's leaves, mostly rising, shade less than their area.
+  const GeneratedPlant plant = generatePlant(plantSpecies("sugarcane"), 1);
+  EXPECT_GT(plant.traits.projected_area, 0.1 * plant.traits.totalLeafArea());
+  EXPECT_LT(plant.traits.projected_area, plant.traits.totalLeafArea());
+}
+
 TEST(PlantGenerator, SameSeedSamePlantOtherSeedOtherPlant) {
   const auto a = generatePlant(plantSpecies("sugarcane"), 9), b = generatePlant(plantSpecies("sugarcane"), 9);
   const auto c = generatePlant(plantSpecies("sugarcane"), 10);

@@ -96,7 +96,7 @@ TEST(Traits, AConstructedPottedPlantMeasuresAsBuilt) {
   // Top view: the leaves' shadows (cos of their inclination) and the stem's disc.
   double projected = M_PI * kStemRadius * kStemRadius;
   for (const auto& l : kLeaves) projected += l.area() * std::cos(l.inclination_deg * M_PI / 180);
-  EXPECT_NEAR(m.projected_area_m2, projected, 0.15 * projected);
+  EXPECT_NEAR(m.projected_area_m2, projected, 0.05 * projected);
   EXPECT_GT(m.convex_hull_volume_m3, 0.0);
   // The box of the plant alone (stem and leaves, without the pot), z from the soil.
   PointCloud alone;
@@ -321,6 +321,9 @@ TEST(Traits, AGeneratedSugarcaneFromItsOwnMeshIsWithinTheTargets) {
   int within = 0;
   for (const auto& l : e.leaves) within += std::abs(l.length_error) < 0.05 * plant.traits.leaves[size_t(l.truth)].length;
   EXPECT_GE(within, e.true_leaf_count - 2) << "leaves within 5 % of their length";
+  // The top view of its narrow blades: a raster counting every crossed cell is 15-20 % over.
+  ASSERT_TRUE(e.projected_area_error.has_value());
+  EXPECT_LT(std::abs(*e.projected_area_error), 0.05 * plant.traits.projected_area);
 }
 
 TEST(Traits, BadModelsAreRefusedWithAReason) {

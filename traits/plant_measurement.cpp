@@ -44,14 +44,24 @@ double convexHullVolume(const PointCloud& c, const std::vector<size_t>& idx) {
   return volume;
 }
 
+// The top view rasterised into cells of side `cell`: a cell holding a point is covered. A raster
+// counts every cell the outline crosses as covered, though such a cell is covered by half on
+// average (a strip of width w covers w/c + 1 cells across, its two edge cells half each): the
+// cells with an empty 4-neighbour count half.
 double projectedArea(const PointCloud& c, const std::vector<size_t>& idx, double cell) {
   FlatHashIndex cells;
-  uint32_t n = 0;
+  std::vector<Eigen::Vector2i> keys;
   for (size_t i : idx) {
     const Eigen::Vector2i k = (c.points[i].head<2>().cast<double>() / cell).array().floor().cast<int>();
-    if (cells.insert(packVoxelKey(k.x(), k.y(), 0), n) == n) ++n;
+    if (cells.insert(packVoxelKey(k.x(), k.y(), 0), uint32_t(keys.size())) == keys.size()) keys.push_back(k);
   }
-  return double(n) * cell * cell;
+  const auto occupied = [&](int x, int y) { return cells.find(packVoxelKey(x, y, 0)) != FlatHashIndex::kNone; };
+  double covered = 0;
+  for (const Eigen::Vector2i& k : keys) {
+    const bool inner = occupied(k.x() + 1, k.y()) && occupied(k.x() - 1, k.y()) && occupied(k.x(), k.y() + 1) && occupied(k.x(), k.y() - 1);
+    covered += inner ? 1.0 : 0.5;
+  }
+  return covered * cell * cell;
 }
 
 }  // namespace
