@@ -1,8 +1,8 @@
 // After all pairs are registered, the scan's turn figures taken together. A pair's turn
 // sharpness (register/turn_constraint.hpp) is judged against a line that suits scans whose
-// geometry fixes the turn about the plant's vertical: there right pairs measure 0.35 and more,
-// and the few near the line are right too. A scan whose pairs mostly fall below the line — a
-// small broadleaf looked down on, its flat leaves turning onto themselves — shows that its
+// geometry fixes the turn about the plant's vertical: there most right pairs measure 0.35 and more,
+// and the few near the line are right too. A scan whose pairs mostly measure near or below the
+// line — a small broadleaf looked down on, its flat leaves turning onto themselves — shows that its
 // geometry does not fix the turn: its pairs just above the line are the upper tail of the same
 // free turn, not fixed ones, and are left out as the others are.
 #pragma once
