@@ -25,11 +25,13 @@ bool isPlantPart(const SurfaceModel& model, size_t t) {
   return name.rfind("pot", 0) != 0 && name.rfind("soil", 0) != 0;
 }
 
+double cross2(const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return a.x() * b.y() - a.y() * b.x(); }
+
 // Marks the cells of `covered` (row-major over `box`, `cell` apart) whose centres lie in the
 // triangle's projection: the signs of the three edge functions agree (either winding).
 void rasteriseTriangle(const Eigen::Vector2d p[3], const Eigen::AlignedBox2d& box, double cell, int columns,
                        std::vector<unsigned char>& covered) {
-  const double area2 = (p[1] - p[0]).x() * (p[2] - p[0]).y() - (p[1] - p[0]).y() * (p[2] - p[0]).x();
+  const double area2 = cross2(p[1] - p[0], p[2] - p[0]);
   if (area2 == 0) return;
   const double sign = area2 > 0 ? 1 : -1;
   const Eigen::Vector2d lo = p[0].cwiseMin(p[1]).cwiseMin(p[2]), hi = p[0].cwiseMax(p[1]).cwiseMax(p[2]);
@@ -39,10 +41,7 @@ void rasteriseTriangle(const Eigen::Vector2d p[3], const Eigen::AlignedBox2d& bo
     for (int x = std::max(0, x0); x <= std::min(columns - 1, x1); ++x) {
       const Eigen::Vector2d c = box.min() + cell * Eigen::Vector2d(x + 0.5, y + 0.5);
       bool inside = true;
-      for (int k = 0; k < 3 && inside; ++k) {
-        const Eigen::Vector2d e = p[(k + 1) % 3] - p[k], d = c - p[k];
-        inside = sign * (e.x() * d.y() - e.y() * d.x()) >= 0;
-      }
+      for (int k = 0; k < 3 && inside; ++k) inside = sign * cross2(p[(k + 1) % 3] - p[k], c - p[k]) >= 0;
       if (inside) covered[size_t(y) * size_t(columns) + size_t(x)] = 1;
     }
 }
