@@ -74,6 +74,7 @@ ReconstructionOptions reconstructionOptions(const BenchOptions& opt) {
   ReconstructionOptions o;
   if (opt.no_plant_axis_sweep) o.registration.gnc.plant_sweep_step_deg = 0;
   if (opt.no_wide_loop_closures) o.loop_closures.min_per_view = 0;
+  if (opt.no_corroboration_check) o.check_corroboration = false;
   return o;
 }
 
@@ -138,10 +139,11 @@ void benchCapture(const BenchOptions& opt) {
   cases.erase(std::remove_if(cases.begin(), cases.end(), [&](const CaptureCase& c) { return caseName(c).find(opt.filter) == std::string::npos; }),
               cases.end());
   const std::filesystem::path root = std::filesystem::temp_directory_path() / "plantrec-bench-capture";
-  std::printf("\n## Real-looking captures: daylight preset, one ring 0.85 m high (and a pepper's from 1.3 m), %d plant(s) per species%s%s"
+  std::printf("\n## Real-looking captures: daylight preset, one ring 0.85 m high (and a pepper's from 1.3 m), %d plant(s) per species%s%s%s"
               " (%d threads)\n\n", opt.plants,
               opt.no_plant_axis_sweep ? ", without the plant axis sweep" : "",
-              opt.no_wide_loop_closures ? ", without wide loop closures" : "", threads());
+              opt.no_wide_loop_closures ? ", without wide loop closures" : "",
+              opt.no_corroboration_check ? ", without the corroboration check" : "", threads());
   std::printf("| scan | views registered | registered views off > 1 deg / 5 mm | worst registered view | F@5mm cloud (ceiling) | time |\n");
   std::printf("|---|---|---|---|---|---|\n");
   PairTally tally[3];

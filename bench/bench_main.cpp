@@ -25,6 +25,8 @@ int main(int argc, char** argv) {
   app.add_flag("--no-plant-axis-sweep", opt.no_plant_axis_sweep, "capture: register without the sweep about the plant's axis (the comparison)");
   app.add_flag("--no-wide-loop-closures", opt.no_wide_loop_closures,
                "capture: loop closures between views that look alike only, no wide or cross-chain pairs (the comparison)");
+  app.add_flag("--no-corroboration-check", opt.no_corroboration_check,
+               "capture: let an uncertain pair no loop of views runs through place views (the comparison)");
   app.add_option("--threads", threads, "thread cap (0 = all cores)");
   CLI11_PARSE(app, argc, argv);
   if (threads > 0) omp_set_num_threads(threads);

@@ -21,6 +21,7 @@ struct BenchOptions {
   bool list_pairs = false;           // capture: every wrong or flagged pair, beside the figures of its true pose
   bool no_plant_axis_sweep = false;  // capture: gnc-icp without it (GncIcpSettings::plant_sweep_step_deg = 0), to compare
   bool no_wide_loop_closures = false;  // capture: loop closures within the near angle only (LoopClosureOptions::min_per_view = 0)
+  bool no_corroboration_check = false;  // capture: ReconstructionOptions::check_corroboration = false
 };
 
 struct Timing {

@@ -42,8 +42,17 @@ std::string whyLeftOut(const Reconstruction& rec, int g) {
   for (const auto& e : rec.edges)
     if (across(e) && !e.kept)
       tried.push_back(std::to_string(e.edge.source) + " -> " + std::to_string(e.edge.target) + " " + graphRefusal(e));
+  // A pair left out for want of a loop (fuse/uncorroborated_edges.hpp) may join two views of the
+  // group: it is the pair that would have placed it.
+  auto uncorroborated = [&](const ReconstructionEdge& e) {
+    const auto& d = e.pairwise.doubts;
+    return (in_group[size_t(e.edge.source)] || in_group[size_t(e.edge.target)]) &&
+           std::find(d.begin(), d.end(), VerdictReason::Uncorroborated) != d.end();
+  };
   for (const auto& e : rec.rejected)
-    if (across(e)) tried.push_back(pairText(e));
+    if (uncorroborated(e)) tried.push_back(pairText(e));
+  for (const auto& e : rec.rejected)
+    if (across(e) && !uncorroborated(e)) tried.push_back(pairText(e));
   if (tried.empty()) return why + "; none was tried (no view of the model looked the same way)";
   why += ": ";
   for (size_t i = 0; i < tried.size() && i < 2; ++i) why += (i ? "; " : "") + tried[i];

@@ -7,6 +7,7 @@
 #include "capture/input_error.hpp"
 #include "capture/parallel_for.hpp"
 #include "fuse/loop_closures.hpp"
+#include "fuse/uncorroborated_edges.hpp"
 #include "fuse/view_preparation.hpp"
 #include "capture/stage_clock.hpp"
 
@@ -325,6 +326,7 @@ Reconstruction reconstructScan(const Scan& scan, const ReconstructionOptions& o,
   if (o.floor_constraints && !ps.turntable)
     for (const auto& v : views) gi.floor_planes.push_back(v.floor);
   if (o.check_cycles) checkEdgeCycles(o, rec), clock.lap("cycle check");
+  if (o.check_corroboration && !scan.hasKnownPoses()) leaveOutUncorroboratedEdges(rec);
   std::vector<bool> unblamed;
   for (const auto& e : rec.edges) unblamed.push_back(!e.cycle_inconsistent);
   std::vector<Eigen::Isometry3d> T = joinChains(odometry, graphEdges(rec), unblamed);

@@ -79,6 +79,9 @@ struct ReconstructionOptions {
   // Before the pose graph, every triangle of views: an edge its triangles contradict is left out.
   bool check_cycles = true;
   CycleCheckOptions cycle_check;
+  // Then an uncertain pair no loop of views runs through places no view (fuse/uncorroborated_edges.hpp).
+  // Orbit and turntable scans; with known poses the poses corroborate.
+  bool check_corroboration = true;
   PoseGraphOptions pose_graph;  // the solver, its pruning, the floor's weights
   // After the pose graph, each view against the overlapping others (fuse/view_consistency.hpp):
   // a view they contradict is left out and the graph solved again without its edges. Orbit scans

@@ -27,6 +27,9 @@ nlohmann::json edgesJson(const std::vector<ReconstructionEdge>& list, EdgeList w
     }
     if (e.origin == EdgeOrigin::Registered) {
       ej["cause"] = verdictReasonName(e.pairwise.cause);
+      auto doubts = nlohmann::json::array();
+      for (VerdictReason d : e.pairwise.doubts) doubts.push_back(verdictReasonName(d));
+      ej["doubts"] = doubts;
       ej["reason"] = e.pairwise.reason;
       ej["rotation_deg"] = Eigen::AngleAxisd(e.pairwise.T_target_source.rotation()).angle() * 180 / M_PI;
       ej["inlier_ratio"] = e.pairwise.inlier_ratio;

@@ -30,6 +30,7 @@ const char* verdictReasonName(VerdictReason r) {
     case VerdictReason::WeaklyConstrained: return "weakly_constrained";
     case VerdictReason::SomeFreeSpaceViolation: return "some_free_space_violation";
     case VerdictReason::TurnUnconstrained: return "turn_unconstrained";
+    case VerdictReason::Uncorroborated: return "uncorroborated";
   }
   return "?";
 }

@@ -33,6 +33,7 @@ enum class VerdictReason {
   WeaklyConstrained,
   SomeFreeSpaceViolation,
   TurnUnconstrained,      // the turn about the vertical is free (register/turn_constraint.hpp)
+  Uncorroborated,         // uncertain, and no loop of views confirms it (fuse/uncorroborated_edges.hpp)
 };
 // A short stable name (report.json): "low_inlier_ratio", ...
 const char* verdictReasonName(VerdictReason r);

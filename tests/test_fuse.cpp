@@ -20,6 +20,7 @@
 #include "fuse/pose_graph.hpp"
 #include "fuse/reconstruction.hpp"
 #include "fuse/tsdf_volume.hpp"
+#include "fuse/uncorroborated_edges.hpp"
 #include "fuse/view_consistency.hpp"
 #include "fuse/view_preparation.hpp"
 #include "capture/view_preprocessing.hpp"
@@ -578,6 +579,68 @@ TEST(Reconstruction, ASmallBroadleafLookedDownOnRegistersNoViewWrongly) {
   }
   EXPECT_TRUE(std::any_of(rec.warnings.begin(), rec.warnings.end(),
                           [](const std::string& w) { return w.find("barely constrained in this scan") != std::string::npos; }));
+}
+
+TEST(UncorroboratedEdges, TheBridgesAreTheEdgesNoOtherPathJoins) {
+  // 0 - 1 - 2, then the triangle 2 - 3 - 4, and 5 - 6 twice (two edges between the same views).
+  const std::vector<bool> b = bridgeEdges({{1, 0}, {2, 1}, {3, 2}, {4, 3}, {4, 2}, {6, 5}, {5, 6}});
+  EXPECT_EQ(b, (std::vector<bool>{true, true, false, false, false, true, true}));
+}
+
+TEST(UncorroboratedEdges, AnUncertainPairNoLoopRunsThroughPlacesNoView) {
+  auto edge = [](int s, int t, Verdict v, EdgeOrigin origin = EdgeOrigin::Registered) {
+    ReconstructionEdge e;
+    e.edge.source = s, e.edge.target = t, e.origin = origin, e.pairwise.verdict = v;
+    return e;
+  };
+  Reconstruction rec;
+  // A triangle of uncertain pairs 0-1-2 (they confirm one another); view 3 hangs on an ok pair,
+  // view 4 on an uncertain one, view 5 on a given one, view 6 on an uncertain one whose loop
+  // through view 7 runs over an edge the cycle check blamed.
+  rec.edges = {edge(1, 0, Verdict::Uncertain), edge(2, 1, Verdict::Uncertain), edge(2, 0, Verdict::Uncertain),
+               edge(3, 2, Verdict::Ok),        edge(4, 3, Verdict::Uncertain), edge(5, 4, Verdict::Uncertain, EdgeOrigin::Given),
+               edge(6, 0, Verdict::Uncertain), edge(7, 6, Verdict::Ok),        edge(7, 0, Verdict::Ok)};
+  rec.edges.back().cycle_inconsistent = true;
+  EXPECT_EQ(leaveOutUncorroboratedEdges(rec), 2);
+  ASSERT_EQ(rec.rejected.size(), 2u);
+  EXPECT_EQ(std::pair(rec.rejected[0].edge.source, rec.rejected[0].edge.target), std::pair(4, 3));
+  EXPECT_EQ(std::pair(rec.rejected[1].edge.source, rec.rejected[1].edge.target), std::pair(6, 0));
+  for (const auto& e : rec.rejected) {
+    const auto& d = e.pairwise.doubts;
+    EXPECT_NE(std::find(d.begin(), d.end(), VerdictReason::Uncorroborated), d.end());
+  }
+  EXPECT_EQ(rec.edges.size(), 7u);
+  ASSERT_EQ(rec.warnings.size(), 1u);
+  EXPECT_NE(rec.warnings[0].find("4 -> 3, 6 -> 0"), std::string::npos) << rec.warnings[0];
+}
+
+TEST(Reconstruction, FourViewsOfASmallBroadleafInDaylightCallNoWrongViewRegistered) {
+  // A 30 cm pepper in the open daylight greenhouse, 4 views 90 deg apart: its loop closures leave
+  // the turn free, and each view hangs on one uncertain neighbouring pair. Measured without the
+  // check: 3 views registered, two 0.53 deg / 6.9 mm off (the pair 3 -> 2 0.51 deg / 15 mm).
+  test::TempDir dir("fuse-pepper-4");
+  const auto plant = generatePlant(plantSpecies("pepper"), 1);
+  ScanSimulationOptions o;
+  o.sensor.setAmbientPreset("daylight");
+  o.surroundings = Surroundings::Greenhouse;
+  o.seed = 1;
+  OrbitPlan p;
+  p.views_per_ring = 4;
+  p.ring_heights = {0.85};
+  p.radius = 1.1;
+  p.look_at = Eigen::Vector3d(0, 0, 0.3);
+  o.orbit = p;
+  const Scan scan = simulateScan(plant.model, &plant.traits, o, dir.path() / "scan");
+  const auto truth = truthOf(scan);
+  for (const bool check : {true, false}) {
+    ReconstructionOptions ro;
+    ro.check_corroboration = check;
+    const Reconstruction rec = reconstructScan(scan, ro);
+    const auto ev = trajectoryError(rec.T_world_cam, truth, rec.registered);
+    const bool any_off = std::any_of(ev.per_view.begin(), ev.per_view.end(),
+                                     [](const PoseError& e) { return e.rotation_deg > 1.0 || e.translation_mm > 5.0; });
+    EXPECT_EQ(any_off, !check) << (check ? "a registered view is off" : "without the check no view is off: the test shows nothing");
+  }
 }
 
 TEST(Reconstruction, APlantThatTurnsAgainstItsSurroundingsIsRegisteredOnItsOwn) {
