@@ -45,9 +45,7 @@ std::string whyLeftOut(const Reconstruction& rec, int g) {
   // A pair left out for want of a loop (fuse/uncorroborated_edges.hpp) may join two views of the
   // group: it is the pair that would have placed it.
   auto uncorroborated = [&](const ReconstructionEdge& e) {
-    const auto& d = e.pairwise.doubts;
-    return (in_group[size_t(e.edge.source)] || in_group[size_t(e.edge.target)]) &&
-           std::find(d.begin(), d.end(), VerdictReason::Uncorroborated) != d.end();
+    return (in_group[size_t(e.edge.source)] || in_group[size_t(e.edge.target)]) && e.pairwise.hasDoubt(VerdictReason::Uncorroborated);
   };
   for (const auto& e : rec.rejected)
     if (uncorroborated(e)) tried.push_back(pairText(e));
@@ -97,8 +95,7 @@ CaptureDiagnosis diagnoseCapture(const Reconstruction& rec, int mesh_min_views, 
   for (int i = 1; i < int(rec.registered.size()); ++i)
     if (const ReconstructionEdge* e = neighbourPair(rec, i)) {
       ++neighbour_pairs;
-      const auto& doubts = e->pairwise.doubts;
-      if (std::find(doubts.begin(), doubts.end(), VerdictReason::TurnUnconstrained) != doubts.end()) {
+      if (e->pairwise.hasDoubt(VerdictReason::TurnUnconstrained)) {
         ++turn_free;
         continue;
       }

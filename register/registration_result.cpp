@@ -1,5 +1,7 @@
 #include "register/registration_result.hpp"
 
+#include <algorithm>
+
 namespace plantrec {
 
 const char* verdictName(Verdict v) {
@@ -52,5 +54,7 @@ double RegistrationResult::totalSeconds() const {
   for (const auto& t : times) s += t.seconds;
   return s;
 }
+
+bool RegistrationResult::hasDoubt(VerdictReason d) const { return std::find(doubts.begin(), doubts.end(), d) != doubts.end(); }
 
 }  // namespace plantrec

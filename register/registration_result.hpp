@@ -81,6 +81,7 @@ struct RegistrationResult {
   std::optional<HypothesisSource> hypothesis;
   std::vector<StageTime> times;
   double totalSeconds() const;
+  bool hasDoubt(VerdictReason d) const;  // among `doubts`
 };
 
 }  // namespace plantrec

@@ -552,24 +552,34 @@ TEST(ScanTurnCheck, AScanWhosePairsMostlyLeaveTheTurnFreeRaisesTheLine) {
   EXPECT_GT(*line, 0.24);
 }
 
-TEST(Reconstruction, ASmallBroadleafLookedDownOnRegistersNoViewWrongly) {
-  // A 30 cm pepper in an open daylight greenhouse from 1.3 m up, 0.8 m out: its flat leaves seen
-  // from above turn onto themselves, and its pairs' turn sharpness sits round the pair line
-  // (0.16-0.24). Measured without the scan-level check: 10 of 12 views registered, all 10 off
-  // by more than 1 deg / 5 mm (the worst 1.5 deg / 17 mm).
-  test::TempDir dir("fuse-pepper-from-above");
+namespace {
+
+// Pepper seed 1 alone in the open daylight greenhouse (sensor seed 1), one ring of `views`
+// at `height`, `radius` out, aimed at `look_at` (m).
+Scan greenhousePepperScan(const fs::path& dir, int views, double height, double radius, double look_at) {
   const auto plant = generatePlant(plantSpecies("pepper"), 1);
   ScanSimulationOptions o;
   o.sensor.setAmbientPreset("daylight");
   o.surroundings = Surroundings::Greenhouse;
   o.seed = 1;
   OrbitPlan p;
-  p.views_per_ring = 12;
-  p.ring_heights = {1.3};
-  p.radius = 0.8;
-  p.look_at = Eigen::Vector3d(0, 0, 0.25);
+  p.views_per_ring = views;
+  p.ring_heights = {height};
+  p.radius = radius;
+  p.look_at = Eigen::Vector3d(0, 0, look_at);
   o.orbit = p;
-  const Scan scan = simulateScan(plant.model, &plant.traits, o, dir.path() / "scan");
+  return simulateScan(plant.model, &plant.traits, o, dir);
+}
+
+}  // namespace
+
+TEST(Reconstruction, ASmallBroadleafLookedDownOnRegistersNoViewWrongly) {
+  // A 30 cm pepper in an open daylight greenhouse from 1.3 m up, 0.8 m out: its flat leaves seen
+  // from above turn onto themselves, and its pairs' turn sharpness sits round the pair line
+  // (0.16-0.24). Measured without the scan-level check: 10 of 12 views registered, all 10 off
+  // by more than 1 deg / 5 mm (the worst 1.5 deg / 17 mm).
+  test::TempDir dir("fuse-pepper-from-above");
+  const Scan scan = greenhousePepperScan(dir.path() / "scan", 12, 1.3, 0.8, 0.25);
   const auto truth = truthOf(scan);
   const Reconstruction rec = reconstructScan(scan, ReconstructionOptions{});
   const auto ev = trajectoryError(rec.T_world_cam, truth, rec.registered);
@@ -605,10 +615,7 @@ TEST(UncorroboratedEdges, AnUncertainPairNoLoopRunsThroughPlacesNoView) {
   ASSERT_EQ(rec.rejected.size(), 2u);
   EXPECT_EQ(std::pair(rec.rejected[0].edge.source, rec.rejected[0].edge.target), std::pair(4, 3));
   EXPECT_EQ(std::pair(rec.rejected[1].edge.source, rec.rejected[1].edge.target), std::pair(6, 0));
-  for (const auto& e : rec.rejected) {
-    const auto& d = e.pairwise.doubts;
-    EXPECT_NE(std::find(d.begin(), d.end(), VerdictReason::Uncorroborated), d.end());
-  }
+  for (const auto& e : rec.rejected) EXPECT_TRUE(e.pairwise.hasDoubt(VerdictReason::Uncorroborated));
   EXPECT_EQ(rec.edges.size(), 7u);
   ASSERT_EQ(rec.warnings.size(), 1u);
   EXPECT_NE(rec.warnings[0].find("4 -> 3, 6 -> 0"), std::string::npos) << rec.warnings[0];
@@ -619,18 +626,7 @@ TEST(Reconstruction, FourViewsOfASmallBroadleafInDaylightCallNoWrongViewRegister
   // the turn free, and each view hangs on one uncertain neighbouring pair. Measured without the
   // check: 3 views registered, two 0.53 deg / 6.9 mm off (the pair 3 -> 2 0.51 deg / 15 mm).
   test::TempDir dir("fuse-pepper-4");
-  const auto plant = generatePlant(plantSpecies("pepper"), 1);
-  ScanSimulationOptions o;
-  o.sensor.setAmbientPreset("daylight");
-  o.surroundings = Surroundings::Greenhouse;
-  o.seed = 1;
-  OrbitPlan p;
-  p.views_per_ring = 4;
-  p.ring_heights = {0.85};
-  p.radius = 1.1;
-  p.look_at = Eigen::Vector3d(0, 0, 0.3);
-  o.orbit = p;
-  const Scan scan = simulateScan(plant.model, &plant.traits, o, dir.path() / "scan");
+  const Scan scan = greenhousePepperScan(dir.path() / "scan", 4, 0.85, 1.1, 0.3);
   const auto truth = truthOf(scan);
   for (const bool check : {true, false}) {
     ReconstructionOptions ro;
