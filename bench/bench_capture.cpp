@@ -119,12 +119,15 @@ void printReconstruction(const CaptureCase& c, uint64_t seed, const GeneratedPla
   int off = 0;  // per_view holds the registered views only
   for (const PoseError& p : ev.trajectory.per_view) off += p.rotation_deg > kRightDeg || p.translation_mm > kRightMm;
   const bool measured = registered >= 2;
-  char worst[64] = "-";
-  if (measured) std::snprintf(worst, sizeof worst, "%.2f deg, %.1f mm", ev.trajectory.max_rotation_deg, ev.trajectory.max_translation_mm);
+  char worst[64] = "-", on_plant[32] = "-";
+  if (measured) {
+    std::snprintf(worst, sizeof worst, "%.2f deg, %.1f mm", ev.trajectory.max_rotation_deg, ev.trajectory.max_translation_mm);
+    std::snprintf(on_plant, sizeof on_plant, "%.1f mm", ev.maxSurfaceDisplacementMm());
+  }
   std::string label = caseName(c);
   label.insert(label.find(','), " " + std::to_string(seed));
-  std::printf("| %s | %d/%zu | %s | %s | %.3f (%.3f) | %.1f s |\n", label.c_str(), registered, scan.frames.size(),
-              measured ? std::to_string(off).c_str() : "-", worst, ev.cloud->scores[0].f, cev.cloud->scores[0].f, seconds);
+  std::printf("| %s | %d/%zu | %s | %s | %s | %.3f (%.3f) | %.1f s |\n", label.c_str(), registered, scan.frames.size(),
+              measured ? std::to_string(off).c_str() : "-", worst, on_plant, ev.cloud->scores[0].f, cev.cloud->scores[0].f, seconds);
 }
 
 }  // namespace
@@ -144,8 +147,8 @@ void benchCapture(const BenchOptions& opt) {
               opt.no_plant_axis_sweep ? ", without the plant axis sweep" : "",
               opt.no_wide_loop_closures ? ", without wide loop closures" : "",
               opt.no_corroboration_check ? ", without the corroboration check" : "", threads());
-  std::printf("| scan | views registered | registered views off > 1 deg / 5 mm | worst registered view | F@5mm cloud (ceiling) | time |\n");
-  std::printf("|---|---|---|---|---|---|\n");
+  std::printf("| scan | views registered | registered views off > 1 deg / 5 mm | worst registered view | worst view on the plant (RMS) | F@5mm cloud (ceiling) | time |\n");
+  std::printf("|---|---|---|---|---|---|---|\n");
   PairTally tally[3];
   const ReconstructionOptions o = reconstructionOptions(opt);
   for (const CaptureCase& c : cases)

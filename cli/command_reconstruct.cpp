@@ -55,15 +55,23 @@ void printModel(const char* name, const ModelError& m) {
   std::printf("\n");
 }
 
+// What the worst view's pose error does to the true surface (RMS), when there is one.
+std::string surfaceText(const ReconstructionEvaluation& e) {
+  if (e.surface_displacement_mm.empty()) return "";
+  char b[96];
+  std::snprintf(b, sizeof b, "; on the true surface the worst view is %.2f mm off (RMS)", e.maxSurfaceDisplacementMm());
+  return b;
+}
+
 void printEvaluation(const ReconstructionEvaluation& e) {
   // One registered view is its own alignment: no error to report.
   if (e.trajectory.per_view.size() < 2)
     std::printf("ground truth\n  trajectory     %zu registered view(s): too few to measure a trajectory error\n",
                 e.trajectory.per_view.size());
   else
-    std::printf("ground truth\n  trajectory     ATE %.2f mm over %zu views, worst view %.3f deg / %.2f mm\n",
+    std::printf("ground truth\n  trajectory     ATE %.2f mm over %zu views, worst view %.3f deg / %.2f mm%s\n",
                 e.trajectory.ate_rmse_mm, e.trajectory.per_view.size(), e.trajectory.max_rotation_deg,
-                e.trajectory.max_translation_mm);
+                e.trajectory.max_translation_mm, surfaceText(e).c_str());
   if (!e.mesh && !e.cloud) std::printf("  model          no ground-truth surface (mesh.ply or mesh.glb): trajectory only\n");
   if (e.mesh) printModel("mesh", *e.mesh);
   if (e.cloud) printModel("cloud", *e.cloud);

@@ -40,4 +40,16 @@ TrajectoryError trajectoryError(const std::vector<Eigen::Isometry3d>& est, const
   return out;
 }
 
+std::vector<double> surfaceDisplacementMm(const std::vector<Eigen::Isometry3d>& est, const std::vector<Eigen::Isometry3d>& truth,
+                                          const TrajectoryError& error, const std::vector<Eigen::Vector3f>& points) {
+  std::vector<double> out;
+  for (int v : error.views) {
+    const Eigen::Isometry3d moved = error.T_truth_estimate * est[size_t(v)] * truth[size_t(v)].inverse();
+    double se = 0;
+    for (const auto& p : points) se += (moved * p.cast<double>() - p.cast<double>()).squaredNorm();
+    out.push_back(points.empty() ? 0.0 : 1000 * std::sqrt(se / double(points.size())));
+  }
+  return out;
+}
+
 }  // namespace plantrec

@@ -22,4 +22,12 @@ struct TrajectoryError {
 TrajectoryError trajectoryError(const std::vector<Eigen::Isometry3d>& estimate, const std::vector<Eigen::Isometry3d>& truth,
                                 const std::vector<bool>& use = {});
 
+// What each view's pose error does to the model: per view of `error.views`, the RMS distance (mm)
+// by which its aligned estimate moves `points` (in the truth's world: the true plant) from where its
+// true pose puts them, (T_truth_estimate · T_est) · T_true⁻¹ · p − p. A camera 1.1 m from a 30 cm
+// plant that is turned 0.5° about the plant is 10 mm off but moves the plant's points by about 1 mm.
+std::vector<double> surfaceDisplacementMm(const std::vector<Eigen::Isometry3d>& estimate,
+                                          const std::vector<Eigen::Isometry3d>& truth, const TrajectoryError& error,
+                                          const std::vector<Eigen::Vector3f>& points);
+
 }  // namespace plantrec

@@ -168,7 +168,10 @@ std::string evaluationSection(const json& r) {
   std::ostringstream s;
   s << "<h2>Against ground truth</h2>\n<p>Trajectory: ATE <b data-key=\"ate_rmse_mm\">" << html::number(t.value("ate_rmse_mm", NAN), 2)
     << "</b> mm over the registered views; worst view " << html::number(t.value("max_rotation_error_deg", NAN), 3) << "&deg; / "
-    << html::number(t.value("max_translation_error_mm", NAN), 2) << " mm.</p>\n";
+    << html::number(t.value("max_translation_error_mm", NAN), 2) << " mm";
+  if (t.contains("max_surface_displacement_mm"))
+    s << " (on the true surface " << html::number(t.value("max_surface_displacement_mm", NAN), 2) << " mm RMS: the camera's distance does not lever it)";
+  s << ".</p>\n";
   if (!e.contains("mesh") && !e.contains("cloud")) return s.str() + "<p>No true surface: the trajectory only.</p>\n";
   s << "<table><tr><th class=\"text\">model</th><th>F@5mm</th><th>ceiling F@5mm</th><th>Chamfer, mm</th><th>ceiling Chamfer, mm</th></tr>\n"
     << modelRow("mesh", e.value("mesh", json()), e.value("ceiling_mesh", json()))

@@ -591,6 +591,31 @@ TEST(Reconstruction, ASmallBroadleafLookedDownOnRegistersNoViewWrongly) {
                           [](const std::string& w) { return w.find("barely constrained in this scan") != std::string::npos; }));
 }
 
+TEST(TrajectoryError, AViewTurnedAboutTheSmallPlantMovesItsPointsLittle) {
+  // Two cameras 1.1 m from the plant's axis; the second's estimate turned 0.5 deg about the axis:
+  // its centre is 1.1 m * 0.5 deg = 9.6 mm off, the plant's points 0.1 m out move 0.87 mm.
+  auto camera = [](double yaw) {
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    T.translation() = T.linear() * Eigen::Vector3d(1.1, 0, 0.5);
+    return T;
+  };
+  const std::vector<Eigen::Isometry3d> truth{camera(0), camera(M_PI / 2)};
+  const std::vector<Eigen::Isometry3d> estimate{camera(0), camera(M_PI / 2 + 0.5 * M_PI / 180)};
+  const TrajectoryError e = trajectoryError(estimate, truth);
+  ASSERT_EQ(e.per_view.size(), 2u);
+  EXPECT_NEAR(e.per_view[1].translation_mm, 9.6, 0.1);
+  std::vector<Eigen::Vector3f> plant;
+  for (int k = 0; k < 36; ++k) {
+    const double a = k * M_PI / 18;
+    plant.emplace_back(float(0.1 * std::cos(a)), float(0.1 * std::sin(a)), 0.2f);
+  }
+  const std::vector<double> moved = surfaceDisplacementMm(estimate, truth, e, plant);
+  ASSERT_EQ(moved.size(), 2u);
+  EXPECT_NEAR(moved[0], 0.0, 1e-6);
+  EXPECT_NEAR(moved[1], 0.87, 0.02);
+}
+
 TEST(UncorroboratedEdges, TheBridgesAreTheEdgesNoOtherPathJoins) {
   // 0 - 1 - 2, then the triangle 2 - 3 - 4, and 5 - 6 twice (two edges between the same views).
   const std::vector<bool> b = bridgeEdges({{1, 0}, {2, 1}, {3, 2}, {4, 3}, {4, 2}, {6, 5}, {5, 6}});
