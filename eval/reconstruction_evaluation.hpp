@@ -14,7 +14,7 @@ namespace plantrec {
 struct ReconstructionEvaluation {
   TrajectoryError trajectory;
   // Per view of trajectory.views: the RMS distance its pose error moves the true surface by
-  // (surfaceDisplacementMm, on up to kSurfaceSamples of its vertices) — what the error does to the
+  // (surfaceDisplacementMm, on up to 20000 of its vertices, evenly spread) — what the error does to the
   // model, without the lever of the camera's distance. Empty without a true surface.
   std::vector<double> surface_displacement_mm;
   double maxSurfaceDisplacementMm() const;

@@ -170,7 +170,7 @@ std::string evaluationSection(const json& r) {
     << "</b> mm over the registered views; worst view " << html::number(t.value("max_rotation_error_deg", NAN), 3) << "&deg; / "
     << html::number(t.value("max_translation_error_mm", NAN), 2) << " mm";
   if (t.contains("max_surface_displacement_mm"))
-    s << " (on the true surface " << html::number(t.value("max_surface_displacement_mm", NAN), 2) << " mm RMS: the camera's distance does not lever it)";
+    s << "; it moves the true surface by " << html::number(t.value("max_surface_displacement_mm", NAN), 2) << " mm (RMS)";
   s << ".</p>\n";
   if (!e.contains("mesh") && !e.contains("cloud")) return s.str() + "<p>No true surface: the trajectory only.</p>\n";
   s << "<table><tr><th class=\"text\">model</th><th>F@5mm</th><th>ceiling F@5mm</th><th>Chamfer, mm</th><th>ceiling Chamfer, mm</th></tr>\n"
