@@ -287,6 +287,21 @@ void placeViews(const std::vector<Eigen::Isometry3d>& T, const PreparedScan& ps,
 
 }  // namespace
 
+int rejectEdges(Reconstruction& rec, const std::function<bool(size_t)>& pick, const std::function<void(ReconstructionEdge&)>& mark) {
+  std::vector<ReconstructionEdge> kept;
+  int moved = 0;
+  for (size_t e = 0; e < rec.edges.size(); ++e) {
+    if (!pick(e)) {
+      kept.push_back(std::move(rec.edges[e]));
+      continue;
+    }
+    mark(rec.edges[e]);
+    rec.rejected.push_back(std::move(rec.edges[e])), ++moved;
+  }
+  rec.edges = std::move(kept);
+  return moved;
+}
+
 Reconstruction reconstructScan(const Scan& scan, const ReconstructionOptions& o, const ReconstructionInputs& in) {
   const std::vector<Eigen::Isometry3d>* ceiling_poses = in.ceiling_poses ? &*in.ceiling_poses : nullptr;
   const size_t n = scan.frames.size();

@@ -159,6 +159,12 @@ struct Reconstruction {
   std::vector<std::string> warnings;
 };
 
+// The checks between the pairs and the pose graph (fuse/scan_turn_check, fuse/uncorroborated_edges)
+// leave edges out this way: the edges of `rec.edges` that `pick` selects (by index; it sees
+// rec.edges[index] before that edge moves) go, `mark`ed first, to the end of `rec.rejected` in
+// their order. Returns how many went.
+int rejectEdges(Reconstruction& rec, const std::function<bool(size_t)>& pick, const std::function<void(ReconstructionEdge&)>& mark);
+
 // What a reconstruction may be given besides its scan.
 struct ReconstructionInputs {
   std::vector<PoseGraphEdge> given_edges;  // added to the registered ones (EdgeOrigin::Given)

@@ -36,17 +36,13 @@ void checkScanTurns(const ScanTurnCheckOptions& o, Reconstruction& rec) {
                 "the turn about the vertical axis is barely constrained in this scan (its pairs' median sharpness %.2f; a pair "
                 "needs %.2f here)",
                 median(sharpness), *line);
-  std::vector<ReconstructionEdge> kept;
-  int left = 0;
-  for (auto& e : rec.edges) {
-    if (e.origin == EdgeOrigin::Registered && e.pairwise.turn_sharpness && *e.pairwise.turn_sharpness < *line) {
-      markTurnUnconstrained(e.pairwise, why);
-      rec.rejected.push_back(e), ++left;
-    } else {
-      kept.push_back(e);
-    }
-  }
-  rec.edges = std::move(kept);
+  const int left = rejectEdges(
+      rec,
+      [&](size_t e) {
+        const ReconstructionEdge& re = rec.edges[e];
+        return re.origin == EdgeOrigin::Registered && re.pairwise.turn_sharpness && *re.pairwise.turn_sharpness < *line;
+      },
+      [&](ReconstructionEdge& re) { markTurnUnconstrained(re.pairwise, why); });
   if (left > 0)
     rec.warnings.push_back(std::to_string(left) + (left == 1 ? " pair" : " pairs") + " left out: " + why +
                            " — the plant's geometry seen this way does not fix the turn (flat leaves seen from above)");

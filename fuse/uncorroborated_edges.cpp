@@ -50,25 +50,18 @@ int leaveOutUncorroboratedEdges(Reconstruction& rec) {
     const ReconstructionEdge& e = rec.edges[index[k]];
     leave[index[k]] = bridge[k] && e.origin == EdgeOrigin::Registered && e.pairwise.verdict == Verdict::Uncertain;
   }
-  std::vector<ReconstructionEdge> kept;
   std::string names;
-  int left = 0;
-  for (size_t e = 0; e < rec.edges.size(); ++e) {
-    if (!leave[e]) {
-      kept.push_back(std::move(rec.edges[e]));
-      continue;
-    }
-    ReconstructionEdge& re = rec.edges[e];
-    re.pairwise.doubts.push_back(VerdictReason::Uncorroborated);
-    re.pairwise.reason += "; no loop of views confirms it";
-    names += (left++ ? ", " : "") + std::to_string(re.edge.source) + " -> " + std::to_string(re.edge.target);
-    rec.rejected.push_back(std::move(re));
-  }
+  const int left = rejectEdges(
+      rec, [&](size_t e) { return bool(leave[e]); },
+      [&](ReconstructionEdge& re) {
+        re.pairwise.doubts.push_back(VerdictReason::Uncorroborated);
+        re.pairwise.reason += "; no loop of views confirms it";
+        names += (names.empty() ? "" : ", ") + std::to_string(re.edge.source) + " -> " + std::to_string(re.edge.target);
+      });
   if (left > 0)
     rec.warnings.push_back((left == 1 ? "pair " + names + " uncertain, and no loop of views runs through it to confirm it: it places"
                                       : "pairs " + names + " uncertain, and no loop of views runs through them to confirm them: they place") +
                            std::string(" no view (take more views, closer together, so that pairs overlap in loops; README: Scanning a plant)"));
-  rec.edges = std::move(kept);
   return left;
 }
 
