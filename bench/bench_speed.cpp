@@ -98,6 +98,32 @@ void pairTimes(const Scan& scan, const ReconstructionOptions& o) {
               kTargetPairMs);
 }
 
+// Where the pairs' time went: each registration stage summed over every pair the reconstruction
+// registered (kept or rejected; thread time, so it exceeds the wall time of the parallel stages).
+void pairStageSums(const Reconstruction& rec) {
+  std::vector<std::pair<std::string, double>> sums;
+  size_t pairs = 0, at_guess = 0;
+  long iterations = 0;
+  auto add = [&](const ReconstructionEdge& e) {
+    ++pairs;
+    iterations += e.pairwise.iterations;
+    // Only the guess path skips the search's stages.
+    const auto& t = e.pairwise.times;
+    at_guess += std::none_of(t.begin(), t.end(), [](const StageTime& s) { return s.stage == "features + gnc"; });
+    for (const StageTime& st : e.pairwise.times) {
+      auto it = std::find_if(sums.begin(), sums.end(), [&](const auto& s) { return s.first == st.stage; });
+      if (it == sums.end()) sums.emplace_back(st.stage, st.seconds);
+      else it->second += st.seconds;
+    }
+  };
+  for (const auto& e : rec.edges) add(e);
+  for (const auto& e : rec.rejected) add(e);
+  std::printf("| registration stage, summed over the %zu pairs | seconds |\n|---|---|\n", pairs);
+  for (const auto& [stage, s] : sums) std::printf("| %s | %.2f |\n", stage.c_str(), s);
+  std::printf("%zu of the %zu pairs taken at their guess (no search); %.1f ICP iterations per pair\n\n", at_guess, pairs,
+              double(iterations) / double(std::max<size_t>(1, pairs)));
+}
+
 void reconstructionStages(const Scan& scan, const ReconstructionOptions& o, double target_s) {
   Reconstruction rec;
   const double total = timeOnce([&] { rec = reconstructScan(scan, o); });
@@ -107,6 +133,7 @@ void reconstructionStages(const Scan& scan, const ReconstructionOptions& o, doub
   for (const auto& s : rec.times) std::printf("| %s | %.2f |\n", s.stage.c_str(), s.seconds);
   std::printf("| **total** (%d/%zu views registered) | **%.2f** (target %.0f) |\n\n", registered, scan.frames.size(), total,
               target_s);
+  pairStageSums(rec);
 }
 
 }  // namespace

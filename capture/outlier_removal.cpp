@@ -1,32 +1,26 @@
-#include <pcl/search/kdtree.h>
-
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
-#include "capture/pcl_bridge.hpp"
+#include "capture/neighbour_grid.hpp"
 #include "capture/preprocess.hpp"
 
 namespace plantrec {
 
 namespace {
 // Each point's mean distance to its k nearest neighbours, as PCL's StatisticalOutlierRemoval
-// measures it (the same kd-tree, k + 1 neighbours with the point itself first, summed in that
-// order in double, stored as float) — with the queries spread over the threads: PCL's filter
-// queries on one thread, and the queries are nearly all of its time (bench speed: 60 of 112 ms of
-// a view's preprocessing; the fused cloud of 24 views, ~0.9 s).
-// A point whose search fails (none in a finite cloud) has no distance (-1).
-std::vector<float> meanNeighbourDistances(const pcl::PointCloud<pcl::PointXYZ>::Ptr& cloud, int k) {
-  pcl::search::KdTree<pcl::PointXYZ> tree(false);  // unsorted, as PCL's filter asks (FLANN returns them sorted)
-  tree.setInputCloud(cloud);
-  std::vector<float> mean(cloud->size(), -1.f);
+// measures it (k + 1 neighbours with the point itself first, ascending, summed in that order in
+// double, stored as float), the neighbours from a grid (capture/neighbour_grid.hpp) instead of
+// PCL's kd-tree: the same values (tests/test_capture_pcl_parity.cpp), up to 1.8x as fast.
+std::vector<float> meanNeighbourDistances(const std::vector<Eigen::Vector3f>& points, int k) {
+  const NeighbourGrid grid(points, k + 1);
+  std::vector<float> mean(points.size(), -1.f);
 #pragma omp parallel
   {
-    pcl::Indices nn;
     std::vector<float> d2;
 #pragma omp for schedule(dynamic, 512)
-    for (long i = 0; i < long(cloud->size()); ++i) {
-      if (tree.nearestKSearch(int(i), k + 1, nn, d2) == 0) continue;
+    for (long i = 0; i < long(points.size()); ++i) {
+      grid.kNearestSquaredDistances(size_t(i), k + 1, d2);
       double sum = 0;
       for (size_t j = 1; j < d2.size(); ++j) sum += std::sqrt(d2[j]);
       mean[size_t(i)] = float(sum / k);
@@ -42,7 +36,7 @@ PointCloud removeStatisticalOutliers(const PointCloud& cloud, int k, double alph
   if (k < 1) throw std::invalid_argument("removeStatisticalOutliers: k must be at least 1");
   const PointCloud finite = cloud.finitePoints();
   if (finite.size() <= size_t(k)) return finite;
-  const std::vector<float> mean = meanNeighbourDistances(detail::toPclXYZ(finite), k);
+  const std::vector<float> mean = meanNeighbourDistances(finite.points, k);
   double sum = 0, sq_sum = 0, n = 0;
   for (float d : mean)
     if (d >= 0) sum += d, sq_sum += d * d, ++n;  // d * d in float, as PCL sums it

@@ -1,11 +1,13 @@
 #include "register/hypothesis_ranking.hpp"
 
 #include <algorithm>
+#include <limits>
 
 namespace plantrec {
 
 OverlapScore::OverlapScore(const PointCloud& target, double radius, const FreeSpaceTest* free_space)
-    : near_(target.points, radius), free_space_(free_space) {}
+    // Every hypothesis and every step of a sweep is scored: many queries per target point.
+    : near_(target.points, radius, std::numeric_limits<size_t>::max()), free_space_(free_space) {}
 
 double OverlapScore::operator()(const PointCloud& source, const Eigen::Isometry3d& T_target_source) const {
   const Eigen::Isometry3f T = T_target_source.cast<float>();

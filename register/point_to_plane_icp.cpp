@@ -34,7 +34,9 @@ Sum sumOverCorrespondences(const PointCloud& source, const PointCloud& target, c
                            const Eigen::Isometry3f& T, const AddTerm& add) {
   const size_t blocks = (source.size() + kBlock - 1) / kBlock;
   std::vector<Sum> partial(blocks);
-#pragma omp parallel for schedule(static)
+  // One block (a coarse grid's cloud) is summed on the calling thread: a team of threads for it
+  // costs more than the sum.
+#pragma omp parallel for schedule(static) if (blocks > 1)
   for (long b = 0; b < long(blocks); ++b) {
     Sum& sum = partial[size_t(b)];
     const size_t end = std::min(source.size(), size_t(b + 1) * kBlock);
@@ -86,6 +88,11 @@ bool converged(double step, double last_step) {
   return step < kConvergedMotion || (rate < kTailRateBelow && step * rate / (1 - rate) < kConvergedMotion);
 }
 
+// Every iteration asks for each source point's neighbour again.
+size_t queriesOf(const PointCloud& source, const IcpScale& scale) {
+  return source.size() * size_t(std::max(scale.max_iterations, 0));
+}
+
 bool canRefine(const PointCloud& source, const PointCloud& target) {
   return !source.empty() && target.size() >= 3 && target.hasNormals();
 }
@@ -97,7 +104,7 @@ IcpOutcome pointToPlaneScale(const PointCloud& source, const PointCloud& target,
   IcpOutcome out;
   out.T_target_source = initial;
   if (!canRefine(source, target)) return out;
-  const VoxelHashMap map(target.points, scale.max_distance);
+  const VoxelHashMap map(target.points, scale.max_distance, queriesOf(source, scale));
   const GemanMcClure kernel(kSigmaPerRadius * scale.max_distance);
   // J = [(p' × n)ᵀ, nᵀ]: the residual's derivative under a left perturbation of p' = T p.
   auto add = [&](NormalEquations& ne, const Eigen::Vector3d& p, const Eigen::Vector3d& n, double r) {
@@ -133,7 +140,7 @@ IcpOutcome pointToPlaneAboutAxis(const PointCloud& source, const PointCloud& tar
   double theta = initial_angle;
   out.T_target_source = axis.turn(theta);
   if (!canRefine(source, target)) return out;
-  const VoxelHashMap map(target.points, scale.max_distance);
+  const VoxelHashMap map(target.points, scale.max_distance, queriesOf(source, scale));
   const GemanMcClure kernel(kSigmaPerRadius * scale.max_distance);
   // ∂p'/∂θ = ω × (p' − a), so J = n · (ω × (p' − a)).
   auto add = [&](TurnEquations& te, const Eigen::Vector3d& p, const Eigen::Vector3d& n, double r) {

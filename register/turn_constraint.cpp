@@ -68,8 +68,9 @@ std::optional<double> turnSharpness(const PointCloud& source, const PointCloud& 
                                      const QualityOptions& o, const std::optional<Eigen::Vector3d>& plant_axis_point, double stop_below) {
   if (source.empty() || target.empty() || !(up_in.norm() > 0)) return std::nullopt;
   const Eigen::Vector3d up = up_in.normalized();
-  const VoxelHashMap map(target.points, o.inlier_distance);
   const PointCloud src = thinned(source);
+  const std::vector<Eigen::Vector3d> axis_points = candidateAxisPoints(target, up, plant_axis_point);
+  const VoxelHashMap map(target.points, o.inlier_distance, (axis_points.size() + 2) * src.size());  // each turn asks again
   const size_t at = inliersAfterTurn(src, map, T, Eigen::Vector3d::Zero(), up, 0.0);
   if (at < o.min_inliers) return std::nullopt;
   const double d = o.turn_probe_deg * M_PI / 180;
@@ -77,7 +78,7 @@ std::optional<double> turnSharpness(const PointCloud& source, const PointCloud& 
   // then the other way about it.
   size_t turned = 0;
   Eigen::Vector3d freest = Eigen::Vector3d::Zero();
-  for (const Eigen::Vector3d& c : candidateAxisPoints(target, up, plant_axis_point)) {
+  for (const Eigen::Vector3d& c : axis_points) {
     const size_t n = inliersAfterTurn(src, map, T, c, up, d);
     if (n > turned) turned = n, freest = c;
     if (1.0 - double(turned) / double(at) < stop_below) break;  // free enough: the rest cannot change the verdict

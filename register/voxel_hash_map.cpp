@@ -1,6 +1,7 @@
 #include "register/voxel_hash_map.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -23,43 +24,109 @@ struct FaceDistances {
   }
 };
 
+// The 27 offsets of a voxel's neighbourhood, its own first.
+const std::array<Eigen::Vector3i, 27> kOffsets = [] {
+  std::array<Eigen::Vector3i, 27> o;
+  size_t k = 0;
+  o[k++] = Eigen::Vector3i::Zero();
+  for (int dx = -1; dx <= 1; ++dx)
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dz = -1; dz <= 1; ++dz)
+        if (dx != 0 || dy != 0 || dz != 0) o[k++] = Eigen::Vector3i(dx, dy, dz);
+  return o;
+}();
+
+// Voxels next to an occupied one, per occupied voxel: ~3 on a surface (a sheet of voxels
+// thickened by one on each side), up to 27 for scattered points; reserved so that the index
+// rarely grows.
+constexpr size_t kRegionsPerCell = 4;
+
 }  // namespace
 
-VoxelHashMap::VoxelHashMap(const std::vector<Eigen::Vector3f>& points, double max_distance)
+VoxelHashMap::VoxelHashMap(const std::vector<Eigen::Vector3f>& points, double max_distance, size_t expected_queries)
     : max_distance_(max_distance), inv_(float(1.0 / max_distance)) {
   if (!(max_distance > 0)) throw std::invalid_argument("VoxelHashMap: the search radius must be positive");
   std::vector<std::pair<uint64_t, uint32_t>> keyed;
+  std::vector<Eigen::Vector3i> voxel_of(points.size());  // per input point, its voxel
   keyed.reserve(points.size());
   for (size_t i = 0; i < points.size(); ++i) {
     const Eigen::Vector3f& p = points[i];
     if (!p.allFinite()) continue;
-    keyed.emplace_back(key(int(std::floor(p.x() * inv_)), int(std::floor(p.y() * inv_)), int(std::floor(p.z() * inv_))),
-                       uint32_t(i));
+    const Eigen::Vector3i v(int(std::floor(p.x() * inv_)), int(std::floor(p.y() * inv_)), int(std::floor(p.z() * inv_)));
+    voxel_of[i] = v;
+    keyed.emplace_back(key(v.x(), v.y(), v.z()), uint32_t(i));
   }
   std::sort(keyed.begin(), keyed.end());
   order_.resize(keyed.size());
   sorted_.resize(keyed.size());
+  std::vector<Eigen::Vector3i> cell_voxels;
   for (size_t b = 0; b < keyed.size();) {
     size_t e = b;
     while (e < keyed.size() && keyed[e].first == keyed[b].first)
       order_[e] = keyed[e].second, sorted_[e] = points[keyed[e].second], ++e;
     cells_.insert(keyed[b].first, uint32_t(begin_.size()));
+    cell_voxels.push_back(voxel_of[keyed[b].second]);
     begin_.push_back(uint32_t(b));
     b = e;
   }
   begin_.push_back(uint32_t(keyed.size()));
+  if (expected_queries >= kQueriesPerPointForNeighbours * keyed.size()) indexNeighbours(cell_voxels);
+}
+
+// Every voxel within one step of an occupied one gets the list of its occupied neighbours, in a
+// compressed row: counted in a first pass, filled in a second; the offset (0, 0, 0) goes first,
+// so that a query's own voxel comes first in its list.
+void VoxelHashMap::indexNeighbours(const std::vector<Eigen::Vector3i>& cell_voxels) {
+  const size_t cells = cell_voxels.size();
+  regions_.reserve(kRegionsPerCell * cells);
+  std::vector<uint32_t> count, region_of(kOffsets.size() * cells);  // the voxel that sees cell c at offset d
+  for (size_t d = 0; d < kOffsets.size(); ++d)
+    for (size_t c = 0; c < cells; ++c) {
+      const Eigen::Vector3i q = cell_voxels[c] - kOffsets[d];
+      const uint32_t r = regions_.insert(key(q.x(), q.y(), q.z()), uint32_t(count.size()));
+      if (r == count.size()) count.push_back(0);
+      ++count[r];
+      region_of[d * cells + c] = r;
+    }
+  near_begin_.assign(count.size() + 1, 0);
+  for (size_t r = 0; r < count.size(); ++r) near_begin_[r + 1] = near_begin_[r] + count[r];
+  neighbours_.resize(near_begin_.back());
+  std::vector<uint32_t> cursor(near_begin_.begin(), near_begin_.end() - 1);
+  for (size_t d = 0; d < kOffsets.size(); ++d)
+    for (size_t c = 0; c < cells; ++c)
+      neighbours_[cursor[region_of[d * cells + c]]++] = {uint32_t(c), int8_t(kOffsets[d].x()), int8_t(kOffsets[d].y()),
+                                                         int8_t(kOffsets[d].z())};
+}
+
+template <typename Skip, typename Visit>
+void VoxelHashMap::forEachNeighbour(int x, int y, int z, const Skip& skip, const Visit& visit) const {
+  if (!near_begin_.empty()) {  // the index: one lookup
+    const uint32_t r = regions_.find(key(x, y, z));
+    if (r == FlatHashIndex::kNone) return;  // no point within one voxel
+    for (uint32_t k = near_begin_[r]; k < near_begin_[r + 1]; ++k) {
+      const Neighbour& n = neighbours_[k];
+      if (!skip(n.dx, n.dy, n.dz)) visit(n.cell);
+    }
+    return;
+  }
+  for (const Eigen::Vector3i& d : kOffsets) {  // a lookup per voxel the test leaves
+    if (skip(d.x(), d.y(), d.z())) continue;
+    const uint32_t c = cells_.find(key(x + d.x(), y + d.y(), z + d.z()));
+    if (c != FlatHashIndex::kNone) visit(c);
+  }
 }
 
 int VoxelHashMap::nearest(const Eigen::Vector3f& q, float* d2_out) const {
   const Eigen::Vector3f g = q * inv_;
   const int x = int(std::floor(g.x())), y = int(std::floor(g.y())), z = int(std::floor(g.z()));
-  const FaceDistances faces(g, x, y, z, float(max_distance_ * max_distance_));
   float best = float(max_distance_ * max_distance_);
+  const FaceDistances faces(g, x, y, z, best);
   int best_i = -1;
-  auto visit = [&](int dx, int dy, int dz) {
-    const uint32_t c = cells_.find(key(x + dx, y + dy, z + dz));
-    if (c == FlatHashIndex::kNone) return;
-    for (uint32_t k = begin_[c]; k < begin_[c + 1]; ++k) {
+  // A voxel whose box is farther than the best point so far cannot hold a nearer one (q's own
+  // voxel, first, is at 0: its nearest point usually rules out most of the others).
+  auto farther = [&](int dx, int dy, int dz) { return faces.toNeighbour(dx, dy, dz) > best * 1.0001f; };
+  auto visit = [&](uint32_t cell) {
+    for (uint32_t k = begin_[cell]; k < begin_[cell + 1]; ++k) {
       const float d2 = (sorted_[k] - q).squaredNorm();
       if (d2 > best) continue;
       const uint32_t i = order_[k];
@@ -67,15 +134,7 @@ int VoxelHashMap::nearest(const Eigen::Vector3f& q, float* d2_out) const {
       if (d2 < best || (best_i >= 0 && int(i) < best_i)) best = d2, best_i = int(i);
     }
   };
-  visit(0, 0, 0);  // q's own voxel first: its nearest point usually rules out most of the other 26
-  for (int dx = -1; dx <= 1; ++dx)
-    for (int dy = -1; dy <= 1; ++dy)
-      for (int dz = -1; dz <= 1; ++dz) {
-        if (dx == 0 && dy == 0 && dz == 0) continue;
-        // A voxel whose box is farther than the best point so far cannot hold a nearer one.
-        if (faces.toNeighbour(dx, dy, dz) > best * 1.0001f) continue;
-        visit(dx, dy, dz);
-      }
+  forEachNeighbour(x, y, z, farther, visit);
   if (d2_out) *d2_out = best;
   return best_i;
 }
@@ -84,24 +143,15 @@ bool VoxelHashMap::hasNeighbour(const Eigen::Vector3f& q) const {
   const Eigen::Vector3f g = q * inv_;
   const int x = int(std::floor(g.x())), y = int(std::floor(g.y())), z = int(std::floor(g.z()));
   const float r2 = float(max_distance_ * max_distance_);
-  auto any = [&](int dx, int dy, int dz) {
-    const uint32_t c = cells_.find(key(x + dx, y + dy, z + dz));
-    if (c == FlatHashIndex::kNone) return false;
-    for (uint32_t k = begin_[c]; k < begin_[c + 1]; ++k)
-      if ((sorted_[k] - q).squaredNorm() <= r2) return true;
-    return false;
-  };
-  if (any(0, 0, 0)) return true;  // q's own voxel: the likeliest
-  // The other 26 unless q is farther from their box than the radius (as in nearest()).
   const FaceDistances faces(g, x, y, z, r2);
-  for (int dx = -1; dx <= 1; ++dx)
-    for (int dy = -1; dy <= 1; ++dy)
-      for (int dz = -1; dz <= 1; ++dz) {
-        if (dx == 0 && dy == 0 && dz == 0) continue;
-        if (faces.toNeighbour(dx, dy, dz) > r2 * 1.0001f) continue;
-        if (any(dx, dy, dz)) return true;
-      }
-  return false;
+  bool found = false;
+  // Voxels farther than the radius are left out, and all once a point is found.
+  auto done = [&](int dx, int dy, int dz) { return found || faces.toNeighbour(dx, dy, dz) > r2 * 1.0001f; };
+  auto visit = [&](uint32_t cell) {
+    for (uint32_t k = begin_[cell]; k < begin_[cell + 1] && !found; ++k) found = (sorted_[k] - q).squaredNorm() <= r2;
+  };
+  forEachNeighbour(x, y, z, done, visit);
+  return found;
 }
 
 }  // namespace plantrec

@@ -1,6 +1,13 @@
 // Nearest-neighbour search within a fixed radius over a voxel hash (as in KISS-ICP's
 // VoxelHashMap): voxels of the search radius, so the nearest neighbour within it lies in the
 // 27 voxels around the query. Built once per target, O(1) queries, no tree.
+// A map that will answer many queries per point (ICP: every iteration asks again) also gives
+// each voxel next to a point the list of its occupied neighbours, so that a query costs one hash
+// lookup, not up to 27 (a query with no point within the radius — half of them on a partial
+// overlap — ends there). Measured on the fine grids of a pair (8k target points, radius 12 mm):
+// per query 240 -> 90 ns (daylight greenhouse), 220 -> 118 ns (clean); a 30-iteration ICP
+// 74 -> 32 ms; the build 0.4 -> 1.5 ms, so it pays from ~1.5 queries per point (4 asked: an ICP
+// expects its most iterations, and often stops at half).
 #pragma once
 
 #include <Eigen/Core>
@@ -14,8 +21,10 @@ namespace plantrec {
 class VoxelHashMap {
  public:
   // Indexes `points` (copied, in voxel order: a cell's points lie side by side in memory) for
-  // radius `max_distance`.
-  VoxelHashMap(const std::vector<Eigen::Vector3f>& points, double max_distance);
+  // radius `max_distance`; with `expected_queries` at least kQueriesPerPointForNeighbours per
+  // point, also each voxel's neighbours. The answers are the same either way.
+  VoxelHashMap(const std::vector<Eigen::Vector3f>& points, double max_distance, size_t expected_queries = 0);
+  static constexpr size_t kQueriesPerPointForNeighbours = 4;
   // Index of the nearest point within max_distance of q, or -1; squared distance in `d2`.
   int nearest(const Eigen::Vector3f& q, float* d2 = nullptr) const;
   // Whether any point lies within max_distance of q (stops at the first one found).
@@ -23,13 +32,29 @@ class VoxelHashMap {
 
  private:
   static uint64_t key(int x, int y, int z) { return packVoxelKey(x, y, z); }
+  // An occupied voxel next to a query's voxel: its cell and its offset from the query's voxel.
+  struct Neighbour {
+    uint32_t cell;
+    int8_t dx, dy, dz;
+  };
+  void indexNeighbours(const std::vector<Eigen::Vector3i>& cell_voxels);
+  // Calls visit(cell, dx, dy, dz) for the occupied voxels around voxel (x, y, z), its own first,
+  // unless skip(dx, dy, dz) says that box cannot matter.
+  template <typename Skip, typename Visit>
+  void forEachNeighbour(int x, int y, int z, const Skip& skip, const Visit& visit) const;
+
   double max_distance_;
   float inv_;
-  // Voxel -> cell c, whose points are sorted_[begin_[c], begin_[c + 1]), with their indices in
-  // the input at order_[...].
-  FlatHashIndex cells_;
+  // Cell c (an occupied voxel) holds the points sorted_[begin_[c], begin_[c + 1]), with their
+  // indices in the input at order_[...].
   std::vector<uint32_t> begin_, order_;
   std::vector<Eigen::Vector3f> sorted_;
+  FlatHashIndex cells_;  // occupied voxel -> cell
+  // With the neighbour index: voxel -> region r, whose occupied neighbours are
+  // neighbours_[near_begin_[r], near_begin_[r + 1]).
+  FlatHashIndex regions_;
+  std::vector<uint32_t> near_begin_;
+  std::vector<Neighbour> neighbours_;
 };
 
 }  // namespace plantrec

@@ -7,7 +7,9 @@
 #include <random>
 
 #include "capture/pcl_bridge.hpp"
+#include "capture/ply_io.hpp"
 #include "capture/preprocess.hpp"
+#include "test_support.hpp"
 
 namespace plantrec {
 namespace {
@@ -53,6 +55,20 @@ TEST(StatisticalOutliers, KeepsWhatPclKeepsOnAnyNumberOfThreads) {
     }
   }
   omp_set_num_threads(omp_get_num_procs());
+}
+
+// A real range scan (the Stanford bunny: 40k points, half-millimetre spacing, real scanner
+// noise), not a cloud built for the test.
+TEST(StatisticalOutliers, KeepsWhatPclKeepsOnARealRangeScan) {
+  const std::filesystem::path ply = test::sharedData() / "bunny" / "bun000.ply";
+  if (!std::filesystem::exists(ply)) GTEST_SKIP() << ply << " is absent (../shared/data)";
+  const PointCloud c = readPlyCloud(ply);
+  ASSERT_GT(c.size(), 40000u);
+  for (const auto& [k, alpha] : {std::pair{50, 1.0}, std::pair{20, 2.0}}) {
+    const std::vector<Eigen::Vector3f> expected = pclStatisticalOutlierRemoval(c, k, alpha);
+    ASSERT_LT(expected.size(), c.size()) << "some points are outliers";
+    EXPECT_EQ(removeStatisticalOutliers(c, k, alpha).points, expected) << "k " << k;
+  }
 }
 
 }  // namespace

@@ -429,17 +429,49 @@ TEST(VoxelHashMap, AnswersAsABruteForceSearchDoes) {
   std::vector<Eigen::Vector3f> pts(3000);
   for (auto& p : pts) p = {u(rng), u(rng), u(rng)};
   const float radius = 0.03f;
-  const VoxelHashMap map(pts, radius);
-  for (int q = 0; q < 2000; ++q) {
-    const Eigen::Vector3f x(u(rng), u(rng), u(rng));
+  for (size_t queries : {size_t(0), size_t(1) << 20}) {  // without and with the neighbour index
+    const VoxelHashMap map(pts, radius, queries);
+    for (int q = 0; q < 2000; ++q) {
+      const Eigen::Vector3f x(u(rng), u(rng), u(rng));
+      int best = -1;
+      float best_d2 = radius * radius;
+      for (size_t i = 0; i < pts.size(); ++i) {
+        const float d2 = (pts[i] - x).squaredNorm();
+        if (d2 < best_d2) best_d2 = d2, best = int(i);
+      }
+      ASSERT_EQ(map.nearest(x), best) << "query " << q << ", " << queries << " queries";
+    }
+  }
+}
+
+// Queries inside and around a sheet of points (a leaf: most queries of a partial overlap find
+// nothing within the radius), against a brute-force scan.
+TEST(VoxelHashMap, SaysWhetherAPointIsWithinTheRadiusAsABruteForceSearchDoes) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> u(-0.2f, 0.2f), off(-0.06f, 0.06f), wide(-0.3f, 0.3f);
+  std::vector<Eigen::Vector3f> pts(2000);
+  for (auto& p : pts) p = {u(rng), u(rng), 0.01f * u(rng)};
+  const float radius = 0.02f;
+  const VoxelHashMap plain(pts, radius), indexed(pts, radius, pts.size() * VoxelHashMap::kQueriesPerPointForNeighbours);
+  int found = 0;
+  for (int q = 0; q < 3000; ++q) {
+    const Eigen::Vector3f x(wide(rng), wide(rng), off(rng));
     int best = -1;
     float best_d2 = radius * radius;
+    bool any = false;
     for (size_t i = 0; i < pts.size(); ++i) {
       const float d2 = (pts[i] - x).squaredNorm();
+      any = any || d2 <= radius * radius;
       if (d2 < best_d2) best_d2 = d2, best = int(i);
     }
-    ASSERT_EQ(map.nearest(x), best) << "query " << q;
+    for (const VoxelHashMap* map : {&plain, &indexed}) {
+      ASSERT_EQ(map->hasNeighbour(x), any) << "query " << q << (map == &plain ? "" : ", indexed");
+      ASSERT_EQ(map->nearest(x), best) << "query " << q << (map == &plain ? "" : ", indexed");
+    }
+    found += best >= 0;
   }
+  EXPECT_GT(found, 300);  // both cases well represented
+  EXPECT_LT(found, 2700);
 }
 
 TEST(Fpfh, OurDescriptorsAreThoseOfPcl) {

@@ -1,0 +1,165 @@
+#include "capture/neighbour_grid.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace plantrec {
+namespace {
+
+// The first cell size tried: the point spacing of a view on a 2 mm grid is a few millimetres.
+constexpr float kFirstCell = 0.01f;
+// The size is set so that a cell holds about k / kPointsPerCellShare points (measured: 1.5, 2,
+// 3, 4, 6 on a clean and a daylight view, k = 50, and a fused cloud, k = 20; 3 the fastest).
+constexpr double kPointsPerCellShare = 3;
+// Shells searched cell by cell; a query whose k-th neighbour lies farther (an outlier) scans the
+// occupied cells instead (visitFarCells).
+constexpr int kNearShells = 3;
+// Distances compared against a bound computed in float are trusted only this far inside it.
+constexpr float kBelowBound = 1 - 1e-4f;
+
+float squaredDistance(const Eigen::Vector3f& a, const Eigen::Vector3f& b) {
+  const float dx = a.x() - b.x(), dy = a.y() - b.y(), dz = a.z() - b.z();
+  float d = dx * dx;  // as FLANN's L2_Simple: 0 + dx², then + dy², then + dz², in float
+  d += dy * dy;
+  d += dz * dz;
+  return d;
+}
+
+// Mean points per occupied cell of size `cell`.
+double meanOccupancy(const std::vector<Eigen::Vector3f>& points, float cell) {
+  FlatHashIndex seen;
+  const float inv = 1.f / cell;
+  for (const auto& p : points)
+    seen.insert(packVoxelKey(int(std::floor(p.x() * inv)), int(std::floor(p.y() * inv)), int(std::floor(p.z() * inv))), 0);
+  return seen.size() > 0 ? double(points.size()) / double(seen.size()) : 1.0;
+}
+
+// Cuts the candidates down to the k smallest (unordered); returns whether there are k, the
+// largest of them then last.
+bool keepSmallest(std::vector<float>& d2, size_t k) {
+  if (d2.size() < k) return false;
+  std::nth_element(d2.begin(), d2.begin() + std::ptrdiff_t(k - 1), d2.end());
+  d2.resize(k);
+  std::swap(*std::max_element(d2.begin(), d2.end()), d2.back());
+  return true;
+}
+
+}  // namespace
+
+NeighbourGrid::NeighbourGrid(const std::vector<Eigen::Vector3f>& points, int k) : points_(points) {
+  // Occupancy grows with the cell's area on a surface: one measurement sets the size.
+  const double m = meanOccupancy(points, kFirstCell);
+  cell_ = float(kFirstCell * std::sqrt(std::max(1.0, double(k) / kPointsPerCellShare) / m));
+  inv_ = 1.f / cell_;
+  std::vector<std::pair<uint64_t, uint32_t>> keyed(points.size());
+  for (size_t i = 0; i < points.size(); ++i) {
+    const Eigen::Vector3i c = cellOf(points[i]);
+    keyed[i] = {packVoxelKey(c.x(), c.y(), c.z()), uint32_t(i)};
+  }
+  std::sort(keyed.begin(), keyed.end());
+  sorted_.resize(keyed.size());
+  for (size_t b = 0; b < keyed.size();) {
+    cells_.insert(keyed[b].first, uint32_t(begin_.size()));
+    cell_voxels_.push_back(cellOf(points[keyed[b].second]));
+    begin_.push_back(uint32_t(b));
+    for (; b < keyed.size() && keyed[b].first == keyed[begin_.back()].first; ++b) sorted_[b] = points[keyed[b].second];
+  }
+  begin_.push_back(uint32_t(keyed.size()));
+}
+
+Eigen::Vector3i NeighbourGrid::cellOf(const Eigen::Vector3f& p) const {
+  return {int(std::floor(p.x() * inv_)), int(std::floor(p.y() * inv_)), int(std::floor(p.z() * inv_))};
+}
+
+// The squared gaps between a query and the cells d steps away along each axis: the squared
+// distance to a cell's box is the sum over its three offsets (no point of a farther box can be
+// nearer), so a search skips boxes, and whole rows of them, with two additions.
+struct NeighbourGrid::Gaps {
+  std::vector<float> g[3];  // g[a][R + d], d in [-R, R]
+  int R = -1;
+  Gaps(const Eigen::Vector3f& q, const Eigen::Vector3i& c, float cell, int reach) : R(reach) {
+    for (int a = 0; a < 3; ++a) {
+      const float f = q[a] / cell - float(c[a]);  // the query's place in its cell, in [0, 1)
+      for (int d = -R; d <= R; ++d) {
+        const float gap = d > 0 ? (float(d) - f) * cell : d < 0 ? (float(-d) - 1 + f) * cell : 0.f;
+        g[a].push_back(std::max(gap, 0.f) * std::max(gap, 0.f));
+      }
+    }
+  }
+  float operator()(int a, int d) const { return g[a][size_t(R + d)]; }
+};
+
+void NeighbourGrid::kNearestSquaredDistances(size_t i, int k, std::vector<float>& d2) const {
+  d2.clear();
+  const size_t want = std::min(size_t(std::max(k, 0)), points_.size());
+  if (want == 0) return;
+  const Eigen::Vector3f& q = points_[i];
+  const Eigen::Vector3i c = cellOf(q);
+  const Gaps gaps(q, c, cell_, kNearShells);
+  float kth = std::numeric_limits<float>::infinity();  // the k-th distance so far
+  for (int R = 0; R <= kNearShells; ++R) {
+    // Shell R holds no point nearer than its nearest box: R − 1 + f cells along one axis.
+    const float nearest_box = std::min({gaps(0, -R), gaps(0, R), gaps(1, -R), gaps(1, R), gaps(2, -R), gaps(2, R)});
+    if (d2.size() == want && kth < kBelowBound * nearest_box) return std::sort(d2.begin(), d2.end());
+    visitShell(q, c, R, gaps, kth, d2);
+    if (keepSmallest(d2, want)) kth = d2.back();
+  }
+  visitFarCells(q, c, kNearShells + 1, want, d2);
+  std::sort(d2.begin(), d2.end());
+}
+
+// The cells of shell R (max(|dx|, |dy|, |dz|) = R) whose boxes are nearer than `kth`.
+void NeighbourGrid::visitShell(const Eigen::Vector3f& q, const Eigen::Vector3i& c, int R, const Gaps& gaps, float kth,
+                               std::vector<float>& d2) const {
+  const float reach = kth / kBelowBound;
+  auto visitAt = [&](int dx, int dy, int dz, float box2) {
+    if (box2 > reach) return;
+    const uint32_t cell = cells_.find(packVoxelKey(c.x() + dx, c.y() + dy, c.z() + dz));
+    if (cell != FlatHashIndex::kNone) visitCell(q, cell, d2);
+  };
+  for (int dx = -R; dx <= R; ++dx) {
+    const float gx = gaps(0, dx);
+    if (gx > reach) continue;
+    for (int dy = -R; dy <= R; ++dy) {
+      const float gxy = gx + gaps(1, dy);
+      if (gxy > reach) continue;
+      if (std::abs(dx) == R || std::abs(dy) == R) {
+        for (int dz = -R; dz <= R; ++dz) visitAt(dx, dy, dz, gxy + gaps(2, dz));
+      } else if (R > 0) {
+        visitAt(dx, dy, -R, gxy + gaps(2, -R));
+        visitAt(dx, dy, R, gxy + gaps(2, R));
+      }
+    }
+  }
+}
+
+// A query far from the others (an outlier: the filter's subject) past the near shells: every
+// occupied cell beyond them, unless its box is farther than the k-th point so far (the
+// candidates cut to the k nearest whenever they reach twice as many).
+void NeighbourGrid::visitFarCells(const Eigen::Vector3f& q, const Eigen::Vector3i& c, int R, size_t want,
+                                  std::vector<float>& d2) const {
+  float kth = keepSmallest(d2, want) ? d2.back() : std::numeric_limits<float>::infinity();
+  for (size_t cell = 0; cell < cell_voxels_.size(); ++cell) {
+    if ((cell_voxels_[cell] - c).cwiseAbs().maxCoeff() < R) continue;  // seen in a near shell
+    if (boxDistance2(q, cell_voxels_[cell]) * kBelowBound > kth) continue;
+    visitCell(q, uint32_t(cell), d2);
+    if (d2.size() >= 2 * want && keepSmallest(d2, want)) kth = d2.back();
+  }
+  keepSmallest(d2, want);
+}
+
+void NeighbourGrid::visitCell(const Eigen::Vector3f& q, uint32_t cell, std::vector<float>& d2) const {
+  for (uint32_t p = begin_[cell]; p < begin_[cell + 1]; ++p) d2.push_back(squaredDistance(q, sorted_[p]));
+}
+
+float NeighbourGrid::boxDistance2(const Eigen::Vector3f& q, const Eigen::Vector3i& v) const {
+  float box2 = 0;
+  for (int a = 0; a < 3; ++a) {
+    const float lo = float(v[a]) * cell_, gap = std::max(0.f, std::max(lo - q[a], q[a] - (lo + cell_)));
+    box2 += gap * gap;
+  }
+  return box2;
+}
+
+}  // namespace plantrec
