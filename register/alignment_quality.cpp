@@ -99,6 +99,21 @@ bool uncertainOnlyThroughNoise(const RegistrationResult& r) {
 
 namespace {
 
+// The share of the target's points with a moved source point within `distance`. A view that saw
+// more than the other (a bench within range of one camera only) overlaps it by little of its
+// own cloud, while the other lies wholly in the overlap: the overlap is the larger share
+// (measured: a right daylight-greenhouse pair 30° apart, 0.09° / 2.6 mm off, 75k source points
+// against 7.6k: shares 0.09 and 0.79 — called a small overlap, it broke the odometry there).
+double targetShareNear(const PointCloud& source, const PointCloud& target, const Eigen::Isometry3f& T, double distance) {
+  if (target.empty()) return 0;
+  std::vector<Eigen::Vector3f> moved(source.size());
+  for (size_t i = 0; i < source.size(); ++i) moved[i] = T * source.points[i];
+  const VoxelHashMap near(moved, distance, target.size());
+  size_t n = 0;
+  for (const auto& q : target.points) n += near.hasNeighbour(q);
+  return double(n) / double(target.size());
+}
+
 // The figures that need the correspondences: inliers, overlap, RMSE, normal agreement, the
 // information matrix and stability.
 void measureCorrespondences(const PointCloud& source, const PointCloud& target, const QualityOptions& o, RegistrationResult& r) {
@@ -123,7 +138,7 @@ void measureCorrespondences(const PointCloud& source, const PointCloud& target, 
     // Unoriented: a leaf seen from its two sides has opposite camera-facing normals.
     if (normals && std::abs((R * source.normals[i]).dot(target.normals[size_t(j)])) > cos_agree) ++agree;
   }
-  r.overlap = double(in_overlap) / double(source.size());
+  r.overlap = std::max(double(in_overlap) / double(source.size()), targetShareNear(source, target, T, o.overlap_distance));
   r.inlier_ratio = in_overlap ? double(r.inliers) / double(in_overlap) : 0.0;
   r.inlier_rmse = r.inliers ? std::sqrt(se / double(r.inliers)) : 0.0;
   r.normal_agreement = !normals ? 1.0 : r.inliers ? double(agree) / double(r.inliers) : 0.0;  // 1: not measurable

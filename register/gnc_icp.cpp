@@ -148,6 +148,9 @@ PoseHypothesis refineBest(GncIcpRun& run, const std::vector<PoseHypothesis>& h, 
                           const OverlapScore& score, const PointCloud& coarse_src, const PointCloud& coarse_tgt) {
   const GncIcpSettings& s = run.o.gnc;
   const IcpScale wide = scaleOf(s.wide_scale, run.o.voxel), coarse = scaleOf(s.coarse_scale, run.o.voxel);
+  // Every refined hypothesis fits onto the same two targets: their maps are built once.
+  const IcpTarget wide_target(coarse_tgt, wide, coarse_src.size(), s.max_refined);
+  const IcpTarget coarse_target(run.tgt, coarse, run.src.size(), s.max_refined);
   PoseHypothesis best = h[order[0]];
   double best_score = -1;
   std::vector<Eigen::Isometry3d> tried, converged;
@@ -156,13 +159,13 @@ PoseHypothesis refineBest(GncIcpRun& run, const std::vector<PoseHypothesis>& h, 
     auto same_start = [&](const auto& t) { return coincide(t, cand.T_target_source, s.same_hypothesis_deg, s.same_hypothesis_m); };
     if (std::any_of(tried.begin(), tried.end(), same_start)) continue;
     tried.push_back(cand.T_target_source);
-    const IcpOutcome w = pointToPlaneScale(coarse_src, coarse_tgt, cand.T_target_source, wide);
+    const IcpOutcome w = pointToPlaneScale(coarse_src, wide_target, cand.T_target_source, wide);
     run.r.iterations += w.iterations;
     auto same_end = [&](const auto& t) { return coincide(t, w.T_target_source, s.same_optimum_deg, s.same_optimum_m); };
     if (std::any_of(converged.begin(), converged.end(), same_end)) continue;
     converged.push_back(w.T_target_source);
     if (best_score > 0 && score(run.src, w.T_target_source) < s.min_score_share * best_score) continue;
-    const IcpOutcome c = pointToPlaneScale(run.src, run.tgt, w.T_target_source, coarse);
+    const IcpOutcome c = pointToPlaneScale(run.src, coarse_target, w.T_target_source, coarse);
     run.r.iterations += c.iterations;
     const double sc = score(run.src, c.T_target_source);
     if (sc > best_score) best_score = sc, best = {c.T_target_source, cand.source};

@@ -3,6 +3,7 @@
 #include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "capture/turntable_axis.hpp"
 #include "register/robust_kernel.hpp"
@@ -99,12 +100,25 @@ bool canRefine(const PointCloud& source, const PointCloud& target) {
 
 }  // namespace
 
+IcpTarget::IcpTarget(const PointCloud& target, const IcpScale& scale, size_t source_points, size_t fits)
+    : cloud_(target),
+      max_distance_(scale.max_distance),
+      map_(target.points, scale.max_distance, fits * source_points * size_t(std::max(scale.max_iterations, 0))) {}
+
 IcpOutcome pointToPlaneScale(const PointCloud& source, const PointCloud& target, const Eigen::Isometry3d& initial,
+                             const IcpScale& scale) {
+  if (!canRefine(source, target)) return IcpOutcome{{initial}, 0, 0};
+  return pointToPlaneScale(source, IcpTarget(target, scale, source.size()), initial, scale);
+}
+
+IcpOutcome pointToPlaneScale(const PointCloud& source, const IcpTarget& prepared, const Eigen::Isometry3d& initial,
                              const IcpScale& scale) {
   IcpOutcome out;
   out.T_target_source = initial;
+  const PointCloud& target = prepared.cloud();
   if (!canRefine(source, target)) return out;
-  const VoxelHashMap map(target.points, scale.max_distance, queriesOf(source, scale));
+  if (prepared.maxDistance() != scale.max_distance)
+    throw std::invalid_argument("pointToPlaneScale: the target was prepared for another radius");
   const GemanMcClure kernel(kSigmaPerRadius * scale.max_distance);
   // J = [(p' × n)ᵀ, nᵀ]: the residual's derivative under a left perturbation of p' = T p.
   auto add = [&](NormalEquations& ne, const Eigen::Vector3d& p, const Eigen::Vector3d& n, double r) {
@@ -117,7 +131,8 @@ IcpOutcome pointToPlaneScale(const PointCloud& source, const PointCloud& target,
   };
   double last_step = 0;
   for (int it = 0; it < scale.max_iterations; ++it) {
-    const auto ne = sumOverCorrespondences<NormalEquations>(source, target, map, out.T_target_source.cast<float>(), add);
+    const auto ne =
+        sumOverCorrespondences<NormalEquations>(source, target, prepared.map(), out.T_target_source.cast<float>(), add);
     ++out.iterations;
     out.correspondences = ne.n;
     if (ne.n < 6) break;

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "capture/point_cloud.hpp"
+#include "register/voxel_hash_map.hpp"
 
 namespace plantrec {
 
@@ -22,9 +23,28 @@ struct IcpOutcome {
   size_t correspondences = 0;  // at the last iteration
 };
 
+// A target cloud (with normals) and its neighbour map for one scale's radius, built once for
+// several fits from different starts (the coarse refinement of each hypothesis); `fits` of
+// sources of about `source_points` each. The cloud must outlive it.
+class IcpTarget {
+ public:
+  IcpTarget(const PointCloud& target, const IcpScale& scale, size_t source_points, size_t fits = 1);
+  const PointCloud& cloud() const { return cloud_; }
+  const VoxelHashMap& map() const { return map_; }
+  double maxDistance() const { return max_distance_; }
+
+ private:
+  const PointCloud& cloud_;
+  double max_distance_;
+  VoxelHashMap map_;
+};
+
 // Refines `initial` on already downsampled clouds (target with normals). Deterministic whatever
 // the thread count (sums are taken block by block in a fixed order).
 IcpOutcome pointToPlaneScale(const PointCloud& source, const PointCloud& target, const Eigen::Isometry3d& initial,
+                             const IcpScale& scale);
+// The same onto a prepared target (built for scale.max_distance): the same answer.
+IcpOutcome pointToPlaneScale(const PointCloud& source, const IcpTarget& target, const Eigen::Isometry3d& initial,
                              const IcpScale& scale);
 
 // The same robust point-to-plane fit with one degree of freedom: the turn θ about a known axis

@@ -54,7 +54,7 @@ const char* hypothesisSourceName(HypothesisSource s);
 struct RegistrationResult {
   Eigen::Isometry3d T_target_source = Eigen::Isometry3d::Identity();  // maps source points onto the target
   double inlier_ratio = 0;   // share of the source points in the overlap that lie within the inlier distance
-  double overlap = 0;        // share of the source points that have target points near them
+  double overlap = 0;        // the larger of the two clouds' shares with points of the other near them
   double inlier_rmse = 0;    // m, over the inliers
   double normal_agreement = 0;  // share of inliers whose normals agree (within 30°)
   // Share of the moved source points that the target camera saw through (its depth there lies

@@ -10,6 +10,7 @@
 #include "capture/view_preprocessing.hpp"
 #include "eval/pose_error.hpp"
 #include "capture/preprocess.hpp"
+#include "register/alignment_quality.hpp"
 #include "register/fpfh_matching.hpp"
 #include "register/point_to_plane_icp.hpp"
 #include "register/registration.hpp"
@@ -156,6 +157,26 @@ TEST(Registration, AWrongAlignmentIsFlagged) {
   const PoseError e = poseError(r.T_target_source, truthOf(source, target));
   ASSERT_FALSE(e.within(kSuccessRotationDeg, kSuccessTranslationMm)) << "the test needs a failed alignment";
   EXPECT_NE(r.verdict, Verdict::Ok) << "a wrong alignment was called ok";
+}
+
+// One camera saw a bench within range that the other did not: at the right pose the overlap is
+// the whole of the other view, however small a share of the first it is.
+TEST(AlignmentQuality, AViewThatSawMoreOverlapsTheOtherByAllOfTheOthersCloud) {
+  const PointCloud plant = test::boxSurface({0.05f, 0.05f, 0.15f}, 0.004f, {0, 0, 1.0f});
+  PointCloud more = plant;
+  for (const auto& p : test::boxSurface({0.4f, 0.02f, 0.4f}, 0.004f, {0.7f, 0, 1.6f}).points) more.points.push_back(p);
+  ASSERT_GT(more.size(), 8 * plant.size()) << "the plant must be a small share of the wider view";
+  for (const bool wider_is_source : {true, false}) {
+    RegistrationResult r;
+    assessAlignment(wider_is_source ? more : plant, wider_is_source ? plant : more, QualityOptions{}, r);
+    EXPECT_GT(r.overlap, 0.9) << (wider_is_source ? "source" : "target") << " saw more";
+    EXPECT_EQ(r.verdict, Verdict::Ok) << r.reason;
+  }
+  // Moved off the plant, neither share is large.
+  RegistrationResult off;
+  off.T_target_source.translation() = Eigen::Vector3d(0.25, 0, 0);
+  assessAlignment(more, plant, QualityOptions{}, off);
+  EXPECT_LT(off.overlap, QualityOptions{}.ok_overlap);
 }
 
 TEST(TurnConstraint, APotFitsTurnedAndIsFlaggedWhileAPlantWithLeavesIsNot) {
@@ -387,6 +408,32 @@ TEST(RobustPose, GncTlsAndGravityAlignedRansacSurviveHeavyOutliers) {
 
 // The faces of a 30 x 20 x 10 cm box on a 4 mm grid, with normals, in front of a camera.
 PointCloud boxSurface() { return test::boxSurface({0.15f, 0.10f, 0.05f}, 0.004f, {0.3f, 0.1f, 1.2f}); }
+
+// A target prepared once (its map built for several fits) gives each fit the answer it gets alone,
+// with and without the neighbour index; a target prepared for another radius is refused.
+TEST(PointToPlaneIcp, APreparedTargetGivesTheSameFitsAsTheCloud) {
+  const PointCloud target = boxSurface();
+  PointCloud source = target;
+  Eigen::Isometry3d off = Eigen::Isometry3d::Identity();
+  off.linear() = Eigen::AngleAxisd(0.03, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  off.translation() = Eigen::Vector3d(0.006, -0.004, 0.003);
+  source.transform(off);
+  const IcpScale scale{0.004, 0.012, 30};
+  for (size_t fits : {size_t(1), size_t(0)}) {  // fits 0: no query expected, no index
+    const IcpTarget prepared(target, scale, source.size(), fits);
+    for (int k = 0; k < 3; ++k) {
+      Eigen::Isometry3d start = Eigen::Isometry3d::Identity();
+      start.translation() = Eigen::Vector3d(0.002 * k, 0, -0.001 * k);
+      const IcpOutcome alone = pointToPlaneScale(source, target, start, scale);
+      const IcpOutcome shared = pointToPlaneScale(source, prepared, start, scale);
+      EXPECT_EQ(alone.iterations, shared.iterations);
+      EXPECT_TRUE(alone.T_target_source.matrix() == shared.T_target_source.matrix()) << "start " << k << ", fits " << fits;
+    }
+  }
+  EXPECT_LT(poseError(pointToPlaneScale(source, target, Eigen::Isometry3d::Identity(), scale).T_target_source, off.inverse()).translation_mm, 0.1);
+  const IcpTarget other(target, IcpScale{0.004, 0.02, 30}, source.size());
+  EXPECT_THROW(pointToPlaneScale(source, other, Eigen::Isometry3d::Identity(), scale), std::invalid_argument);
+}
 
 TEST(PointToPlaneIcp, ATurnAboutAKnownAxisIsRecoveredFromTwoDegreesOff) {
   TurntableAxis axis;
