@@ -107,9 +107,7 @@ void pairStageSums(const Reconstruction& rec) {
   auto add = [&](const ReconstructionEdge& e) {
     ++pairs;
     iterations += e.pairwise.iterations;
-    // Only the guess path skips the search's stages.
-    const auto& t = e.pairwise.times;
-    at_guess += std::none_of(t.begin(), t.end(), [](const StageTime& s) { return s.stage == "features + gnc"; });
+    at_guess += e.pairwise.hypothesis == HypothesisSource::InitialGuess;
     for (const StageTime& st : e.pairwise.times) {
       auto it = std::find_if(sums.begin(), sums.end(), [&](const auto& s) { return s.first == st.stage; });
       if (it == sums.end()) sums.emplace_back(st.stage, st.seconds);
@@ -120,7 +118,7 @@ void pairStageSums(const Reconstruction& rec) {
   for (const auto& e : rec.rejected) add(e);
   std::printf("| registration stage, summed over the %zu pairs | seconds |\n|---|---|\n", pairs);
   for (const auto& [stage, s] : sums) std::printf("| %s | %.2f |\n", stage.c_str(), s);
-  std::printf("%zu of the %zu pairs taken at their guess (no search); %.1f ICP iterations per pair\n\n", at_guess, pairs,
+  std::printf("%zu of the %zu pairs refined from their guess; %.1f ICP iterations per pair\n\n", at_guess, pairs,
               double(iterations) / double(std::max<size_t>(1, pairs)));
 }
 

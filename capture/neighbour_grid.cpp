@@ -1,6 +1,7 @@
 #include "capture/neighbour_grid.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -76,14 +77,14 @@ Eigen::Vector3i NeighbourGrid::cellOf(const Eigen::Vector3f& p) const {
 // distance to a cell's box is the sum over its three offsets (no point of a farther box can be
 // nearer), so a search skips boxes, and whole rows of them, with two additions.
 struct NeighbourGrid::Gaps {
-  std::vector<float> g[3];  // g[a][R + d], d in [-R, R]
-  int R = -1;
-  Gaps(const Eigen::Vector3f& q, const Eigen::Vector3i& c, float cell, int reach) : R(reach) {
+  static constexpr int R = kNearShells;
+  std::array<float, 2 * R + 1> g[3];  // g[a][R + d], d in [-R, R]
+  Gaps(const Eigen::Vector3f& q, const Eigen::Vector3i& c, float cell, float inv) {
     for (int a = 0; a < 3; ++a) {
-      const float f = q[a] / cell - float(c[a]);  // the query's place in its cell, in [0, 1)
+      const float f = q[a] * inv - float(c[a]);  // the query's place in its cell, in [0, 1)
       for (int d = -R; d <= R; ++d) {
         const float gap = d > 0 ? (float(d) - f) * cell : d < 0 ? (float(-d) - 1 + f) * cell : 0.f;
-        g[a].push_back(std::max(gap, 0.f) * std::max(gap, 0.f));
+        g[a][size_t(R + d)] = std::max(gap, 0.f) * std::max(gap, 0.f);
       }
     }
   }
@@ -96,7 +97,7 @@ void NeighbourGrid::kNearestSquaredDistances(size_t i, int k, std::vector<float>
   if (want == 0) return;
   const Eigen::Vector3f& q = points_[i];
   const Eigen::Vector3i c = cellOf(q);
-  const Gaps gaps(q, c, cell_, kNearShells);
+  const Gaps gaps(q, c, cell_, inv_);
   float kth = std::numeric_limits<float>::infinity();  // the k-th distance so far
   for (int R = 0; R <= kNearShells; ++R) {
     // Shell R holds no point nearer than its nearest box: R − 1 + f cells along one axis.

@@ -16,8 +16,8 @@ namespace plantrec {
 
 class NeighbourGrid {
  public:
-  // Indexes finite `points` on cells sized for about `k` neighbours per query (the cell size only
-  // sets the speed: the answers are exact).
+  // Indexes `points` (all finite, as removeStatisticalOutliers passes them) on cells sized for
+  // about `k` neighbours per query (the cell size only sets the speed: the answers are exact).
   NeighbourGrid(const std::vector<Eigen::Vector3f>& points, int k);
   // The squared distances from point i to its k nearest points (itself among them, at 0),
   // ascending, each as FLANN's L2_Simple sums it ((dx² + dy²) + dz² in float), so that sums over

@@ -89,17 +89,13 @@ bool converged(double step, double last_step) {
   return step < kConvergedMotion || (rate < kTailRateBelow && step * rate / (1 - rate) < kConvergedMotion);
 }
 
-// Every iteration asks for each source point's neighbour again.
-size_t queriesOf(const PointCloud& source, const IcpScale& scale) {
-  return source.size() * size_t(std::max(scale.max_iterations, 0));
-}
-
 bool canRefine(const PointCloud& source, const PointCloud& target) {
   return !source.empty() && target.size() >= 3 && target.hasNormals();
 }
 
 }  // namespace
 
+// Every iteration of every fit asks for each source point's neighbour again.
 IcpTarget::IcpTarget(const PointCloud& target, const IcpScale& scale, size_t source_points, size_t fits)
     : cloud_(target),
       max_distance_(scale.max_distance),
@@ -155,7 +151,7 @@ IcpOutcome pointToPlaneAboutAxis(const PointCloud& source, const PointCloud& tar
   double theta = initial_angle;
   out.T_target_source = axis.turn(theta);
   if (!canRefine(source, target)) return out;
-  const VoxelHashMap map(target.points, scale.max_distance, queriesOf(source, scale));
+  const IcpTarget prepared(target, scale, source.size());
   const GemanMcClure kernel(kSigmaPerRadius * scale.max_distance);
   // ∂p'/∂θ = ω × (p' − a), so J = n · (ω × (p' − a)).
   auto add = [&](TurnEquations& te, const Eigen::Vector3d& p, const Eigen::Vector3d& n, double r) {
@@ -163,7 +159,8 @@ IcpOutcome pointToPlaneAboutAxis(const PointCloud& source, const PointCloud& tar
     te.JJ += wt * J * J, te.Jr += wt * J * r, ++te.n;
   };
   for (int it = 0; it < scale.max_iterations; ++it) {
-    const auto te = sumOverCorrespondences<TurnEquations>(source, target, map, out.T_target_source.cast<float>(), add);
+    const auto te =
+        sumOverCorrespondences<TurnEquations>(source, target, prepared.map(), out.T_target_source.cast<float>(), add);
     ++out.iterations;
     out.correspondences = te.n;
     if (te.n < 3 || !(te.JJ > 0)) break;
