@@ -46,32 +46,16 @@ bool keepSmallest(std::vector<float>& d2, size_t k) {
   return true;
 }
 
+// Occupancy grows with the cell's area on a surface: one measurement sets the size.
+float cellSize(const std::vector<Eigen::Vector3f>& points, int k) {
+  const double m = meanOccupancy(points, kFirstCell);
+  return float(kFirstCell * std::sqrt(std::max(1.0, double(k) / kPointsPerCellShare) / m));
+}
+
 }  // namespace
 
-NeighbourGrid::NeighbourGrid(const std::vector<Eigen::Vector3f>& points, int k) : points_(points) {
-  // Occupancy grows with the cell's area on a surface: one measurement sets the size.
-  const double m = meanOccupancy(points, kFirstCell);
-  cell_ = float(kFirstCell * std::sqrt(std::max(1.0, double(k) / kPointsPerCellShare) / m));
-  inv_ = 1.f / cell_;
-  std::vector<std::pair<uint64_t, uint32_t>> keyed(points.size());
-  for (size_t i = 0; i < points.size(); ++i) {
-    const Eigen::Vector3i c = cellOf(points[i]);
-    keyed[i] = {packVoxelKey(c.x(), c.y(), c.z()), uint32_t(i)};
-  }
-  std::sort(keyed.begin(), keyed.end());
-  sorted_.resize(keyed.size());
-  for (size_t b = 0; b < keyed.size();) {
-    cells_.insert(keyed[b].first, uint32_t(begin_.size()));
-    cell_voxels_.push_back(cellOf(points[keyed[b].second]));
-    begin_.push_back(uint32_t(b));
-    for (; b < keyed.size() && keyed[b].first == keyed[begin_.back()].first; ++b) sorted_[b] = points[keyed[b].second];
-  }
-  begin_.push_back(uint32_t(keyed.size()));
-}
-
-Eigen::Vector3i NeighbourGrid::cellOf(const Eigen::Vector3f& p) const {
-  return {int(std::floor(p.x() * inv_)), int(std::floor(p.y() * inv_)), int(std::floor(p.z() * inv_))};
-}
+NeighbourGrid::NeighbourGrid(const std::vector<Eigen::Vector3f>& points, int k)
+    : cell_(cellSize(points, k)), cells_(points, 1.f / cell_), points_(points) {}
 
 // The squared gaps between a query and the cells d steps away along each axis: the squared
 // distance to a cell's box is the sum over its three offsets (no point of a farther box can be
@@ -96,8 +80,8 @@ void NeighbourGrid::kNearestSquaredDistances(size_t i, int k, std::vector<float>
   const size_t want = std::min(size_t(std::max(k, 0)), points_.size());
   if (want == 0) return;
   const Eigen::Vector3f& q = points_[i];
-  const Eigen::Vector3i c = cellOf(q);
-  const Gaps gaps(q, c, cell_, inv_);
+  const Eigen::Vector3i c = cells_.voxelOf(q);
+  const Gaps gaps(q, c, cell_, cells_.inv);
   float kth = std::numeric_limits<float>::infinity();  // the k-th distance so far
   for (int R = 0; R <= kNearShells; ++R) {
     // Shell R holds no point nearer than its nearest box: R − 1 + f cells along one axis.
@@ -116,7 +100,7 @@ void NeighbourGrid::visitShell(const Eigen::Vector3f& q, const Eigen::Vector3i& 
   const float reach = kth / kBelowBound;
   auto visitAt = [&](int dx, int dy, int dz, float box2) {
     if (box2 > reach) return;
-    const uint32_t cell = cells_.find(packVoxelKey(c.x() + dx, c.y() + dy, c.z() + dz));
+    const uint32_t cell = cells_.find({c.x() + dx, c.y() + dy, c.z() + dz});
     if (cell != FlatHashIndex::kNone) visitCell(q, cell, d2);
   };
   for (int dx = -R; dx <= R; ++dx) {
@@ -141,9 +125,9 @@ void NeighbourGrid::visitShell(const Eigen::Vector3f& q, const Eigen::Vector3i& 
 void NeighbourGrid::visitFarCells(const Eigen::Vector3f& q, const Eigen::Vector3i& c, int R, size_t want,
                                   std::vector<float>& d2) const {
   float kth = keepSmallest(d2, want) ? d2.back() : std::numeric_limits<float>::infinity();
-  for (size_t cell = 0; cell < cell_voxels_.size(); ++cell) {
-    if ((cell_voxels_[cell] - c).cwiseAbs().maxCoeff() < R) continue;  // seen in a near shell
-    if (boxDistance2(q, cell_voxels_[cell]) * kBelowBound > kth) continue;
+  for (size_t cell = 0; cell < cells_.size(); ++cell) {
+    if ((cells_.voxels[cell] - c).cwiseAbs().maxCoeff() < R) continue;  // seen in a near shell
+    if (boxDistance2(q, cells_.voxels[cell]) * kBelowBound > kth) continue;
     visitCell(q, uint32_t(cell), d2);
     if (d2.size() >= 2 * want && keepSmallest(d2, want)) kth = d2.back();
   }
@@ -151,7 +135,7 @@ void NeighbourGrid::visitFarCells(const Eigen::Vector3f& q, const Eigen::Vector3
 }
 
 void NeighbourGrid::visitCell(const Eigen::Vector3f& q, uint32_t cell, std::vector<float>& d2) const {
-  for (uint32_t p = begin_[cell]; p < begin_[cell + 1]; ++p) d2.push_back(squaredDistance(q, sorted_[p]));
+  for (uint32_t p = cells_.begin[cell]; p < cells_.begin[cell + 1]; ++p) d2.push_back(squaredDistance(q, cells_.sorted[p]));
 }
 
 float NeighbourGrid::boxDistance2(const Eigen::Vector3f& q, const Eigen::Vector3i& v) const {

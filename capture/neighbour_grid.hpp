@@ -10,14 +10,15 @@
 #include <Eigen/Core>
 #include <vector>
 
-#include "capture/flat_hash_index.hpp"
+#include "capture/voxel_cells.hpp"
 
 namespace plantrec {
 
 class NeighbourGrid {
  public:
-  // Indexes `points` (all finite, as removeStatisticalOutliers passes them) on cells sized for
-  // about `k` neighbours per query (the cell size only sets the speed: the answers are exact).
+  // Indexes `points` (all finite, as removeStatisticalOutliers passes them; they must outlive
+  // the grid) on cells sized for about `k` neighbours per query (the cell size only sets the
+  // speed: the answers are exact).
   NeighbourGrid(const std::vector<Eigen::Vector3f>& points, int k);
   // The squared distances from point i to its k nearest points (itself among them, at 0),
   // ascending, each as FLANN's L2_Simple sums it ((dx² + dy²) + dz² in float), so that sums over
@@ -25,7 +26,6 @@ class NeighbourGrid {
   void kNearestSquaredDistances(size_t i, int k, std::vector<float>& d2) const;
 
  private:
-  Eigen::Vector3i cellOf(const Eigen::Vector3f& p) const;
   struct Gaps;
   void visitShell(const Eigen::Vector3f& q, const Eigen::Vector3i& c, int R, const Gaps& gaps, float kth,
                   std::vector<float>& d2) const;
@@ -33,12 +33,9 @@ class NeighbourGrid {
   float boxDistance2(const Eigen::Vector3f& q, const Eigen::Vector3i& v) const;
   void visitCell(const Eigen::Vector3f& q, uint32_t cell, std::vector<float>& d2) const;
   void visitFarCells(const Eigen::Vector3f& q, const Eigen::Vector3i& c, int R, size_t want, std::vector<float>& d2) const;
-  float cell_ = 0.01f, inv_ = 100.f;
-  FlatHashIndex cells_;                      // cell voxel -> cell index
-  std::vector<Eigen::Vector3i> cell_voxels_;  // per cell, its voxel
-  std::vector<uint32_t> begin_;              // cell c holds sorted_[begin_[c], begin_[c + 1])
-  std::vector<Eigen::Vector3f> sorted_;
-  std::vector<Eigen::Vector3f> points_;
+  float cell_;                          // the cells' size, m
+  VoxelCells cells_;
+  const std::vector<Eigen::Vector3f>& points_;  // the queries' points (the caller's)
 };
 
 }  // namespace plantrec

@@ -14,7 +14,7 @@ namespace {
 // PCL's kd-tree: the same values (tests/test_capture_pcl_parity.cpp), up to 1.8x as fast.
 std::vector<float> meanNeighbourDistances(const std::vector<Eigen::Vector3f>& points, int k) {
   const NeighbourGrid grid(points, k + 1);
-  std::vector<float> mean(points.size(), -1.f);
+  std::vector<float> mean(points.size());
 #pragma omp parallel
   {
     std::vector<float> d2;
@@ -37,13 +37,13 @@ PointCloud removeStatisticalOutliers(const PointCloud& cloud, int k, double alph
   const PointCloud finite = cloud.finitePoints();
   if (finite.size() <= size_t(k)) return finite;
   const std::vector<float> mean = meanNeighbourDistances(finite.points, k);
-  double sum = 0, sq_sum = 0, n = 0;
-  for (float d : mean)
-    if (d >= 0) sum += d, sq_sum += d * d, ++n;  // d * d in float, as PCL sums it
+  double sum = 0, sq_sum = 0;
+  for (float d : mean) sum += d, sq_sum += d * d;  // d * d in float, as PCL sums it
+  const double n = double(mean.size());
   const double threshold = sum / n + alpha * std::sqrt((sq_sum - sum * sum / n) / (n - 1));
   std::vector<size_t> kept;
   for (size_t i = 0; i < mean.size(); ++i)
-    if (!(std::max(mean[i], 0.f) > threshold)) kept.push_back(i);
+    if (!(mean[i] > threshold)) kept.push_back(i);
   return finite.select(kept);
 }
 

@@ -104,11 +104,9 @@ namespace {
 // own cloud, while the other lies wholly in the overlap: the overlap is the larger share
 // (measured: a right daylight-greenhouse pair 30° apart, 0.09° / 2.6 mm off, 75k source points
 // against 7.6k: shares 0.09 and 0.79 — called a small overlap, it broke the odometry there).
-double targetShareNear(const PointCloud& source, const PointCloud& target, const Eigen::Isometry3f& T, double distance) {
+double targetShareNear(const std::vector<Eigen::Vector3f>& moved_source, const PointCloud& target, double distance) {
   if (target.empty()) return 0;
-  std::vector<Eigen::Vector3f> moved(source.size());
-  for (size_t i = 0; i < source.size(); ++i) moved[i] = T * source.points[i];
-  const VoxelHashMap near(moved, distance, target.size());
+  const VoxelHashMap near(moved_source, distance, target.size());
   size_t n = 0;
   for (const auto& q : target.points) n += near.hasNeighbour(q);
   return double(n) / double(target.size());
@@ -116,10 +114,11 @@ double targetShareNear(const PointCloud& source, const PointCloud& target, const
 
 // The figures that need the correspondences: inliers, overlap, RMSE, normal agreement, the
 // information matrix and stability.
-void measureCorrespondences(const PointCloud& source, const PointCloud& target, const QualityOptions& o, RegistrationResult& r) {
+// `moved` is the source at r.T_target_source.
+void measureCorrespondences(const PointCloud& source, const std::vector<Eigen::Vector3f>& moved, const PointCloud& target,
+                            const QualityOptions& o, RegistrationResult& r) {
   const VoxelHashMap map(target.points, o.overlap_distance);
-  const Eigen::Isometry3f T = r.T_target_source.cast<float>();
-  const Eigen::Matrix3f R = T.linear();
+  const Eigen::Matrix3f R = r.T_target_source.linear().cast<float>();
   const bool normals = source.hasNormals() && target.hasNormals();
   const double cos_agree = std::cos(o.normal_agreement_deg * M_PI / 180);
   size_t in_overlap = 0, agree = 0;
@@ -127,7 +126,7 @@ void measureCorrespondences(const PointCloud& source, const PointCloud& target, 
   std::vector<Eigen::Vector3f> inlier_targets, inlier_normals;
   for (size_t i = 0; i < source.size(); ++i) {
     float d2 = 0;
-    const int j = map.nearest(T * source.points[i], &d2);
+    const int j = map.nearest(moved[i], &d2);
     if (j < 0) continue;
     ++in_overlap;
     if (d2 > o.inlier_distance * o.inlier_distance) continue;
@@ -138,7 +137,7 @@ void measureCorrespondences(const PointCloud& source, const PointCloud& target, 
     // Unoriented: a leaf seen from its two sides has opposite camera-facing normals.
     if (normals && std::abs((R * source.normals[i]).dot(target.normals[size_t(j)])) > cos_agree) ++agree;
   }
-  r.overlap = std::max(double(in_overlap) / double(source.size()), targetShareNear(source, target, T, o.overlap_distance));
+  r.overlap = std::max(double(in_overlap) / double(source.size()), targetShareNear(moved, target, o.overlap_distance));
   r.inlier_ratio = in_overlap ? double(r.inliers) / double(in_overlap) : 0.0;
   r.inlier_rmse = r.inliers ? std::sqrt(se / double(r.inliers)) : 0.0;
   r.normal_agreement = !normals ? 1.0 : r.inliers ? double(agree) / double(r.inliers) : 0.0;  // 1: not measurable
@@ -146,12 +145,9 @@ void measureCorrespondences(const PointCloud& source, const PointCloud& target, 
   r.stability = target.hasNormals() ? pointToPlaneStability(inlier_targets, inlier_normals) : -1;
 }
 
-double freeSpaceViolation(const PointCloud& source, const Eigen::Isometry3d& T_target_source, const QualityOptions& o,
-                          const TargetView* view, const FreeSpaceTest* free_space) {
+double freeSpaceViolation(const std::vector<Eigen::Vector3f>& moved, const QualityOptions& o, const TargetView* view,
+                          const FreeSpaceTest* free_space) {
   if (!view || view->depth.empty()) return -1;
-  const Eigen::Isometry3f T = T_target_source.cast<float>();
-  std::vector<Eigen::Vector3f> moved(source.size());
-  for (size_t i = 0; i < source.size(); ++i) moved[i] = T * source.points[i];
   return free_space ? free_space->violation(moved) : FreeSpaceTest(*view, o.free_space_margin).violation(moved);
 }
 
@@ -199,8 +195,11 @@ void assessAlignment(const PointCloud& source, const PointCloud& target, const Q
   r.information.setZero();
   if (source.size() < o.min_inliers || target.size() < o.min_inliers)
     return setVerdict(r, Verdict::Failed, VerdictReason::TooFewPoints, "too few points to register");
-  measureCorrespondences(source, target, o, r);
-  r.free_space_violation = freeSpaceViolation(source, r.T_target_source, o, view, free_space);
+  const Eigen::Isometry3f T = r.T_target_source.cast<float>();
+  std::vector<Eigen::Vector3f> moved(source.size());  // the source where the pose puts it, for every figure
+  for (size_t i = 0; i < source.size(); ++i) moved[i] = T * source.points[i];
+  measureCorrespondences(source, moved, target, o, r);
+  r.free_space_violation = freeSpaceViolation(moved, o, view, free_space);
   judge(o, r);
 }
 

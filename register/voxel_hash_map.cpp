@@ -41,42 +41,23 @@ const std::array<Eigen::Vector3i, 27> kOffsets = [] {
 // rarely grows.
 constexpr size_t kRegionsPerCell = 4;
 
+float inverseRadius(double max_distance) {
+  if (!(max_distance > 0)) throw std::invalid_argument("VoxelHashMap: the search radius must be positive");
+  return float(1.0 / max_distance);
+}
+
 }  // namespace
 
 VoxelHashMap::VoxelHashMap(const std::vector<Eigen::Vector3f>& points, double max_distance, size_t expected_queries)
-    : max_distance_(max_distance), inv_(float(1.0 / max_distance)) {
-  if (!(max_distance > 0)) throw std::invalid_argument("VoxelHashMap: the search radius must be positive");
-  std::vector<std::pair<uint64_t, uint32_t>> keyed;
-  std::vector<Eigen::Vector3i> voxel_of(points.size());  // per input point, its voxel
-  keyed.reserve(points.size());
-  for (size_t i = 0; i < points.size(); ++i) {
-    const Eigen::Vector3f& p = points[i];
-    if (!p.allFinite()) continue;
-    const Eigen::Vector3i v(int(std::floor(p.x() * inv_)), int(std::floor(p.y() * inv_)), int(std::floor(p.z() * inv_)));
-    voxel_of[i] = v;
-    keyed.emplace_back(key(v.x(), v.y(), v.z()), uint32_t(i));
-  }
-  std::sort(keyed.begin(), keyed.end());
-  order_.resize(keyed.size());
-  sorted_.resize(keyed.size());
-  std::vector<Eigen::Vector3i> cell_voxels;
-  for (size_t b = 0; b < keyed.size();) {
-    size_t e = b;
-    while (e < keyed.size() && keyed[e].first == keyed[b].first)
-      order_[e] = keyed[e].second, sorted_[e] = points[keyed[e].second], ++e;
-    cells_.insert(keyed[b].first, uint32_t(begin_.size()));
-    cell_voxels.push_back(voxel_of[keyed[b].second]);
-    begin_.push_back(uint32_t(b));
-    b = e;
-  }
-  begin_.push_back(uint32_t(keyed.size()));
-  if (expected_queries >= kQueriesPerPointForNeighbours * keyed.size()) indexNeighbours(cell_voxels);
+    : max_distance_(max_distance), cells_(points, inverseRadius(max_distance)) {
+  if (expected_queries >= kQueriesPerPointForNeighbours * cells_.sorted.size()) indexNeighbours();
 }
 
 // Every voxel within one step of an occupied one gets the list of its occupied neighbours, in a
 // compressed row: counted in a first pass, filled in a second; the offset (0, 0, 0) goes first,
 // so that a query's own voxel comes first in its list.
-void VoxelHashMap::indexNeighbours(const std::vector<Eigen::Vector3i>& cell_voxels) {
+void VoxelHashMap::indexNeighbours() {
+  const std::vector<Eigen::Vector3i>& cell_voxels = cells_.voxels;
   const size_t cells = cell_voxels.size();
   regions_.reserve(kRegionsPerCell * cells);
   std::vector<uint32_t> count, region_of(kOffsets.size() * cells);  // the voxel that sees cell c at offset d
@@ -111,13 +92,13 @@ void VoxelHashMap::forEachNeighbour(int x, int y, int z, const Skip& skip, const
   }
   for (const Eigen::Vector3i& d : kOffsets) {  // a lookup per voxel the test leaves
     if (skip(d.x(), d.y(), d.z())) continue;
-    const uint32_t c = cells_.find(key(x + d.x(), y + d.y(), z + d.z()));
+    const uint32_t c = cells_.find({x + d.x(), y + d.y(), z + d.z()});
     if (c != FlatHashIndex::kNone) visit(c);
   }
 }
 
 int VoxelHashMap::nearest(const Eigen::Vector3f& q, float* d2_out) const {
-  const Eigen::Vector3f g = q * inv_;
+  const Eigen::Vector3f g = q * cells_.inv;
   const int x = int(std::floor(g.x())), y = int(std::floor(g.y())), z = int(std::floor(g.z()));
   float best = float(max_distance_ * max_distance_);
   const FaceDistances faces(g, x, y, z, best);
@@ -126,10 +107,10 @@ int VoxelHashMap::nearest(const Eigen::Vector3f& q, float* d2_out) const {
   // voxel, first, is at 0: its nearest point usually rules out most of the others).
   auto farther = [&](int dx, int dy, int dz) { return faces.toNeighbour(dx, dy, dz) > best * 1.0001f; };
   auto visit = [&](uint32_t cell) {
-    for (uint32_t k = begin_[cell]; k < begin_[cell + 1]; ++k) {
-      const float d2 = (sorted_[k] - q).squaredNorm();
+    for (uint32_t k = cells_.begin[cell]; k < cells_.begin[cell + 1]; ++k) {
+      const float d2 = (cells_.sorted[k] - q).squaredNorm();
       if (d2 > best) continue;
-      const uint32_t i = order_[k];
+      const uint32_t i = cells_.order[k];
       // Ties go to the lower index, so the answer does not depend on the visiting order.
       if (d2 < best || (best_i >= 0 && int(i) < best_i)) best = d2, best_i = int(i);
     }
@@ -140,7 +121,7 @@ int VoxelHashMap::nearest(const Eigen::Vector3f& q, float* d2_out) const {
 }
 
 bool VoxelHashMap::hasNeighbour(const Eigen::Vector3f& q) const {
-  const Eigen::Vector3f g = q * inv_;
+  const Eigen::Vector3f g = q * cells_.inv;
   const int x = int(std::floor(g.x())), y = int(std::floor(g.y())), z = int(std::floor(g.z()));
   const float r2 = float(max_distance_ * max_distance_);
   const FaceDistances faces(g, x, y, z, r2);
@@ -148,7 +129,8 @@ bool VoxelHashMap::hasNeighbour(const Eigen::Vector3f& q) const {
   // Voxels farther than the radius are left out, and all once a point is found.
   auto done = [&](int dx, int dy, int dz) { return found || faces.toNeighbour(dx, dy, dz) > r2 * 1.0001f; };
   auto visit = [&](uint32_t cell) {
-    for (uint32_t k = begin_[cell]; k < begin_[cell + 1] && !found; ++k) found = (sorted_[k] - q).squaredNorm() <= r2;
+    for (uint32_t k = cells_.begin[cell]; k < cells_.begin[cell + 1] && !found; ++k)
+      found = (cells_.sorted[k] - q).squaredNorm() <= r2;
   };
   forEachNeighbour(x, y, z, done, visit);
   return found;

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "capture/flat_hash_index.hpp"
+#include "capture/voxel_cells.hpp"
 
 namespace plantrec {
 
@@ -37,19 +38,14 @@ class VoxelHashMap {
     uint32_t cell;
     int8_t dx, dy, dz;
   };
-  void indexNeighbours(const std::vector<Eigen::Vector3i>& cell_voxels);
-  // Calls visit(cell, dx, dy, dz) for the occupied voxels around voxel (x, y, z), its own first,
-  // unless skip(dx, dy, dz) says that box cannot matter.
+  void indexNeighbours();
+  // Calls visit(cell) for the occupied voxels around voxel (x, y, z), its own first, unless
+  // skip(dx, dy, dz) says that box cannot matter.
   template <typename Skip, typename Visit>
   void forEachNeighbour(int x, int y, int z, const Skip& skip, const Visit& visit) const;
 
   double max_distance_;
-  float inv_;
-  // Cell c (an occupied voxel) holds the points sorted_[begin_[c], begin_[c + 1]), with their
-  // indices in the input at order_[...].
-  std::vector<uint32_t> begin_, order_;
-  std::vector<Eigen::Vector3f> sorted_;
-  FlatHashIndex cells_;  // occupied voxel -> cell
+  VoxelCells cells_;  // voxels of the search radius
   // With the neighbour index: voxel -> region r, whose occupied neighbours are
   // neighbours_[near_begin_[r], near_begin_[r + 1]).
   FlatHashIndex regions_;
