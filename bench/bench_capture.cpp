@@ -4,6 +4,7 @@
 // views 90 degrees apart (and a pepper's 12 from 1.3 m, looked down on) — with the views the
 // report calls registered that are in fact off.
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -48,6 +49,16 @@ ScanSimulationOptions captureOptions(const CaptureCase& c, uint64_t seed) {
   p.look_at = Eigen::Vector3d(0, 0, c.from_above ? 0.25 : small ? 0.3 : 0.45);
   so.orbit = p;
   return so;
+}
+
+// The range offset a user calibrates with a board of the leaves' IR reflectance face-on where the
+// plant stands (the camera reads it intensityBias(A) too far, A its amplitude there): the offset
+// of the plant's own face-on leaves (oblique and dark parts read farther still).
+double cardRangeOffset(const CaptureCase& c, const ScanSimulationOptions& so) {
+  const OrbitPlan& p = *so.orbit;
+  const double d = std::hypot(p.radius, p.ring_heights.front() - p.look_at.z());
+  const TofSensorModel& m = so.sensor;
+  return -m.intensityBias(m.amplitude_gain * plantSpecies(c.species).leaf_ir / (d * d));
 }
 
 struct PairTally {
@@ -126,6 +137,11 @@ void printReconstruction(const CaptureCase& c, uint64_t seed, const GeneratedPla
   }
   std::string label = caseName(c);
   label.insert(label.find(','), " " + std::to_string(seed));
+  if (scan.range_offset != 0) {
+    char offset[48];
+    std::snprintf(offset, sizeof offset, " (range offset %+.1f mm)", 1000 * scan.range_offset);
+    label += offset;
+  }
   std::printf("| %s | %d/%zu | %s | %s | %s | %.3f (%.3f) | %.1f s |\n", label.c_str(), registered, scan.frames.size(),
               measured ? std::to_string(off).c_str() : "-", worst, on_plant, ev.cloud->scores[0].f, cev.cloud->scores[0].f, seconds);
 }
@@ -142,8 +158,9 @@ void benchCapture(const BenchOptions& opt) {
   cases.erase(std::remove_if(cases.begin(), cases.end(), [&](const CaptureCase& c) { return caseName(c).find(opt.filter) == std::string::npos; }),
               cases.end());
   const std::filesystem::path root = std::filesystem::temp_directory_path() / "plantrec-bench-capture";
-  std::printf("\n## Real-looking captures: daylight preset, one ring 0.85 m high (and a pepper's from 1.3 m), %d plant(s) per species%s%s%s"
+  std::printf("\n## Real-looking captures: daylight preset, one ring 0.85 m high (and a pepper's from 1.3 m), %d plant(s) per species%s%s%s%s"
               " (%d threads)\n\n", opt.plants,
+              opt.calibrated_range_offset ? ", read with the range offset a leaf-grey board at the plant's distance calibrates" : "",
               opt.no_plant_axis_sweep ? ", without the plant axis sweep" : "",
               opt.no_wide_loop_closures ? ", without wide loop closures" : "",
               opt.no_corroboration_check ? ", without the corroboration check" : "", threads());
@@ -157,7 +174,9 @@ void benchCapture(const BenchOptions& opt) {
       const std::filesystem::path dir = root / (std::string(c.species) + std::to_string(seed) + "-" + c.scene_name + "-" +
                                                 std::to_string(c.views) + (c.from_above ? "-above" : ""));
       std::filesystem::remove_all(dir);
-      const Scan scan = simulateScan(plant.model, &plant.traits, captureOptions(c, seed), dir);
+      const ScanSimulationOptions so = captureOptions(c, seed);
+      Scan scan = simulateScan(plant.model, &plant.traits, so, dir);
+      if (opt.calibrated_range_offset) scan.range_offset = cardRangeOffset(c, so);
       printReconstruction(c, seed, plant, scan, o);
       if (c.views == 12 && !c.from_above)  // the pair table's rings are the 0.85 m ones
         for (int k = 0; k < 3; ++k) tallyPairs(scan, k + 1, tally[k], o, opt.list_pairs);

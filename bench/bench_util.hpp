@@ -22,6 +22,7 @@ struct BenchOptions {
   bool no_plant_axis_sweep = false;  // capture: gnc-icp without it (GncIcpSettings::plant_sweep_step_deg = 0), to compare
   bool no_wide_loop_closures = false;  // capture: loop closures within the near angle only (LoopClosureOptions::min_per_view = 0)
   bool no_corroboration_check = false;  // capture: ReconstructionOptions::check_corroboration = false
+  bool calibrated_range_offset = false;  // capture: scans read with the range offset a leaf-grey board calibrates (Scan::range_offset)
 };
 
 struct Timing {

@@ -58,6 +58,7 @@ PointCloud depthToCloud(const Frame& frame, const Scan& scan, const DepthToCloud
                                 ": depth image does not match the depth intrinsics");
   const auto rays_table = sharedPixelRays(K);
   const std::vector<Eigen::Vector3f>& rays = *rays_table;
+  const float range_offset = float(scan.range_offset);
   const bool registered_color = opt.with_color && !frame.color.empty() && scan.color_registered;
   PointCloud cloud;
   std::vector<int> pixel;  // pixel index of each point, for colour lookup
@@ -72,7 +73,7 @@ PointCloud depthToCloud(const Frame& frame, const Scan& scan, const DepthToCloud
       const double z = row[u] / frame.depth_scale;
       if (row[u] == 0 || z < opt.min_depth || z > opt.max_depth) continue;
       const size_t idx = size_t(v) * K.width + u;
-      const Eigen::Vector3f p = rays[idx] * float(z);
+      const Eigen::Vector3f p = rays[idx] * rangeCorrectedDepth(float(z), rays[idx], range_offset);
       if (opt.organized) cloud.points[idx] = p;
       else cloud.points.push_back(p), pixel.push_back(int(idx));
     }

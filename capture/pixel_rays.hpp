@@ -14,4 +14,11 @@ std::vector<Eigen::Vector3f> pixelRays(const CameraIntrinsics& K);
 // The same table, shared from the cache without a copy (per-frame loops: TSDF, depth to cloud).
 std::shared_ptr<const std::vector<Eigen::Vector3f>> sharedPixelRays(const CameraIntrinsics& K);
 
+// The depth z (m) of a pixel whose reading z_read lies `range_offset` m short along its ray
+// (Scan::range_offset): the point moves by range_offset · ray/|ray|, so z = z_read + range_offset/|ray|
+// (|ray| ≥ 1: the ray's z is 1).
+inline float rangeCorrectedDepth(float z_read, const Eigen::Vector3f& ray, float range_offset) {
+  return range_offset == 0 ? z_read : z_read + range_offset / ray.norm();
+}
+
 }  // namespace plantrec

@@ -1,6 +1,7 @@
 #include "capture/scan.hpp"
 #include "capture/input_error.hpp"
 
+#include <cmath>
 #include <opencv2/core.hpp>
 #include <stdexcept>
 
@@ -10,6 +11,12 @@
 namespace plantrec {
 
 namespace fs = std::filesystem;
+
+namespace {
+// m: a range offset beyond this is a wrong unit or sign, not a calibration (Kinect v2 offsets
+// are millimetres; Lachat et al. 2015 measured up to ~1 cm over its range and colours).
+constexpr double kMaxRangeOffset = 0.05;
+}  // namespace
 
 const char* rigName(Rig rig) {
   switch (rig) {
@@ -64,6 +71,10 @@ Scan openScan(const fs::path& folder, const ScanOpenOptions& options) {
     throw InputError(folder.string() +
                              ": not a scan folder (no scan.json, no depth.txt, no depth/ folder)");
   if (scan.frames.empty()) throw InputError(folder.string() + ": scan has no frames");
+  if (options.range_offset) scan.range_offset = *options.range_offset;
+  if (!(std::abs(scan.range_offset) <= kMaxRangeOffset))
+    throw InputError(folder.string() + ": a range offset of " + std::to_string(1000 * scan.range_offset) +
+                     " mm is not a calibration (at most " + std::to_string(int(1000 * kMaxRangeOffset)) + " mm either way)");
   return scan;
 }
 

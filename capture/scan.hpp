@@ -43,6 +43,12 @@ struct Scan {
   Eigen::Isometry3d T_depth_color = Eigen::Isometry3d::Identity();  // colour -> depth frame
   double depth_scale = 1000;             // depth units per metre
   double min_depth = 0.0, max_depth = 10.0;  // valid measurement range, metres
+  // m added along each pixel's ray to what it reads: the depth camera's calibrated range offset
+  // (scan.json depth.range_offset; 0: none). ToF cameras read dark and oblique returns farther
+  // (Lachat et al. 2015): a Kinect v2 in daylight reads a plant 2–3 mm too far, which no fit
+  // between views can see — each camera absorbs it as a shift along its optical axis
+  // (docs/sensor-model.md, "Range offset"). Every use of depth as geometry applies it.
+  double range_offset = 0;
   bool mirrored = false;  // images stored mirrored (left-right); the reader un-mirrors them
   Rig rig = Rig::Unknown;  // scan.json "rig"
   std::vector<FrameFiles> frames;
@@ -58,6 +64,7 @@ struct ScanOpenOptions {
   // an Open3D-layout folder without camera_intrinsic.json takes them from here too.
   std::optional<CameraIntrinsics> intrinsics;
   double tum_max_time_difference = 0.02;  // s, colour/depth/ground-truth association
+  std::optional<double> range_offset;     // m: replaces the folder's Scan::range_offset
 };
 
 // Detects the layout and reads the folder's metadata (not the images). Throws

@@ -73,6 +73,7 @@ Scan detail::readNativeScan(const fs::path& folder) {
     s.depth_scale = d.value("scale", 1000.0);
     s.min_depth = d.value("min_depth", 0.0);
     s.max_depth = d.value("max_depth", 10.0);
+    s.range_offset = d.value("range_offset", 0.0);
     if (!(s.depth_scale > 0) || !std::isfinite(s.depth_scale) || s.depth_scale > 1e6)
       throw std::invalid_argument("depth scale must be a positive number of units per metre (at most 1e6)");
     if (!(s.min_depth >= 0) || !(s.max_depth > s.min_depth) || !(s.max_depth <= 100))
@@ -133,6 +134,7 @@ void writeScanJson(const Scan& s) {
   j["depth"]["scale"] = s.depth_scale;
   j["depth"]["min_depth"] = s.min_depth;
   j["depth"]["max_depth"] = s.max_depth;
+  if (s.range_offset != 0) j["depth"]["range_offset"] = s.range_offset;
   if (s.hasColor()) {
     j["color"] = s.color_registered ? json{{"registered", true}} : intrinsicsToJson(s.color_intrinsics);
     j["color"]["registered"] = s.color_registered;

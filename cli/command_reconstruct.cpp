@@ -120,6 +120,9 @@ void printReconstructionSummary(const std::string& folder, const Scan& scan, con
     std::printf("  neighbours     about %.0f deg apart, %.0f %% overlap (median of the pairs in frame order)\n",
                 *rec.diagnosis.neighbour_angle_deg, 100 * rec.diagnosis.neighbour_overlap.value_or(0));
   printDepthNoise(rec);
+  if (scan.range_offset != 0)
+    std::printf("  range offset   %+.1f mm along each ray (the camera's calibration, --range-offset or scan.json)\n",
+                1000 * scan.range_offset);
   std::printf("  floor          %s\n", rec.floor_views > 0 ? ("one plane for " + std::to_string(rec.floor_views) + " views in the pose graph").c_str()
                                                             : "not used (turntable, no floor seen, or --no-floor)");
   if (rec.isolation.applied)

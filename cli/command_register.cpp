@@ -22,6 +22,7 @@ struct RegisterArgs {
   std::vector<std::string> inputs;  // SCAN, or A.ply B.ply
   std::vector<int> pair;
   std::string method = "gnc-icp", init, output, intrinsics;
+  double range_offset_mm = std::numeric_limits<double>::quiet_NaN();  // NaN: the folder's
   double voxel = RegistrationOptions{}.voxel, fine_voxel = RegistrationOptions{}.fine_voxel,
          max_depth = ReconstructionOptions{}.max_depth;  // defaults from the library
   bool json = false, keep_plane = false, central_cluster = false, isolate_plant = false, static_background = false;
@@ -102,7 +103,7 @@ PreparedPair loadPair(const RegisterArgs& a) {
   }
   if (a.inputs.size() != 1) throw InputError("give a scan folder with --pair I J, or two PLY files (source first, then target)");
   if (a.pair.size() != 2) throw InputError(a.inputs[0] + ": give the views to align with --pair I J");
-  const Scan scan = ScanArgument{a.inputs[0], a.intrinsics}.open();
+  const Scan scan = ScanArgument{a.inputs[0], a.intrinsics, a.range_offset_mm}.open();
   return preparePair(scan, a.pair[0], a.pair[1], preprocessingOf(a),
                      a.static_background ? PairBackground::RemoveStatic : PairBackground::Keep);
 }
@@ -198,6 +199,7 @@ void addRegisterCommand(CLI::App& app) {
   cmd->add_flag("--static-background", a.static_background,
                 "with a scan from a fixed camera (turntable): drop what is the same in both frames");
   cmd->add_option("--intrinsics", a.intrinsics, "fx,fy,cx,cy,width,height for TUM folders");
+  addRangeOffsetOption(cmd, a.range_offset_mm);
   cmd->add_option("--seed", a.seed, "random seed")->capture_default_str();
   cmd->add_option("-o,--output", a.output, "folder for the aligned clouds and registration.json");
   cmd->add_flag("--json", a.json, "print the whole result as one JSON object");

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -56,12 +57,15 @@ struct FlagBounds {
 // Parses "a,b,c" into exactly n finite numbers; throws CLI::ValidationError naming the flag.
 std::vector<double> parseNumberList(const std::string& text, size_t n, const std::string& flag);
 
-// Adds --intrinsics (for TUM folders, which carry none) and opens the scan with it.
+// Adds --intrinsics (for TUM folders, which carry none) and --range-offset, and opens the scan with them.
 struct ScanArgument {
   std::string folder;
   std::string intrinsics;  // "fx,fy,cx,cy,width,height"
+  double range_offset_mm = std::numeric_limits<double>::quiet_NaN();  // NaN: the folder's (scan.json)
   void addTo(CLI::App* cmd);
   Scan open() const;
 };
+// --range-offset MM (Scan::range_offset), for commands that open a scan their own way.
+void addRangeOffsetOption(CLI::App* cmd, double& range_offset_mm);
 
 }  // namespace plantrec::cli

@@ -70,6 +70,14 @@ std::vector<double> parseNumberList(const std::string& text, size_t n, const std
 void ScanArgument::addTo(CLI::App* cmd) {
   cmd->add_option("SCAN", folder, "scan folder (native, Open3D/Redwood or TUM layout)")->required();
   cmd->add_option("--intrinsics", intrinsics, "fx,fy,cx,cy,width,height for TUM folders without camera_intrinsic.json");
+  addRangeOffsetOption(cmd, range_offset_mm);
+}
+
+void addRangeOffsetOption(CLI::App* cmd, double& range_offset_mm) {
+  cmd->add_option("--range-offset", range_offset_mm,
+                  "mm added along each depth pixel's ray: the camera's calibrated range offset (replaces scan.json's "
+                  "depth.range_offset; a Kinect v2 in daylight reads a plant 2-3 mm too far, so about -2.5)")
+      ->check(finiteIn(-50, 50));
 }
 
 namespace {
@@ -114,6 +122,7 @@ Scan ScanArgument::open() const {
     K.fx = v[0], K.fy = v[1], K.cx = v[2], K.cy = v[3], K.width = int(v[4]), K.height = int(v[5]);
     o.intrinsics = K;
   }
+  if (!std::isnan(range_offset_mm)) o.range_offset = range_offset_mm / 1000;
   return openScan(folder, o);
 }
 

@@ -59,7 +59,7 @@ PreparedPair preparePair(const Scan& scan, int source, int target, const ViewPre
   if (fs.T_world_cam_truth && ft.T_world_cam_truth) out.truth = ft.T_world_cam_truth->inverse() * *fs.T_world_cam_truth;
   // The target's depth as recorded (preprocessing reads frames, never masks them): the
   // free-space test needs all the camera saw.
-  out.inputs.target_view = TargetView{scan.depth_intrinsics, target_frame.depth, target_frame.depth_scale};
+  out.inputs.target_view = TargetView{scan.depth_intrinsics, target_frame.depth, target_frame.depth_scale, scan.range_offset};
   return out;
 }
 

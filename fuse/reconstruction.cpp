@@ -266,7 +266,7 @@ void placeViews(const std::vector<Eigen::Isometry3d>& T, const PreparedScan& ps,
   std::vector<bool> left_out(T.size(), false);
   std::vector<const PointCloud*> clouds;
   std::vector<TargetView> depth;
-  for (const auto& v : ps.views) clouds.push_back(&v.cloud), depth.push_back(TargetView{scan.depth_intrinsics, v.raw_depth, scan.depth_scale});
+  for (const auto& v : ps.views) clouds.push_back(&v.cloud), depth.push_back(TargetView{scan.depth_intrinsics, v.raw_depth, scan.depth_scale, scan.range_offset});
   int not_applied = 0;
   for (int round = 0;; ++round) {
     takeSolution(solveWithout(T, rec.edges, left_out, gi, o.pose_graph), scan, rec);

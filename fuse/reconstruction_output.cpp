@@ -66,6 +66,7 @@ nlohmann::json reconstructionReport(const Reconstruction& rec, const Scan& scan)
   j["floor_views"] = rec.floor_views;
   auto& noise = j["depth_noise_mm"] = nlohmann::json::array();
   for (const auto& z : rec.depth_noise) noise.push_back(z ? nlohmann::json(1000 * *z) : nlohmann::json(nullptr));
+  j["range_offset_mm"] = 1000 * scan.range_offset;
   std::vector<double> T;
   for (int r = 0; r < 4; ++r)
     for (int c = 0; c < 4; ++c) T.push_back(rec.frame.T_plant_world.matrix()(r, c));

@@ -144,14 +144,16 @@ namespace {
 struct DepthPixel {
   float depth, weight;
 };
-std::vector<DepthPixel> depthPixels(const cv::Mat& depth, double depth_scale, const CameraIntrinsics& K, double max_depth_m) {
+std::vector<DepthPixel> depthPixels(const cv::Mat& depth, double depth_scale, const CameraIntrinsics& K,
+                                    const std::vector<Eigen::Vector3f>& rays, double max_depth_m, float range_offset) {
   std::vector<DepthPixel> px(size_t(K.width) * size_t(K.height), DepthPixel{0.f, 0.f});
   const float to_m = float(1.0 / depth_scale), max_depth = float(max_depth_m);
   for (int v = 0; v < K.height; ++v) {
     const uint16_t* row = depth.ptr<uint16_t>(v);
     for (int u = 0; u < K.width; ++u) {
-      const float z = float(row[u]) * to_m;
-      if (z > 0 && z <= max_depth) px[size_t(v) * size_t(K.width) + size_t(u)] = {z, 1.f / (z * z)};
+      const size_t k = size_t(v) * size_t(K.width) + size_t(u);
+      const float z = row[u] ? rangeCorrectedDepth(float(row[u]) * to_m, rays[k], range_offset) : 0.f;
+      if (z > 0 && z <= max_depth) px[k] = {z, 1.f / (z * z)};
     }
   }
   return px;
@@ -213,14 +215,14 @@ std::vector<uint32_t> touchedBlocks(TsdfVolume::Impl& s, const std::vector<Depth
 }  // namespace
 
 void TsdfVolume::integrate(const cv::Mat& depth, double depth_scale, const CameraIntrinsics& K,
-                           const Eigen::Isometry3d& T_world_cam, const cv::Mat& color) {
+                           const Eigen::Isometry3d& T_world_cam, const cv::Mat& color, double range_offset) {
   Impl& s = *impl_;
   const float vox = float(s.o.voxel), trunc = float(s.o.truncation);
   const auto rays_table = sharedPixelRays(K);
   const VoxelProjector project(K, *rays_table);
   const Eigen::Isometry3f T = T_world_cam.cast<float>(), T_inv = T_world_cam.inverse().cast<float>();
   const Eigen::Vector3f cam = T.translation();
-  const std::vector<DepthPixel> px = depthPixels(depth, depth_scale, K, s.o.max_depth);
+  const std::vector<DepthPixel> px = depthPixels(depth, depth_scale, K, *rays_table, s.o.max_depth, float(range_offset));
   const std::vector<uint32_t> touched = touchedBlocks(s, px, *rays_table, K, T);
   // 2. Every voxel of those blocks from the pixel it projects to (projective distance
   //    sdf = d(u,v) - z_cam, truncated to [-trunc, trunc], weight 1/d²). The camera-frame

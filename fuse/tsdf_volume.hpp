@@ -38,9 +38,10 @@ class TsdfVolume {
   ~TsdfVolume();
   TsdfVolume(TsdfVolume&&) noexcept;
   // depth CV_16UC1 (depth_scale units per metre); colour CV_8UC3 BGR registered to the depth
-  // pixels, or empty. Weight 1/z²: near measurements count more.
+  // pixels, or empty. Weight 1/z²: near measurements count more. `range_offset`: the camera's
+  // (Scan::range_offset), m along each ray.
   void integrate(const cv::Mat& depth, double depth_scale, const CameraIntrinsics& K, const Eigen::Isometry3d& T_world_cam,
-                 const cv::Mat& color = cv::Mat());
+                 const cv::Mat& color = cv::Mat(), double range_offset = 0);
   // Zero crossings of both sides' TSDFs where every corner was seen near the surface (within
   // the truncation) by at least `min_views` frames.
   TriangleMesh extractMesh(int min_views = 1) const;

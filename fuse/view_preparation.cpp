@@ -74,7 +74,7 @@ RegistrationInputs pairInputs(const Scan& scan, const PreparedView& source, cons
   RegistrationInputs in;
   in.source_up = source.up, in.target_up = target.up;
   in.source_axis_point = source.axis_point, in.target_axis_point = target.axis_point;
-  in.target_view = TargetView{scan.depth_intrinsics, target.raw_depth, scan.depth_scale};
+  in.target_view = TargetView{scan.depth_intrinsics, target.raw_depth, scan.depth_scale, scan.range_offset};
   return in;
 }
 
@@ -148,7 +148,9 @@ void restoreAxisPixels(const Scan& scan, PreparedScan& ps, const std::vector<Eig
     for (int k = 0; k < int(v.with_static.total()); ++k) {
       const uint16_t d = v.with_static.at<uint16_t>(k), now = v.frame.depth.at<uint16_t>(k);
       if (d == 0 || now != 0) continue;
-      const Eigen::Vector3d p = T_world_cam[i] * (rays[size_t(k)].cast<double>() * (d / scan.depth_scale)) - axis_point;
+      const Eigen::Vector3d ray = rays[size_t(k)].cast<double>();
+      const double z = d / scan.depth_scale + (scan.range_offset != 0 ? scan.range_offset / ray.norm() : 0.0);
+      const Eigen::Vector3d p = T_world_cam[i] * (ray * z) - axis_point;
       const double h = p.dot(n), r = (p - h * n).norm();
       if (r < o.axis_radius) cand[i].emplace_back(k, h);
       else if (r < o.axis_radius + kTopRingWidth) ring.push_back(h);
@@ -229,7 +231,7 @@ void fuseViews(const Scan& scan, const std::vector<PreparedView>& views, const R
             color.at<cv::Vec3b>(int(k) / color.cols, int(k) % color.cols) = cv::Vec3b(org.colors[k].b, org.colors[k].g, org.colors[k].r);
       }
     }
-    volume.integrate(views[i].frame.depth, scan.depth_scale, scan.depth_intrinsics, rec.T_world_cam[i], color);
+    volume.integrate(views[i].frame.depth, scan.depth_scale, scan.depth_intrinsics, rec.T_world_cam[i], color, scan.range_offset);
     PointCloud c = views[i].cloud;
     c.transform(rec.T_world_cam[i]);
     merged.append(c);

@@ -47,6 +47,7 @@ struct TargetView {
   CameraIntrinsics intrinsics;
   cv::Mat depth;  // CV_16UC1
   double depth_scale = 1000;
+  double range_offset = 0;  // m along each ray (Scan::range_offset)
 };
 
 // The free-space test: a point (in the target camera's frame) violates it when the target

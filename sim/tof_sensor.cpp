@@ -137,7 +137,7 @@ Mixture withCrosstalk(const Mixture* mixture, int W, int H, int u, int v, double
 // noise of the ambient light in quadrature; TofSensorModel documents both).
 double noisyDepth(double z, const Mixture& mix, const TofSensorModel& m, const CounterRng& rng) {
   const double A = mix.amplitude;
-  if (m.intensity_bias != 0) z += m.intensity_bias * std::max(0.0, 1.0 - A / m.amplitude_gain);
+  if (m.intensity_bias != 0) z += m.intensityBias(A);
   double sigma = m.axialSigmaFromCos(z, mix.cos_theta);
   if (m.ambient > 0 && m.ambient_noise > 0) {
     const double shot = m.ambient_noise * std::sqrt(mix.background) / A;

@@ -28,6 +28,10 @@ double TofSensorModel::axialSigma(double z, double theta) const {
   return noise_scale * std::max(0.0, mm) * 1e-3;
 }
 
+double TofSensorModel::intensityBias(double amplitude) const {
+  return intensity_bias * std::max(0.0, 1.0 - amplitude / amplitude_gain);
+}
+
 double TofSensorModel::axialSigmaFromCos(double z, double cos_theta) const {
   // f(c) = θ²/(π/2 − θ)² with θ = acos c, tabulated over c in [0, 1] (f is smooth there but for
   // c -> 0, where pixels drop at the grazing limit anyway).

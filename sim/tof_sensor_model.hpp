@@ -68,6 +68,8 @@ struct TofSensorModel {
   double axialSigma(double z, double theta) const;
   // The same from cos θ, with the angle term θ²/(π/2 − θ)² from a table (the hot path).
   double axialSigmaFromCos(double z, double cos_theta) const;
+  // m: how much farther a return of amplitude A reads (the intensity-related bias above).
+  double intensityBias(double amplitude) const;
   // Throws std::invalid_argument("<what>: ...") naming the impossible value.
   void validate(const std::string& what) const;
 };

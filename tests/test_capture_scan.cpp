@@ -102,6 +102,25 @@ TEST(NativeScan, WhatTheWriterWritesIsReadBackWithTheSameIntrinsicsPosesAndPixel
   EXPECT_NEAR(f.timestamp, 1 / 30.0, 1e-12);
 }
 
+TEST(NativeScan, TheRangeOffsetIsReadFromScanJsonReplacedByTheCallerAndRefusedWhenAbsurd) {
+  TempDir dir("offset");
+  Scan meta;
+  meta.depth_intrinsics = smallCamera();
+  meta.range_offset = -0.0025;
+  ScanWriter writer(dir.path(), meta);
+  Frame f;
+  f.depth = test::planeDepth(meta.depth_intrinsics, 1.0);
+  writer.add(f);
+  EXPECT_DOUBLE_EQ(writer.finish().range_offset, -0.0025);
+  ScanOpenOptions o;
+  o.range_offset = 0.001;
+  EXPECT_DOUBLE_EQ(openScan(dir.path(), o).range_offset, 0.001);
+  o.range_offset = 0.2;  // 20 cm: metres given as millimetres' worth, not a calibration
+  const std::string e = errorOf([&] { openScan(dir.path(), o); });
+  EXPECT_NE(e.find("range offset"), std::string::npos) << e;
+  EXPECT_NE(e.find(dir.path().string()), std::string::npos) << "the error names the scan: " << e;
+}
+
 TEST(NativeScan, MirroredImagesAreUnmirroredOnLoad) {
   TempDir dir("mirror");
   Scan meta;
@@ -177,6 +196,31 @@ TEST(DepthToCloud, RangeLimitsAndOrganizedOutput) {
   EXPECT_TRUE(org.isOrganized());
   EXPECT_FALSE(org.points[0].allFinite());
   EXPECT_TRUE(org.points[2].allFinite());
+}
+
+TEST(DepthToCloud, ARangeOffsetMovesEachPointAlongItsRayByTheOffset) {
+  // A tilted plane seen by the Kinect's lens (distortion on): with an offset of -3 mm every point
+  // lies on the same ray as without it, 3 mm nearer the camera — at the image's centre and corners.
+  Scan s;
+  s.depth_intrinsics = kinectV2DepthIntrinsics();
+  Frame f;
+  f.depth = test::planeDepth(s.depth_intrinsics, 1.2, 0.3);
+  DepthToCloudOptions o;
+  o.organized = true;
+  const PointCloud plain = depthToCloud(f, s, o);
+  s.range_offset = -0.003;
+  const PointCloud moved = depthToCloud(f, s, o);
+  ASSERT_EQ(plain.size(), moved.size());
+  size_t checked = 0;
+  for (size_t i = 0; i < plain.size(); ++i) {
+    if (!plain.points[i].allFinite()) continue;
+    const Eigen::Vector3f& p = plain.points[i];
+    const Eigen::Vector3f& q = moved.points[i];
+    EXPECT_NEAR(q.norm() - p.norm(), -0.003, 1e-5);
+    EXPECT_LT(q.normalized().cross(p.normalized()).norm(), 1e-5);
+    ++checked;
+  }
+  EXPECT_GT(checked, size_t(512 * 424 / 2));
 }
 
 TEST(DepthToCloud, RawColourIsTakenThroughTheExtrinsicAndOccludedColourIsNotPaintedOn) {

@@ -61,6 +61,9 @@ TEST(Cli, BadInputExitsNonZeroWithAMessageNamingTheProblem) {
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.output.find("no points left"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists("/tmp/never.ply"));
+  r = test::runPlantrec("info '" + data.string() + "' --range-offset 70");  // mm: 7 cm is no calibration
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("--range-offset"), std::string::npos) << r.output;
   r = test::runPlantrec("frobnicate");
   EXPECT_NE(r.exit_code, 0);
 }
@@ -233,8 +236,10 @@ TEST(Cli, ASparseScanIsToldWhatTheMeshMissesAndTheFilesSayTheirFrameAndUnits) {
   // the summary says how much, and advises; the PLY headers carry units and frame.
   test::TempDir dir("cli-sparse");
   ASSERT_EQ(test::runPlantrec("simulate --views 4 --rings 0.8 -o '" + (dir / "s").string() + "'").exit_code, 0);
-  const auto r = test::runPlantrec("reconstruct '" + (dir / "s").string() + "' -o '" + (dir / "o").string() + "' --no-ceiling");
+  const auto r = test::runPlantrec("reconstruct '" + (dir / "s").string() + "' -o '" + (dir / "o").string() +
+                                    "' --no-ceiling --range-offset -2.5");
   ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("range offset   -2.5 mm along each ray"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("of the surface seen by one view only"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("advice"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("neighbours     about 90 deg apart"), std::string::npos) << r.output;
@@ -243,6 +248,7 @@ TEST(Cli, ASparseScanIsToldWhatTheMeshMissesAndTheFilesSayTheirFrameAndUnits) {
   for (const char* key : {"\"surface_seen_once_share\"", "\"dropped_views\"", "\"advice\"", "\"rejected_pairs\"", "\"cause\""})
     EXPECT_NE(report.find(key), std::string::npos) << key;
   // Each view's measured depth noise: a clean (indoor) Kinect v2 about 1.3 m away, 1-3 mm.
+  EXPECT_DOUBLE_EQ(nlohmann::json::parse(report).at("range_offset_mm").get<double>(), -2.5);
   const nlohmann::json noise = nlohmann::json::parse(report).at("depth_noise_mm");
   ASSERT_EQ(noise.size(), 4u) << noise.dump();
   for (const auto& z : noise) {

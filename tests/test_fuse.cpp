@@ -729,6 +729,29 @@ TEST(TsdfVolume, APlaneSeenByTheCameraIsMeshedWhereItIs) {
   EXPECT_LT(worst, 0.004);
 }
 
+TEST(TsdfVolume, ARangeOffsetMovesTheMeshedPlaneAlongTheRays) {
+  // The same plane read with a range offset of -1 cm: meshed 1 cm nearer along each ray, so at
+  // z = 1 - 0.01 / |ray| (rays have z = 1), not where the depth image says.
+  CameraIntrinsics K;
+  K.width = 160, K.height = 120, K.fx = K.fy = 150, K.cx = 79.5, K.cy = 59.5;
+  TsdfOptions o;
+  o.voxel = 0.005;
+  o.truncation = 0.02;
+  TsdfVolume v(o);
+  v.integrate(test::planeDepth(K, 1.0), 1000.0, K, Eigen::Isometry3d::Identity(), cv::Mat(), -0.01);
+  const TriangleMesh m = v.extractMesh();
+  ASSERT_GT(m.triangles.size(), 1000u);
+  double worst = 0;
+  for (const auto& p : m.vertices) {
+    const double ray = Eigen::Vector3d(p.x() / p.z(), p.y() / p.z(), 1).norm();
+    worst = std::max(worst, std::abs(double(p.z()) - (1.0 - 0.01 / ray)));
+  }
+  EXPECT_LT(worst, 0.004);
+  double mean_z = 0;
+  for (const auto& p : m.vertices) mean_z += p.z();
+  EXPECT_LT(mean_z / double(m.vertices.size()), 0.9925) << "the plane stayed at 1 m: the offset was not applied";
+}
+
 TEST(MeshDecimation, AFineSphereKeepsItsShapeAndColoursWithFewerTriangles) {
   // A 10 cm sphere of ~80 k triangles, red above its equator, blue below; 1 cm cells.
   TriangleMesh m;

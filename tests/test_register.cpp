@@ -179,6 +179,20 @@ TEST(AlignmentQuality, AViewThatSawMoreOverlapsTheOtherByAllOfTheOthersCloud) {
   EXPECT_LT(off.overlap, QualityOptions{}.ok_overlap);
 }
 
+// A wall read 1.00 m away, points 2.5 cm before it: free with no offset (the margin is 3 cm),
+// seen through once the camera's range offset says the wall really stands 2 cm farther.
+TEST(FreeSpaceTest, TheTargetsDepthIsReadWithItsRangeOffset) {
+  CameraIntrinsics K;
+  K.width = 64, K.height = 48, K.fx = K.fy = 60, K.cx = 31.5, K.cy = 23.5;
+  const cv::Mat wall = test::planeDepth(K, 1.0);
+  std::vector<Eigen::Vector3f> before_wall;
+  for (float x = -0.2f; x <= 0.2f; x += 0.02f) before_wall.emplace_back(x, 0.05f, 0.975f);
+  const TargetView plain{K, wall, 1000.0};
+  EXPECT_DOUBLE_EQ(FreeSpaceTest(plain, 0.03).violation(before_wall), 0.0);
+  const TargetView offset{K, wall, 1000.0, 0.02};
+  EXPECT_DOUBLE_EQ(FreeSpaceTest(offset, 0.03).violation(before_wall), 1.0);
+}
+
 TEST(TurnConstraint, APotFitsTurnedAndIsFlaggedWhileAPlantWithLeavesIsNot) {
   // A pot seen from the side (a cylinder about the vertical, y down) against itself: a turn
   // about its axis keeps every inlier, so the alignment says nothing of the turn.
