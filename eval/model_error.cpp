@@ -1,25 +1,29 @@
 #include "eval/model_error.hpp"
 
-#include <pcl/kdtree/kdtree_flann.h>
-
 #include <cmath>
 
-#include "capture/pcl_bridge.hpp"
+#include "capture/kd_tree_search.hpp"
 
 namespace plantrec {
 namespace {
 
+// Each point's distance to the nearest of `to` (FLANN's exact kd-tree, as PCL's KdTreeFLANN).
 std::vector<float> nearestDistances(const PointCloud& from, const PointCloud& to) {
   std::vector<float> d(from.size(), INFINITY);
   if (to.empty()) return d;
-  pcl::KdTreeFLANN<pcl::PointXYZ> tree;
-  tree.setInputCloud(detail::toPclXYZ(to));
-#pragma omp parallel for schedule(static)
-  for (long i = 0; i < long(from.size()); ++i) {
-    pcl::Indices idx(1);
-    std::vector<float> d2(1);
-    const auto& p = from.points[size_t(i)];
-    if (tree.nearestKSearch(pcl::PointXYZ(p.x(), p.y(), p.z()), 1, idx, d2) == 1) d[size_t(i)] = std::sqrt(d2[0]);
+  std::vector<float> xyz;
+  xyz.reserve(3 * to.size());
+  for (const auto& p : to.points) xyz.insert(xyz.end(), {p.x(), p.y(), p.z()});
+  const KdTreeSearch tree(xyz.data(), to.size(), 3);
+#pragma omp parallel
+  {
+    std::vector<int> idx;
+    std::vector<float> d2;
+#pragma omp for schedule(static)
+    for (long i = 0; i < long(from.size()); ++i) {
+      tree.nearestK(from.points[size_t(i)].data(), 1, idx, d2);
+      if (!idx.empty()) d[size_t(i)] = std::sqrt(d2[0]);
+    }
   }
   return d;
 }

@@ -1,42 +1,38 @@
 #include "register/fpfh_matching.hpp"
 
 #include <pcl/features/fpfh_omp.h>
-#include <pcl/kdtree/kdtree_flann.h>
 #include <pcl/search/kdtree.h>
 
 #include <cmath>
+#include <tuple>
 
+#include "capture/kd_tree_search.hpp"
 #include "capture/pcl_bridge.hpp"
 
 namespace plantrec {
 namespace {
 
-pcl::PointCloud<pcl::FPFHSignature33>::Ptr toPcl(const std::vector<Fpfh>& f) {
-  pcl::PointCloud<pcl::FPFHSignature33>::Ptr c(new pcl::PointCloud<pcl::FPFHSignature33>);
-  c->resize(f.size());
-  for (size_t i = 0; i < f.size(); ++i) std::copy(f[i].begin(), f[i].end(), c->points[i].histogram);
-  return c;
-}
-
 // Nearest (and second nearest) target feature of each source feature (of those `wanted`, when
-// given): exact kd-tree search.
+// given): exact kd-tree search (FLANN's, as PCL's KdTreeFLANN builds it; the features are finite).
 void nearestFeatures(const std::vector<Fpfh>& from, const std::vector<Fpfh>& to, std::vector<int>& nn,
                      std::vector<float>& ratio, const std::vector<bool>* wanted = nullptr) {
   nn.assign(from.size(), -1);
   ratio.assign(from.size(), 1.f);
   if (to.empty()) return;
-  pcl::KdTreeFLANN<pcl::FPFHSignature33> tree;
-  tree.setInputCloud(toPcl(to));
-  const auto query = toPcl(from);
+  const KdTreeSearch tree(to.front().data(), to.size(), int(std::tuple_size<Fpfh>::value));
   const int k = to.size() > 1 ? 2 : 1;
-#pragma omp parallel for schedule(static)
-  for (long i = 0; i < long(from.size()); ++i) {
-    if (wanted && !(*wanted)[size_t(i)]) continue;
-    pcl::Indices idx(static_cast<size_t>(k));
-    std::vector<float> d2(static_cast<size_t>(k));
-    if (tree.nearestKSearch(query->points[size_t(i)], k, idx, d2) < 1) continue;
-    nn[size_t(i)] = idx[0];
-    if (k == 2 && d2[1] > 0) ratio[size_t(i)] = std::sqrt(d2[0] / d2[1]);
+#pragma omp parallel
+  {
+    std::vector<int> idx;
+    std::vector<float> d2;
+#pragma omp for schedule(static)
+    for (long i = 0; i < long(from.size()); ++i) {
+      if (wanted && !(*wanted)[size_t(i)]) continue;
+      tree.nearestK(from[size_t(i)].data(), k, idx, d2);
+      if (idx.empty()) continue;
+      nn[size_t(i)] = idx[0];
+      if (k == 2 && d2[1] > 0) ratio[size_t(i)] = std::sqrt(d2[0] / d2[1]);
+    }
   }
 }
 
