@@ -15,10 +15,12 @@ constexpr int kLeafMaxSize = 15;  // PCL's KdTreeFLANN: flann::KDTreeSingleIndex
 // FLANN's knnSearch keeps the k best in a plain sorted array up to this k, in a heap above it.
 constexpr int kHeapAbove = 250;   // flann::KNN_HEAP_THRESHOLD
 
-// Copies a result set's first n answers (sorted) into int indices, as PCL's searches return them.
+// Copies a result set's first n answers (sorted) into int indices, as PCL's searches return them
+// (FLANN writes size_t: a buffer per thread, not an allocation per query).
 template <typename ResultSet>
 void copyResults(ResultSet& result, size_t n, std::vector<int>& indices, std::vector<float>& d2) {
-  std::vector<size_t> idx(n);
+  thread_local std::vector<size_t> idx;
+  idx.resize(n);
   d2.resize(n);
   if (n > 0) result.copy(idx.data(), d2.data(), n, true);
   indices.assign(idx.begin(), idx.end());

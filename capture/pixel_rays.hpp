@@ -16,8 +16,9 @@ std::shared_ptr<const std::vector<Eigen::Vector3f>> sharedPixelRays(const Camera
 
 // The depth z (m) of a pixel whose reading z_read lies `range_offset` m short along its ray
 // (Scan::range_offset): the point moves by range_offset · ray/|ray|, so z = z_read + range_offset/|ray|
-// (|ray| ≥ 1: the ray's z is 1).
-inline float rangeCorrectedDepth(float z_read, const Eigen::Vector3f& ray, float range_offset) {
+// (|ray| ≥ 1: the ray's z is 1). Without an offset the reading itself, to the bit.
+template <typename T>
+T rangeCorrectedDepth(T z_read, const Eigen::Matrix<T, 3, 1>& ray, T range_offset) {
   return range_offset == 0 ? z_read : z_read + range_offset / ray.norm();
 }
 

@@ -76,7 +76,7 @@ void ScanArgument::addTo(CLI::App* cmd) {
 void addRangeOffsetOption(CLI::App* cmd, double& range_offset_mm) {
   cmd->add_option("--range-offset", range_offset_mm,
                   "mm added along each depth pixel's ray: the camera's calibrated range offset (replaces scan.json's "
-                  "depth.range_offset; a Kinect v2 in daylight reads a plant 2-3 mm too far, so about -2.5)")
+                  "depth.range_offset). A Kinect v2 in daylight reads a plant 2-3 mm too far; calibrate yours (docs/sensor-model.md)")
       ->check(finiteIn(-50, 50));
 }
 

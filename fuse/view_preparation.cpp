@@ -149,8 +149,7 @@ void restoreAxisPixels(const Scan& scan, PreparedScan& ps, const std::vector<Eig
       const uint16_t d = v.with_static.at<uint16_t>(k), now = v.frame.depth.at<uint16_t>(k);
       if (d == 0 || now != 0) continue;
       const Eigen::Vector3d ray = rays[size_t(k)].cast<double>();
-      const double z = d / scan.depth_scale + (scan.range_offset != 0 ? scan.range_offset / ray.norm() : 0.0);
-      const Eigen::Vector3d p = T_world_cam[i] * (ray * z) - axis_point;
+      const Eigen::Vector3d p = T_world_cam[i] * (ray * rangeCorrectedDepth(d / scan.depth_scale, ray, scan.range_offset)) - axis_point;
       const double h = p.dot(n), r = (p - h * n).norm();
       if (r < o.axis_radius) cand[i].emplace_back(k, h);
       else if (r < o.axis_radius + kTopRingWidth) ring.push_back(h);

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <vector>
 
+#include "capture/pixel_rays.hpp"
 #include "register/voxel_hash_map.hpp"
 
 namespace plantrec {
@@ -67,9 +68,9 @@ double FreeSpaceTest::violation(const std::vector<Eigen::Vector3f>& pts) const {
     const uint16_t d = nearest_depth_.at<uint16_t>(v, u);
     if (d == 0 && near_measured_.at<uint8_t>(v, u)) continue;  // a dropout: says nothing
     ++seen;
-    // The pixel's depth with the camera's range offset (along the ray, whose z share is z/|p|).
-    const double offset = view_.range_offset != 0 ? view_.range_offset * p.z() / p.norm() : 0.0;
-    violated += d == 0 || d / view_.depth_scale + offset > p.z() + margin_;
+    // The pixel's depth with the camera's range offset (along the point's ray p / p_z).
+    const Eigen::Vector3d ray = p.cast<double>() / double(p.z());
+    violated += d == 0 || rangeCorrectedDepth(d / view_.depth_scale, ray, view_.range_offset) > p.z() + margin_;
   }
   return seen ? double(violated) / double(seen) : -1.0;
 }
