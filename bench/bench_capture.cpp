@@ -51,16 +51,6 @@ ScanSimulationOptions captureOptions(const CaptureCase& c, uint64_t seed) {
   return so;
 }
 
-// The range offset a user calibrates with a board of the leaves' IR reflectance face-on where the
-// plant stands (the camera reads it intensityBias(A) too far, A its amplitude there): the offset
-// of the plant's own face-on leaves (oblique and dark parts read farther still).
-double cardRangeOffset(const CaptureCase& c, const ScanSimulationOptions& so) {
-  const OrbitPlan& p = *so.orbit;
-  const double d = std::hypot(p.radius, p.ring_heights.front() - p.look_at.z());
-  const TofSensorModel& m = so.sensor;
-  return -m.intensityBias(m.amplitude_gain * plantSpecies(c.species).leaf_ir / (d * d));
-}
-
 struct PairTally {
   int pairs = 0, right_accepted = 0, wrong = 0, wrong_flagged = 0, right_flagged = 0;
 };
@@ -148,6 +138,15 @@ void printReconstruction(const CaptureCase& c, uint64_t seed, const GeneratedPla
 
 }  // namespace
 
+// The camera reads the board intensityBias(A) too far, A its amplitude there: the offset of the
+// plant's own face-on leaves (oblique and dark parts read farther still).
+double cardRangeOffset(const char* species, const ScanSimulationOptions& so) {
+  const OrbitPlan& p = *so.orbit;
+  const double d = std::hypot(p.radius, p.ring_heights.front() - p.look_at.z());
+  const TofSensorModel& m = so.sensor;
+  return -m.intensityBias(m.amplitude_gain * plantSpecies(species).leaf_ir / (d * d));
+}
+
 void benchCapture(const BenchOptions& opt) {
   std::vector<CaptureCase> cases;
   for (const char* species : {"sugarcane", "maize", "pepper"})
@@ -176,7 +175,7 @@ void benchCapture(const BenchOptions& opt) {
       std::filesystem::remove_all(dir);
       const ScanSimulationOptions so = captureOptions(c, seed);
       Scan scan = simulateScan(plant.model, &plant.traits, so, dir);
-      if (opt.calibrated_range_offset) scan.range_offset = cardRangeOffset(c, so);
+      if (opt.calibrated_range_offset) scan.range_offset = cardRangeOffset(c.species, so);
       printReconstruction(c, seed, plant, scan, o);
       if (c.views == 12 && !c.from_above)  // the pair table's rings are the 0.85 m ones
         for (int k = 0; k < 3; ++k) tallyPairs(scan, k + 1, tally[k], o, opt.list_pairs);

@@ -28,7 +28,7 @@ int main(int argc, char** argv) {
   app.add_flag("--no-corroboration-check", opt.no_corroboration_check,
                "capture: let an uncertain pair no loop of views runs through place views (the comparison)");
   app.add_flag("--calibrated-range-offset", opt.calibrated_range_offset,
-               "capture: read each scan with the range offset a board of leaf reflectance at the plant's distance calibrates");
+               "capture, noise: read each scan with the range offset a board of leaf reflectance at the plant's distance calibrates");
   app.add_option("--threads", threads, "thread cap (0 = all cores)");
   CLI11_PARSE(app, argc, argv);
   if (threads > 0) omp_set_num_threads(threads);

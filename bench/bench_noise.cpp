@@ -91,8 +91,9 @@ void benchNoise(const BenchOptions& opt) {
   if (opt.quick) cases = {{"indoor", 1}, {"daylight", 3}};
   std::vector<const char*> species = {"sugarcane", "maize", "pepper"};
   const std::filesystem::path root = std::filesystem::temp_directory_path() / "plantrec-bench-noise";
-  std::printf("\n## Pairs against measured noise: 30 deg pairs of 12-view greenhouse rings, %d plant(s) of %zu species (%d threads)\n\n",
-              opt.plants, species.size(), threads());
+  std::printf("\n## Pairs against measured noise: 30 deg pairs of 12-view greenhouse rings, %d plant(s) of %zu species%s (%d threads)\n\n",
+              opt.plants, species.size(),
+              opt.calibrated_range_offset ? ", read with the range offset a leaf-grey board at the plant's distance calibrates" : "", threads());
   std::printf("| light, noise scale | view noise, median (p10-p90) | at the truth: inlier ratio median / p10 | normal agreement "
               "median / p10 | free space median / p90 | truth accepted | guessed the truth: right, median error | found: median "
               "error | right and accepted | wrong | wrong accepted |\n");
@@ -105,7 +106,9 @@ void benchNoise(const BenchOptions& opt) {
         const GeneratedPlant plant = generatePlant(plantSpecies(sp), seed);
         const std::filesystem::path dir = root / (std::string(sp) + std::to_string(seed));
         std::filesystem::remove_all(dir);
-        const Scan scan = simulateScan(plant.model, &plant.traits, noiseScanOptions(sp, c, seed), dir);
+        const ScanSimulationOptions so = noiseScanOptions(sp, c, seed);
+        Scan scan = simulateScan(plant.model, &plant.traits, so, dir);
+        if (opt.calibrated_range_offset) scan.range_offset = cardRangeOffset(sp, so);
         measurePairs(scan, o, row);
         std::filesystem::remove_all(dir);
       }

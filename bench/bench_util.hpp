@@ -9,6 +9,10 @@
 #include <string>
 #include <vector>
 
+namespace plantrec {
+struct ScanSimulationOptions;
+}  // namespace plantrec
+
 namespace plantrec::bench {
 
 struct BenchOptions {
@@ -22,7 +26,7 @@ struct BenchOptions {
   bool no_plant_axis_sweep = false;  // capture: gnc-icp without it (GncIcpSettings::plant_sweep_step_deg = 0), to compare
   bool no_wide_loop_closures = false;  // capture: loop closures within the near angle only (LoopClosureOptions::min_per_view = 0)
   bool no_corroboration_check = false;  // capture: ReconstructionOptions::check_corroboration = false
-  bool calibrated_range_offset = false;  // capture: scans read with the range offset a leaf-grey board calibrates (Scan::range_offset)
+  bool calibrated_range_offset = false;  // capture, noise: scans read with the range offset a leaf-grey board calibrates (Scan::range_offset)
 };
 
 struct Timing {
@@ -54,6 +58,11 @@ inline double timeOnce(const std::function<void()>& f) {
 }
 
 inline int threads() { return omp_get_max_threads(); }
+
+// m: the range offset a user calibrates with a board of `species`' leaf IR reflectance face-on
+// where the plant of an orbit scan (`so`) stands: the sensor model's intensity bias there, negated
+// (bench_capture.cpp).
+double cardRangeOffset(const char* species, const ScanSimulationOptions& so);
 
 void benchSimulator(const BenchOptions& opt);
 void benchSimulatorRealism(const BenchOptions& opt);

@@ -714,15 +714,22 @@ TEST(ViewConsistency, AViewTurnedSixDegreesAboutThePlantIsTheOneLeftOut) {
   EXPECT_GT(bad[0].free_space, ViewConsistencyOptions{}.max_free_space);
 }
 
-TEST(TsdfVolume, APlaneSeenByTheCameraIsMeshedWhereItIs) {
+namespace {
+// A plane 1 m before a small camera, integrated once (read with `range_offset`) and meshed.
+TriangleMesh meshedPlane(double range_offset) {
   CameraIntrinsics K;
   K.width = 160, K.height = 120, K.fx = K.fy = 150, K.cx = 79.5, K.cy = 59.5;
   TsdfOptions o;
   o.voxel = 0.005;
   o.truncation = 0.02;
   TsdfVolume v(o);
-  v.integrate(test::planeDepth(K, 1.0), 1000.0, K, Eigen::Isometry3d::Identity());
-  const TriangleMesh m = v.extractMesh();
+  v.integrate(test::planeDepth(K, 1.0), 1000.0, K, Eigen::Isometry3d::Identity(), cv::Mat(), range_offset);
+  return v.extractMesh();
+}
+}  // namespace
+
+TEST(TsdfVolume, APlaneSeenByTheCameraIsMeshedWhereItIs) {
+  const TriangleMesh m = meshedPlane(0);
   ASSERT_GT(m.triangles.size(), 1000u);
   double worst = 0;
   for (const auto& p : m.vertices) worst = std::max(worst, std::abs(double(p.z()) - 1.0));
@@ -732,14 +739,7 @@ TEST(TsdfVolume, APlaneSeenByTheCameraIsMeshedWhereItIs) {
 TEST(TsdfVolume, ARangeOffsetMovesTheMeshedPlaneAlongTheRays) {
   // The same plane read with a range offset of -1 cm: meshed 1 cm nearer along each ray, so at
   // z = 1 - 0.01 / |ray| (rays have z = 1), not where the depth image says.
-  CameraIntrinsics K;
-  K.width = 160, K.height = 120, K.fx = K.fy = 150, K.cx = 79.5, K.cy = 59.5;
-  TsdfOptions o;
-  o.voxel = 0.005;
-  o.truncation = 0.02;
-  TsdfVolume v(o);
-  v.integrate(test::planeDepth(K, 1.0), 1000.0, K, Eigen::Isometry3d::Identity(), cv::Mat(), -0.01);
-  const TriangleMesh m = v.extractMesh();
+  const TriangleMesh m = meshedPlane(-0.01);
   ASSERT_GT(m.triangles.size(), 1000u);
   double worst = 0;
   for (const auto& p : m.vertices) {
