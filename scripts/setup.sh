@@ -10,6 +10,7 @@ PACKAGES=(
   build-essential cmake
   libeigen3-dev        # Eigen 3.4
   libpcl-dev           # PCL 1.13 (pulls VTK, Boost, FLANN, qhull)
+  libflann-dev         # FLANN 1.9, its kd-tree searched directly (capture/kd_tree_search.cpp)
   libvtk9-dev          # VTK 9.1, used directly for mesh decimation (fuse/mesh_decimation.cpp)
   libqhull-dev         # qhull 2020, PCL's convex hull (traits/: the plant's hull volume)
   libopencv-dev        # OpenCV 4.6 (PNG/JPEG I/O, image filters)
