@@ -34,6 +34,8 @@ void runInfo(const ScanArgument& arg) {
     std::printf("depth scale  %g units per metre, sensor range %.2f-%.2f m\n", scan.depth_scale, scan.min_depth, scan.max_depth);
   else
     std::printf("depth scale  %g units per metre; sensor range not recorded by this layout (all depths read)\n", scan.depth_scale);
+  if (scan.range_offset != 0) std::printf("range offset %+.1f mm along each ray (the camera's calibration)\n", 1000 * scan.range_offset);
+  else std::printf("range offset none (a calibrated one goes in scan.json depth.range_offset or --range-offset)\n");
   if (!scan.hasColor()) std::printf("colour       none\n");
   else if (scan.color_registered) std::printf("colour       registered to the depth image\n");
   else {

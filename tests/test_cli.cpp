@@ -30,6 +30,10 @@ TEST(Cli, InfoDescribesTheRedwoodFolder) {
   EXPECT_NE(r.output.find("frames       5"), std::string::npos);
   EXPECT_NE(r.output.find("640x480"), std::string::npos);
   EXPECT_NE(r.output.find("ground truth 5 poses"), std::string::npos);
+  EXPECT_NE(r.output.find("range offset none"), std::string::npos) << r.output;
+  const auto calibrated = test::runPlantrec("info '" + data.string() + "' --range-offset -2.5");
+  ASSERT_EQ(calibrated.exit_code, 0) << calibrated.output;
+  EXPECT_NE(calibrated.output.find("range offset -2.5 mm along each ray"), std::string::npos) << calibrated.output;
 }
 
 TEST(Cli, CloudWritesABinaryPlyWithColourAndNormals) {
