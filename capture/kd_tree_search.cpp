@@ -39,6 +39,8 @@ struct KdTreeSearch::Impl {
 };
 
 KdTreeSearch::KdTreeSearch(const float* data, size_t rows, int dim) : impl_(std::make_unique<Impl>(data, rows, dim)) {}
+static_assert(sizeof(Eigen::Vector3f) == 3 * sizeof(float), "Vector3f rows must be packed");
+KdTreeSearch::KdTreeSearch(const std::vector<Eigen::Vector3f>& points) : KdTreeSearch(points.front().data(), points.size(), 3) {}
 KdTreeSearch::~KdTreeSearch() = default;
 KdTreeSearch::KdTreeSearch(KdTreeSearch&&) noexcept = default;
 

@@ -7,6 +7,7 @@
 // same order, as PCL's nearestKSearch and sorted radiusSearch (the parity tests).
 #pragma once
 
+#include <Eigen/Core>
 #include <memory>
 #include <vector>
 
@@ -16,6 +17,8 @@ class KdTreeSearch {
  public:
   // `rows` points of `dim` floats each, row-major (copied).
   KdTreeSearch(const float* data, size_t rows, int dim);
+  // 3-D points (an Eigen::Vector3f is three packed floats), not empty.
+  explicit KdTreeSearch(const std::vector<Eigen::Vector3f>& points);
   ~KdTreeSearch();
   KdTreeSearch(KdTreeSearch&&) noexcept;
   KdTreeSearch(const KdTreeSearch&) = delete;

@@ -19,7 +19,7 @@ bool pointNormal(const pcl::PointCloud<pcl::PointXYZ>& cloud, const pcl::Indices
                  size_t i, Eigen::Vector3f& out) {
   Eigen::Vector4f plane;
   float curvature = 0;
-  if (neighbours.empty() || !pcl::computePointNormal(cloud, neighbours, plane, curvature)) return false;
+  if (!pcl::computePointNormal(cloud, neighbours, plane, curvature)) return false;
   float nx = plane[0], ny = plane[1], nz = plane[2];
   pcl::flipNormalTowardsViewpoint(cloud.points[i], viewpoint.x(), viewpoint.y(), viewpoint.z(), nx, ny, nz);
   out = Eigen::Vector3f(nx, ny, nz);
@@ -35,11 +35,8 @@ void estimateNormals(PointCloud& cloud, double radius, const Eigen::Vector3f& vi
   if (!(radius > 0)) throw std::invalid_argument("estimateNormals: radius must be positive");
   cloud.normals.assign(cloud.size(), Eigen::Vector3f::Zero());
   if (cloud.empty()) return;
-  const auto pcl_cloud = detail::toPclXYZ(cloud);
-  std::vector<float> xyz;
-  xyz.reserve(3 * cloud.size());
-  for (const auto& p : cloud.points) xyz.insert(xyz.end(), {p.x(), p.y(), p.z()});
-  const KdTreeSearch tree(xyz.data(), cloud.size(), 3);
+  const auto pcl_cloud = detail::toPclXYZ(cloud);  // pcl::computePointNormal reads a PCL cloud
+  const KdTreeSearch tree(cloud.points);
 #pragma omp parallel
   {
     pcl::Indices neighbours;

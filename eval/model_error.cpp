@@ -11,10 +11,7 @@ namespace {
 std::vector<float> nearestDistances(const PointCloud& from, const PointCloud& to) {
   std::vector<float> d(from.size(), INFINITY);
   if (to.empty()) return d;
-  std::vector<float> xyz;
-  xyz.reserve(3 * to.size());
-  for (const auto& p : to.points) xyz.insert(xyz.end(), {p.x(), p.y(), p.z()});
-  const KdTreeSearch tree(xyz.data(), to.size(), 3);
+  const KdTreeSearch tree(to.points);
 #pragma omp parallel
   {
     std::vector<int> idx;
