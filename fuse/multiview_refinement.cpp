@@ -10,20 +10,14 @@
 namespace plantrec {
 namespace {
 
-// The views overlapping view i, in view i's camera frame (q' = T_i⁻¹ T_j q, normals rotated).
-PointCloud modelAround(size_t i, const std::vector<PointCloud>& grids, const std::vector<Eigen::Isometry3d>& T,
-                       const std::vector<bool>& registered, double max_angle_deg) {
-  PointCloud model;
-  for (size_t j = 0; j < grids.size(); ++j) {
-    if (j == i || !registered[j] || opticalAxisAngleDeg(T[i], T[j]) > max_angle_deg) continue;
-    const Eigen::Isometry3f T_ij = (T[i].inverse() * T[j]).cast<float>();
-    const Eigen::Matrix3f R = T_ij.linear();
-    for (size_t k = 0; k < grids[j].size(); ++k) {
-      model.points.push_back(T_ij * grids[j].points[k]);
-      model.normals.push_back(R * grids[j].normals[k]);
-    }
-  }
-  return model;
+// The views overlapping view i (by view index): registered, with points, their optical axes
+// within max_angle_deg of view i's.
+std::vector<uint8_t> viewsOverlapping(size_t i, const std::vector<PointCloud>& grids, const std::vector<Eigen::Isometry3d>& T,
+                                      const std::vector<bool>& registered, double max_angle_deg) {
+  std::vector<uint8_t> overlaps(grids.size(), 0);
+  for (size_t j = 0; j < grids.size(); ++j)
+    overlaps[j] = j != i && registered[j] && !grids[j].empty() && opticalAxisAngleDeg(T[i], T[j]) <= max_angle_deg;
+  return overlaps;
 }
 
 }  // namespace
@@ -45,17 +39,23 @@ MultiviewRefinementResult refineViewsAgainstModel(const std::vector<const PointC
     if (registered[i] && clouds[i] && clouds[i]->hasNormals()) grids[i] = voxelDownsample(*clouds[i], o.voxel);
   const double max_rad = o.max_correction_deg * M_PI / 180;
   const size_t anchor = size_t(std::find(registered.begin(), registered.end(), true) - registered.begin());
+  std::vector<const PointCloud*> placed(n);
+  size_t points = 0;
+  for (size_t i = 0; i < n; ++i) placed[i] = &grids[i], points += grids[i].size();
+  const IcpScale scale{o.voxel, o.max_distance, o.max_iterations};
   for (int round = 0; round < o.rounds; ++round) {
-    // Every view against the others' poses of the round before: the views are independent.
+    // Every view against the others' poses of the round before: the views are independent, and
+    // one map of them all in the world serves every view's fit.
+    const ViewsInWorld world(placed, out.T_world_cam, registered, scale, points / std::max<size_t>(n, 1), n);
     std::vector<Eigen::Isometry3d> next = out.T_world_cam;
     std::vector<char> rejected(n, 0);
     auto refine = [&](size_t i) {
       if (grids[i].empty() || (o.fix_first && i == anchor)) return;
-      const PointCloud model = modelAround(i, grids, out.T_world_cam, registered, o.overlap_max_angle_deg);
-      if (model.size() < 3) return;
-      // ICP of view i onto the model finds A with A p ≈ q' in view i's frame: T_i ← T_i A.
-      const IcpOutcome fit = pointToPlaneScale(grids[i], model, Eigen::Isometry3d::Identity(),
-                                               IcpScale{o.voxel, o.max_distance, o.max_iterations});
+      const std::vector<uint8_t> model = viewsOverlapping(i, grids, out.T_world_cam, registered, o.overlap_max_angle_deg);
+      if (world.pointsOf(model) < 3) return;
+      // ICP of view i onto the others finds A with A p ≈ q' in view i's frame: T_i ← T_i A.
+      const IcpOutcome fit =
+          pointToPlaneOntoViews(grids[i], out.T_world_cam[i], world, model, Eigen::Isometry3d::Identity(), scale);
       const Eigen::AngleAxisd rot(fit.T_target_source.rotation());
       if (!fit.T_target_source.matrix().allFinite() || std::abs(rot.angle()) > max_rad ||
           fit.T_target_source.translation().norm() > o.max_correction_m) {

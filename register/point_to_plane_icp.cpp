@@ -27,12 +27,11 @@ constexpr double kTailRateBelow = 0.9;  // the geometric-tail estimate only wher
 constexpr double kConvergedTurn = 1e-6;  // rad: the 1-DOF fit's last step
 constexpr size_t kBlock = 2048;          // source points per block of the parallel sums
 
-// f(sum, p', n, r) for each source point p' = T p with a target neighbour q (normal n) within
-// the map's radius, r = n · (p' − q) the point-to-plane residual. Summed block by block in a
-// fixed order: the same sums whatever the thread count.
-template <typename Sum, typename AddTerm>
-Sum sumOverCorrespondences(const PointCloud& source, const PointCloud& target, const VoxelHashMap& map,
-                           const Eigen::Isometry3f& T, const AddTerm& add) {
+// f(sum, p', n, r) for each source point p' = T p that `lookup(p', q, n)` gives a target point q
+// (normal n; q in floats, as clouds hold points), r = n · (p' − q) the point-to-plane residual.
+// Summed block by block in a fixed order: the same sums whatever the thread count.
+template <typename Sum, typename Lookup, typename AddTerm>
+Sum sumOverCorrespondences(const PointCloud& source, const Eigen::Isometry3f& T, const Lookup& lookup, const AddTerm& add) {
   const size_t blocks = (source.size() + kBlock - 1) / kBlock;
   std::vector<Sum> partial(blocks);
   // One block (a coarse grid's cloud) is summed on the calling thread: a team of threads for it
@@ -41,18 +40,31 @@ Sum sumOverCorrespondences(const PointCloud& source, const PointCloud& target, c
   for (long b = 0; b < long(blocks); ++b) {
     Sum& sum = partial[size_t(b)];
     const size_t end = std::min(source.size(), size_t(b + 1) * kBlock);
+    Eigen::Vector3f q;
+    Eigen::Vector3d n;
     for (size_t i = size_t(b) * kBlock; i < end; ++i) {
       const Eigen::Vector3f p = T * source.points[i];
-      const int j = map.nearest(p);
-      if (j < 0) continue;
-      const Eigen::Vector3d pd = p.cast<double>(), n = target.normals[size_t(j)].cast<double>();
-      add(sum, pd, n, n.dot(pd - target.points[size_t(j)].cast<double>()));
+      if (!lookup(p, q, n)) continue;
+      const Eigen::Vector3d pd = p.cast<double>();
+      add(sum, pd, n, n.dot(pd - q.cast<double>()));
     }
   }
   Sum total;
   for (const auto& p : partial) total += p;
   return total;
 }
+
+// The nearest target point within the map's radius.
+struct NearestInCloud {
+  const PointCloud& target;
+  const VoxelHashMap& map;
+  bool operator()(const Eigen::Vector3f& p, Eigen::Vector3f& q, Eigen::Vector3d& n) const {
+    const int j = map.nearest(p);
+    if (j < 0) return false;
+    q = target.points[size_t(j)], n = target.normals[size_t(j)].cast<double>();
+    return true;
+  }
+};
 
 struct NormalEquations {  // Σ w Jᵀ J, Σ w Jᵀ r, count
   Matrix6d H = Matrix6d::Zero();
@@ -107,14 +119,28 @@ IcpOutcome pointToPlaneScale(const PointCloud& source, const PointCloud& target,
   return pointToPlaneScale(source, IcpTarget(target, scale, source.size()), initial, scale);
 }
 
-IcpOutcome pointToPlaneScale(const PointCloud& source, const IcpTarget& prepared, const Eigen::Isometry3d& initial,
-                             const IcpScale& scale) {
+namespace {
+
+// The nearest point of the allowed views, looked up in the world and brought into the source
+// view's frame.
+struct NearestOfViews {
+  const ViewsInWorld& world;
+  const std::vector<uint8_t>& allowed;
+  Eigen::Isometry3f T_world_source, T_source_world;
+  bool operator()(const Eigen::Vector3f& p, Eigen::Vector3f& q, Eigen::Vector3d& n) const {
+    const int j = world.map().nearest(T_world_source * p, allowed);
+    if (j < 0) return false;
+    q = T_source_world * world.cloud().points[size_t(j)];
+    n = (T_source_world.linear() * world.cloud().normals[size_t(j)]).cast<double>();
+    return true;
+  }
+};
+
+// Robust Gauss–Newton from `initial` on the correspondences `lookup` gives.
+template <typename Lookup>
+IcpOutcome gaussNewton(const PointCloud& source, const Eigen::Isometry3d& initial, const IcpScale& scale, const Lookup& lookup) {
   IcpOutcome out;
   out.T_target_source = initial;
-  const PointCloud& target = prepared.cloud();
-  if (!canRefine(source, target)) return out;
-  if (prepared.maxDistance() != scale.max_distance)
-    throw std::invalid_argument("pointToPlaneScale: the target was prepared for another radius");
   const GemanMcClure kernel(kSigmaPerRadius * scale.max_distance);
   // J = [(p' × n)ᵀ, nᵀ]: the residual's derivative under a left perturbation of p' = T p.
   auto add = [&](NormalEquations& ne, const Eigen::Vector3d& p, const Eigen::Vector3d& n, double r) {
@@ -127,8 +153,7 @@ IcpOutcome pointToPlaneScale(const PointCloud& source, const IcpTarget& prepared
   };
   double last_step = 0;
   for (int it = 0; it < scale.max_iterations; ++it) {
-    const auto ne =
-        sumOverCorrespondences<NormalEquations>(source, target, prepared.map(), out.T_target_source.cast<float>(), add);
+    const auto ne = sumOverCorrespondences<NormalEquations>(source, out.T_target_source.cast<float>(), lookup, add);
     ++out.iterations;
     out.correspondences = ne.n;
     if (ne.n < 6) break;
@@ -141,6 +166,62 @@ IcpOutcome pointToPlaneScale(const PointCloud& source, const IcpTarget& prepared
     last_step = step;
   }
   return out;
+}
+
+}  // namespace
+
+IcpOutcome pointToPlaneScale(const PointCloud& source, const IcpTarget& prepared, const Eigen::Isometry3d& initial,
+                             const IcpScale& scale) {
+  const PointCloud& target = prepared.cloud();
+  if (!canRefine(source, target)) return IcpOutcome{initial, 0, 0};
+  if (prepared.maxDistance() != scale.max_distance)
+    throw std::invalid_argument("pointToPlaneScale: the target was prepared for another radius");
+  return gaussNewton(source, initial, scale, NearestInCloud{target, prepared.map()});
+}
+
+namespace {
+// The views `use` says, moved into the world, each point labelled with its view.
+PointCloud placedInWorld(const std::vector<const PointCloud*>& views, const std::vector<Eigen::Isometry3d>& T,
+                         const std::vector<bool>& use, std::vector<uint32_t>& label, std::vector<size_t>& view_points) {
+  PointCloud world;
+  view_points.assign(views.size(), 0);
+  for (size_t j = 0; j < views.size(); ++j)
+    if (use[j] && views[j] && views[j]->hasNormals()) view_points[j] = views[j]->size();
+  size_t total = 0;
+  for (size_t k : view_points) total += k;
+  world.points.reserve(total), world.normals.reserve(total), label.reserve(total);
+  for (size_t j = 0; j < views.size(); ++j) {
+    if (!view_points[j]) continue;
+    const Eigen::Isometry3f Tj = T[j].cast<float>();
+    for (size_t k = 0; k < views[j]->size(); ++k) {
+      world.points.push_back(Tj * views[j]->points[k]);
+      world.normals.push_back(Tj.linear() * views[j]->normals[k]);
+      label.push_back(uint32_t(j));
+    }
+  }
+  return world;
+}
+}  // namespace
+
+ViewsInWorld::ViewsInWorld(const std::vector<const PointCloud*>& views, const std::vector<Eigen::Isometry3d>& T_world_view,
+                           const std::vector<bool>& use, const IcpScale& scale, size_t source_points, size_t fits)
+    : cloud_(placedInWorld(views, T_world_view, use, label_, view_points_)),
+      max_distance_(scale.max_distance),
+      map_(cloud_.points, label_, scale.max_distance, fits * source_points * size_t(std::max(scale.max_iterations, 0))) {}
+
+size_t ViewsInWorld::pointsOf(const std::vector<uint8_t>& allowed) const {
+  size_t n = 0;
+  for (size_t j = 0; j < view_points_.size() && j < allowed.size(); ++j) n += allowed[j] ? view_points_[j] : 0;
+  return n;
+}
+
+IcpOutcome pointToPlaneOntoViews(const PointCloud& source, const Eigen::Isometry3d& T_world_source, const ViewsInWorld& world,
+                                 const std::vector<uint8_t>& allowed, const Eigen::Isometry3d& initial, const IcpScale& scale) {
+  if (source.empty() || world.pointsOf(allowed) < 3) return IcpOutcome{initial, 0, 0};
+  if (world.maxDistance() != scale.max_distance)
+    throw std::invalid_argument("pointToPlaneOntoViews: the views were prepared for another radius");
+  const Eigen::Isometry3f T = T_world_source.cast<float>();
+  return gaussNewton(source, initial, scale, NearestOfViews{world, allowed, T, T.inverse()});
 }
 
 IcpOutcome pointToPlaneAboutAxis(const PointCloud& source, const PointCloud& target, const Eigen::Vector3d& a,
@@ -160,7 +241,7 @@ IcpOutcome pointToPlaneAboutAxis(const PointCloud& source, const PointCloud& tar
   };
   for (int it = 0; it < scale.max_iterations; ++it) {
     const auto te =
-        sumOverCorrespondences<TurnEquations>(source, target, prepared.map(), out.T_target_source.cast<float>(), add);
+        sumOverCorrespondences<TurnEquations>(source, out.T_target_source.cast<float>(), NearestInCloud{target, prepared.map()}, add);
     ++out.iterations;
     out.correspondences = te.n;
     if (te.n < 3 || !(te.JJ > 0)) break;
@@ -179,7 +260,7 @@ double pointToPlaneCost(const PointCloud& source, const PointCloud& target, cons
   const VoxelHashMap map(target.points, scale.max_distance);
   const GemanMcClure kernel(kSigmaPerRadius * scale.max_distance);
   auto add = [&](CostSum& c, const Eigen::Vector3d&, const Eigen::Vector3d&, double r) { c.rho += kernel.rho(r), ++c.n; };
-  const auto c = sumOverCorrespondences<CostSum>(source, target, map, T_target_source.cast<float>(), add);
+  const auto c = sumOverCorrespondences<CostSum>(source, T_target_source.cast<float>(), NearestInCloud{target, map}, add);
   return (c.rho + double(source.size() - c.n)) / double(source.size());  // ρ = 1 without a correspondence
 }
 

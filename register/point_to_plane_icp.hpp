@@ -1,6 +1,7 @@
 // Robust point-to-plane ICP at one scale: Gauss–Newton on r = n_q · (T p − q) with a
 // Geman–McClure kernel, correspondences by a voxel hash within the scale's radius. gnc-icp runs
-// it coarse to fine on grids it builds once.
+// it coarse to fine on grids it builds once; multiview refinement fits each view onto the
+// others placed in the world (ViewsInWorld), one map for all of them.
 #pragma once
 
 #include <Eigen/Geometry>
@@ -38,6 +39,35 @@ class IcpTarget {
   double max_distance_;
   VoxelHashMap map_;
 };
+
+// Several views (with normals) placed in one frame, the world, each point labelled with its
+// view: one map for the fits of every view onto the views that overlap it (multiview
+// refinement), where a model per view would be built once per view. `use[j]`: whether view j
+// is placed; `fits` fits of about `source_points` each will ask it.
+class ViewsInWorld {
+ public:
+  ViewsInWorld(const std::vector<const PointCloud*>& views, const std::vector<Eigen::Isometry3d>& T_world_view,
+               const std::vector<bool>& use, const IcpScale& scale, size_t source_points, size_t fits);
+  const PointCloud& cloud() const { return cloud_; }
+  const VoxelHashMap& map() const { return map_; }
+  double maxDistance() const { return max_distance_; }
+  // Points of the views `allowed` (by view index).
+  size_t pointsOf(const std::vector<uint8_t>& allowed) const;
+
+ private:
+  std::vector<uint32_t> label_;      // filled with cloud_ (declared first: constructed first)
+  std::vector<size_t> view_points_;
+  PointCloud cloud_;
+  double max_distance_;
+  VoxelHashMap map_;
+};
+
+// The fit of a view onto the views `allowed` (by view index) of `world`, in the view's own
+// frame: `source` in its camera frame, T_world_source its pose; returns the correction A (from
+// `initial`) with T_world_source A the refined pose. The same fit as pointToPlaneScale onto a
+// model of those views moved into the view's frame (up to the rounding of moving them twice).
+IcpOutcome pointToPlaneOntoViews(const PointCloud& source, const Eigen::Isometry3d& T_world_source, const ViewsInWorld& world,
+                                 const std::vector<uint8_t>& allowed, const Eigen::Isometry3d& initial, const IcpScale& scale);
 
 // Refines `initial` on already downsampled clouds (target with normals). Deterministic whatever
 // the thread count (sums are taken block by block in a fixed order).

@@ -53,6 +53,24 @@ VoxelHashMap::VoxelHashMap(const std::vector<Eigen::Vector3f>& points, double ma
   if (expected_queries >= kQueriesPerPointForNeighbours * cells_.sorted.size()) indexNeighbours();
 }
 
+VoxelHashMap::VoxelHashMap(const std::vector<Eigen::Vector3f>& points, const std::vector<uint32_t>& label,
+                           double max_distance, size_t expected_queries)
+    : VoxelHashMap(points, max_distance, expected_queries) {
+  if (label.size() != points.size()) throw std::invalid_argument("VoxelHashMap: one label per point");
+  const size_t n = cells_.order.size();
+  sorted_label_.resize(n), run_end_.resize(n);
+  for (size_t k = 0; k < n; ++k) sorted_label_[k] = label[cells_.order[k]];
+  // A cell's points are in input order (VoxelCells sorts by voxel, then index): points labelled
+  // in input order (view by view) lie in one run per label.
+  for (size_t c = 0; c + 1 < cells_.begin.size(); ++c)
+    for (uint32_t k = cells_.begin[c], end = cells_.begin[c + 1]; k < end;) {
+      uint32_t e = k + 1;
+      while (e < end && sorted_label_[e] == sorted_label_[k]) ++e;
+      for (uint32_t m = k; m < e; ++m) run_end_[m] = e;
+      k = e;
+    }
+}
+
 // Every voxel within one step of an occupied one gets the list of its occupied neighbours, in a
 // compressed row: counted in a first pass, filled in a second; the offset (0, 0, 0) goes first,
 // so that a query's own voxel comes first in its list.
@@ -97,7 +115,9 @@ void VoxelHashMap::forEachNeighbour(int x, int y, int z, const Skip& skip, const
   }
 }
 
-int VoxelHashMap::nearest(const Eigen::Vector3f& q, float* d2_out) const {
+// The nearest point within the radius among those `skip_from` lets count.
+template <typename Skip>
+int VoxelHashMap::nearestAccepted(const Eigen::Vector3f& q, const Skip& skip_from, float* d2_out) const {
   const Eigen::Vector3f g = q * cells_.inv;
   const int x = int(std::floor(g.x())), y = int(std::floor(g.y())), z = int(std::floor(g.z()));
   float best = float(max_distance_ * max_distance_);
@@ -105,9 +125,14 @@ int VoxelHashMap::nearest(const Eigen::Vector3f& q, float* d2_out) const {
   int best_i = -1;
   // A voxel whose box is farther than the best point so far cannot hold a nearer one (q's own
   // voxel, first, is at 0: its nearest point usually rules out most of the others).
+  // `skip_from(k)`: k for a point that counts, else the first point past the run it begins.
   auto farther = [&](int dx, int dy, int dz) { return faces.toNeighbour(dx, dy, dz) > best * 1.0001f; };
   auto visit = [&](uint32_t cell) {
-    for (uint32_t k = cells_.begin[cell]; k < cells_.begin[cell + 1]; ++k) {
+    for (uint32_t k = cells_.begin[cell], end = cells_.begin[cell + 1]; k < end; ++k) {
+      if (const uint32_t past = skip_from(k); past != k) {  // a run of points not asked for
+        k = past - 1;
+        continue;
+      }
       const float d2 = (cells_.sorted[k] - q).squaredNorm();
       if (d2 > best) continue;
       const uint32_t i = cells_.order[k];
@@ -118,6 +143,15 @@ int VoxelHashMap::nearest(const Eigen::Vector3f& q, float* d2_out) const {
   forEachNeighbour(x, y, z, farther, visit);
   if (d2_out) *d2_out = best;
   return best_i;
+}
+
+int VoxelHashMap::nearest(const Eigen::Vector3f& q, float* d2) const {
+  return nearestAccepted(q, [](uint32_t k) { return k; }, d2);
+}
+
+int VoxelHashMap::nearest(const Eigen::Vector3f& q, const std::vector<uint8_t>& allowed, float* d2) const {
+  if (sorted_label_.empty() && !cells_.sorted.empty()) throw std::logic_error("VoxelHashMap: built without labels");
+  return nearestAccepted(q, [&](uint32_t k) { return allowed[sorted_label_[k]] ? k : run_end_[k]; }, d2);
 }
 
 bool VoxelHashMap::hasNeighbour(const Eigen::Vector3f& q) const {

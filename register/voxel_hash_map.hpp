@@ -25,9 +25,15 @@ class VoxelHashMap {
   // radius `max_distance`; with `expected_queries` at least kQueriesPerPointForNeighbours per
   // point, also each voxel's neighbours. The answers are the same either way.
   VoxelHashMap(const std::vector<Eigen::Vector3f>& points, double max_distance, size_t expected_queries = 0);
+  // The same with a label per point (its view, say), for the nearest among some labels only.
+  VoxelHashMap(const std::vector<Eigen::Vector3f>& points, const std::vector<uint32_t>& label, double max_distance,
+               size_t expected_queries = 0);
   static constexpr size_t kQueriesPerPointForNeighbours = 4;
   // Index of the nearest point within max_distance of q, or -1; squared distance in `d2`.
   int nearest(const Eigen::Vector3f& q, float* d2 = nullptr) const;
+  // The same among the points whose label is allowed[label] (a map built with labels): the
+  // answer a map of those points alone gives (ties too: the lower index wins).
+  int nearest(const Eigen::Vector3f& q, const std::vector<uint8_t>& allowed, float* d2 = nullptr) const;
   // Whether any point lies within max_distance of q (stops at the first one found).
   bool hasNeighbour(const Eigen::Vector3f& q) const;
 
@@ -43,9 +49,13 @@ class VoxelHashMap {
   // skip(dx, dy, dz) says that box cannot matter.
   template <typename Skip, typename Visit>
   void forEachNeighbour(int x, int y, int z, const Skip& skip, const Visit& visit) const;
+  template <typename Skip>
+  int nearestAccepted(const Eigen::Vector3f& q, const Skip& skip_from, float* d2) const;
 
   double max_distance_;
   VoxelCells cells_;  // voxels of the search radius
+  std::vector<uint32_t> sorted_label_;  // labels in cells_.sorted's order: a cell's points by label, run by run
+  std::vector<uint32_t> run_end_;       // per sorted point, the first point past its label's run in its cell
   // With the neighbour index: voxel -> region r, whose occupied neighbours are
   // neighbours_[near_begin_[r], near_begin_[r + 1]).
   FlatHashIndex regions_;

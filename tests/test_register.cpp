@@ -449,6 +449,44 @@ TEST(PointToPlaneIcp, APreparedTargetGivesTheSameFitsAsTheCloud) {
   EXPECT_THROW(pointToPlaneScale(source, other, Eigen::Isometry3d::Identity(), scale), std::invalid_argument);
 }
 
+// Multiview refinement's one map of every view in the world: a view's fit onto the others is
+// the fit onto a model of them moved into its frame, up to the rounding of moving them twice.
+TEST(PointToPlaneIcp, AViewsFitOntoTheOthersInTheWorldIsItsFitOntoTheirModel) {
+  const PointCloud box = boxSurface();
+  std::vector<Eigen::Isometry3d> T_world(4, Eigen::Isometry3d::Identity());
+  std::vector<PointCloud> views(4, box);
+  for (size_t j = 0; j < 4; ++j) {  // each view the box seen from its own camera pose, view 1 slightly off
+    T_world[j].linear() = Eigen::AngleAxisd(0.4 * double(j), Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    T_world[j].translation() = Eigen::Vector3d(0.3 * double(j), -0.1, 0.05 * double(j));
+    views[j].transform(T_world[j].inverse());
+  }
+  Eigen::Isometry3d off = Eigen::Isometry3d::Identity();
+  off.linear() = Eigen::AngleAxisd(0.004, Eigen::Vector3d(1, -2, 1).normalized()).toRotationMatrix();
+  off.translation() = Eigen::Vector3d(0.002, 0.001, -0.001);
+  const Eigen::Isometry3d T1 = T_world[1] * off;  // view 1 believed here
+  std::vector<Eigen::Isometry3d> believed = T_world;
+  believed[1] = T1;
+  const std::vector<uint8_t> others{1, 0, 0, 1};  // view 1 onto views 0 and 3 (2 left out)
+  PointCloud model;  // what the refinement built before: views 0 and 3 in view 1's frame
+  for (size_t j : {size_t(0), size_t(3)}) {
+    PointCloud v = views[j];
+    v.transform(T1.inverse() * believed[j]);
+    model.points.insert(model.points.end(), v.points.begin(), v.points.end());
+    model.normals.insert(model.normals.end(), v.normals.begin(), v.normals.end());
+  }
+  const IcpScale scale{0.004, 0.012, 30};
+  std::vector<const PointCloud*> placed;
+  for (const auto& v : views) placed.push_back(&v);
+  const ViewsInWorld world(placed, believed, {true, true, true, true}, scale, box.size(), 4);
+  const IcpOutcome in_world = pointToPlaneOntoViews(views[1], T1, world, others, Eigen::Isometry3d::Identity(), scale);
+  const IcpOutcome onto_model = pointToPlaneScale(views[1], model, Eigen::Isometry3d::Identity(), scale);
+  const PoseError between = poseError(in_world.T_target_source, onto_model.T_target_source);
+  EXPECT_LT(between.rotation_deg, 1e-4);
+  EXPECT_LT(between.translation_mm, 1e-3);
+  EXPECT_LT(poseError(T1 * in_world.T_target_source, T_world[1]).translation_mm, 0.1);  // and it is the right one
+  EXPECT_EQ(world.pointsOf(others), 2 * box.size());
+}
+
 TEST(PointToPlaneIcp, ATurnAboutAKnownAxisIsRecoveredFromTwoDegreesOff) {
   TurntableAxis axis;
   axis.point = {0.25, 0.3, 1.25};
@@ -503,6 +541,36 @@ TEST(VoxelHashMap, AnswersAsABruteForceSearchDoes) {
       ASSERT_EQ(map.nearest(x), best) << "query " << q << ", " << queries << " queries";
     }
   }
+}
+
+TEST(VoxelHashMap, AmongAllowedLabelsAnswersAsAMapOfThosePointsAlone) {
+  std::mt19937 rng(6);
+  std::uniform_real_distribution<float> u(-0.2f, 0.2f);
+  std::vector<Eigen::Vector3f> pts(3000);
+  for (auto& p : pts) p = {u(rng), u(rng), u(rng)};
+  const std::vector<uint8_t> allowed{1, 0, 1, 1, 0};
+  const float radius = 0.03f;
+  const VoxelHashMap unlabelled(pts, radius);
+  auto check = [&](const std::vector<uint32_t>& label, const char* labelling) {
+    std::vector<Eigen::Vector3f> kept;
+    std::vector<int> kept_index;
+    for (size_t i = 0; i < pts.size(); ++i)
+      if (allowed[label[i]]) kept.push_back(pts[i]), kept_index.push_back(int(i));
+    const VoxelHashMap alone(kept, radius, size_t(1) << 20);
+    for (size_t queries : {size_t(0), size_t(1) << 20}) {  // without and with the neighbour index
+      const VoxelHashMap all(pts, label, radius, queries);
+      for (int q = 0; q < 2000; ++q) {
+        const Eigen::Vector3f x(u(rng), u(rng), u(rng));
+        const int j = alone.nearest(x);
+        ASSERT_EQ(all.nearest(x, allowed), j < 0 ? -1 : kept_index[size_t(j)]) << labelling << ", query " << q;
+        ASSERT_EQ(all.nearest(x), unlabelled.nearest(x)) << labelling << ": labels change nothing else";
+      }
+    }
+  };
+  std::vector<uint32_t> interleaved(pts.size()), in_runs(pts.size());  // in runs: views one after the other
+  for (size_t i = 0; i < pts.size(); ++i) interleaved[i] = uint32_t(i % 5), in_runs[i] = uint32_t(i / 600);
+  check(interleaved, "interleaved");
+  check(in_runs, "in runs");
 }
 
 // Queries inside and around a sheet of points (a leaf: most queries of a partial overlap find
