@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 #include "capture/turntable_axis.hpp"
 #include "register/robust_kernel.hpp"
@@ -210,14 +211,17 @@ ViewsInWorld::ViewsInWorld(const std::vector<const PointCloud*>& views, const st
       map_(cloud_.points, label_, scale.max_distance, fits * source_points * size_t(std::max(scale.max_iterations, 0))) {}
 
 size_t ViewsInWorld::pointsOf(const std::vector<uint8_t>& allowed) const {
+  if (allowed.size() != view_points_.size())
+    throw std::invalid_argument("ViewsInWorld: one allowed flag per view (" + std::to_string(view_points_.size()) + "), got " +
+                                std::to_string(allowed.size()));
   size_t n = 0;
-  for (size_t j = 0; j < view_points_.size() && j < allowed.size(); ++j) n += allowed[j] ? view_points_[j] : 0;
+  for (size_t j = 0; j < view_points_.size(); ++j) n += allowed[j] ? view_points_[j] : 0;
   return n;
 }
 
 IcpOutcome pointToPlaneOntoViews(const PointCloud& source, const Eigen::Isometry3d& T_world_source, const ViewsInWorld& world,
                                  const std::vector<uint8_t>& allowed, const Eigen::Isometry3d& initial, const IcpScale& scale) {
-  if (source.empty() || world.pointsOf(allowed) < 3) return IcpOutcome{initial, 0, 0};
+  if (world.pointsOf(allowed) < 3 || source.empty()) return IcpOutcome{initial, 0, 0};  // pointsOf checks `allowed` too
   if (world.maxDistance() != scale.max_distance)
     throw std::invalid_argument("pointToPlaneOntoViews: the views were prepared for another radius");
   const Eigen::Isometry3f T = T_world_source.cast<float>();

@@ -51,7 +51,8 @@ class ViewsInWorld {
   const PointCloud& cloud() const { return cloud_; }
   const VoxelHashMap& map() const { return map_; }
   double maxDistance() const { return max_distance_; }
-  // Points of the views `allowed` (by view index).
+  // Points of the views `allowed` (one flag per view, by view index; throws std::invalid_argument
+  // for another length).
   size_t pointsOf(const std::vector<uint8_t>& allowed) const;
 
  private:

@@ -485,6 +485,7 @@ TEST(PointToPlaneIcp, AViewsFitOntoTheOthersInTheWorldIsItsFitOntoTheirModel) {
   EXPECT_LT(between.translation_mm, 1e-3);
   EXPECT_LT(poseError(T1 * in_world.T_target_source, T_world[1]).translation_mm, 0.1);  // and it is the right one
   EXPECT_EQ(world.pointsOf(others), 2 * box.size());
+  EXPECT_THROW(pointToPlaneOntoViews(views[1], T1, world, {1, 0}, Eigen::Isometry3d::Identity(), scale), std::invalid_argument);
 }
 
 TEST(PointToPlaneIcp, ATurnAboutAKnownAxisIsRecoveredFromTwoDegreesOff) {
