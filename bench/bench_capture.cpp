@@ -1,8 +1,8 @@
 // Real-looking captures (the daylight preset, greenhouse and clutter scenes, a broadleaf plant
 // beside the grasses): how often neighbouring pairs 30/60/90 degrees apart come out right, how
 // often a wrong one is flagged, and whole reconstructions of 12 views 30 degrees apart and 4
-// views 90 degrees apart (and a pepper's 12 from 1.3 m, looked down on) — with the views the
-// report calls registered that are in fact off.
+// views 90 degrees apart (and a pepper's 12 from 1.3 m, looked down on; the grasses' 24 in two
+// rings) — with the views the report calls registered that are in fact off.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -31,9 +31,13 @@ struct CaptureCase {
   // The ring 1.3 m high, 0.8 m out, aimed at 0.25 m: a small plant looked down on, as people
   // stand over a bench. Its flat leaves seen from above leave the turn about the stem free.
   bool from_above = false;
+  // Two rings of `views` each, 0.6 and 1.2 m high (the second sees the canopy from above).
+  bool two_rings = false;
 };
 std::string caseName(const CaptureCase& c) {
-  return std::string(c.species) + ", " + c.scene_name + ", " + std::to_string(c.views) + " views" + (c.from_above ? " from 1.3 m" : "");
+  return std::string(c.species) + ", " + c.scene_name + ", " +
+         (c.two_rings ? std::to_string(2 * c.views) + " views in two rings" : std::to_string(c.views) + " views") +
+         (c.from_above ? " from 1.3 m" : "");
 }
 
 ScanSimulationOptions captureOptions(const CaptureCase& c, uint64_t seed) {
@@ -44,7 +48,7 @@ ScanSimulationOptions captureOptions(const CaptureCase& c, uint64_t seed) {
   OrbitPlan p;
   p.views_per_ring = c.views;
   const bool small = std::string(c.species) == "pepper";  // 30 cm over its pot: closer, aimed lower
-  p.ring_heights = {c.from_above ? 1.3 : 0.85};
+  p.ring_heights = c.two_rings ? std::vector<double>{0.6, 1.2} : std::vector<double>{c.from_above ? 1.3 : 0.85};
   p.radius = c.from_above ? 0.8 : small ? 1.1 : 1.3;
   p.look_at = Eigen::Vector3d(0, 0, c.from_above ? 0.25 : small ? 0.3 : 0.45);
   so.orbit = p;
@@ -139,7 +143,8 @@ void printReconstruction(const CaptureCase& c, uint64_t seed, const GeneratedPla
 }  // namespace
 
 // The camera reads the board intensityBias(A) too far, A its amplitude there: the offset of the
-// plant's own face-on leaves (oblique and dark parts read farther still).
+// plant's own face-on leaves (oblique and dark parts read farther still). Two rings: the board
+// where the first ring sees the plant (one camera, one calibration).
 double cardRangeOffset(const char* species, const ScanSimulationOptions& so) {
   const OrbitPlan& p = *so.orbit;
   const double d = std::hypot(p.radius, p.ring_heights.front() - p.look_at.z());
@@ -153,11 +158,13 @@ void benchCapture(const BenchOptions& opt) {
     for (auto [scene, name] : {std::pair{Surroundings::Greenhouse, "greenhouse"}, std::pair{Surroundings::Clutter, "clutter"}})
       for (int views : {12, 4}) cases.push_back({species, scene, name, views});
   cases.push_back({"pepper", Surroundings::Greenhouse, "greenhouse", 12, true});
+  for (const char* species : {"sugarcane", "maize"}) cases.push_back({species, Surroundings::Greenhouse, "greenhouse", 12, false, true});
   if (opt.quick) cases.resize(2);
   cases.erase(std::remove_if(cases.begin(), cases.end(), [&](const CaptureCase& c) { return caseName(c).find(opt.filter) == std::string::npos; }),
               cases.end());
   const std::filesystem::path root = std::filesystem::temp_directory_path() / "plantrec-bench-capture";
-  std::printf("\n## Real-looking captures: daylight preset, one ring 0.85 m high (and a pepper's from 1.3 m), %d plant(s) per species%s%s%s%s"
+  std::printf("\n## Real-looking captures: daylight preset, one ring 0.85 m high (and a pepper's from 1.3 m, the grasses' two rings"
+              " 0.6 and 1.2 m high), %d plant(s) per species%s%s%s%s"
               " (%d threads)\n\n", opt.plants,
               opt.calibrated_range_offset ? ", read with the range offset a leaf-grey board at the plant's distance calibrates" : "",
               opt.no_plant_axis_sweep ? ", without the plant axis sweep" : "",
@@ -171,13 +178,14 @@ void benchCapture(const BenchOptions& opt) {
     for (uint64_t seed = opt.seed; seed < opt.seed + uint64_t(opt.plants); ++seed) {
       const GeneratedPlant plant = generatePlant(plantSpecies(c.species), seed);
       const std::filesystem::path dir = root / (std::string(c.species) + std::to_string(seed) + "-" + c.scene_name + "-" +
-                                                std::to_string(c.views) + (c.from_above ? "-above" : ""));
+                                                std::to_string(c.views) + (c.from_above ? "-above" : "") +
+                                                (c.two_rings ? "-two-rings" : ""));
       std::filesystem::remove_all(dir);
       const ScanSimulationOptions so = captureOptions(c, seed);
       Scan scan = simulateScan(plant.model, &plant.traits, so, dir);
       if (opt.calibrated_range_offset) scan.range_offset = cardRangeOffset(c.species, so);
       printReconstruction(c, seed, plant, scan, o);
-      if (c.views == 12 && !c.from_above)  // the pair table's rings are the 0.85 m ones
+      if (c.views == 12 && !c.from_above && !c.two_rings)  // the pair table's rings are the 0.85 m ones
         for (int k = 0; k < 3; ++k) tallyPairs(scan, k + 1, tally[k], o, opt.list_pairs);
       std::filesystem::remove_all(dir);
     }

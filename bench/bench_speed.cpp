@@ -6,6 +6,7 @@
 #include <string>
 
 #include "bench/bench_util.hpp"
+#include "capture/depth_smoothing.hpp"
 #include "capture/view_preprocessing.hpp"
 #include "fuse/reconstruction.hpp"
 #include "fuse/view_preparation.hpp"
@@ -49,8 +50,9 @@ double median(std::vector<double> v) {
 
 // Each stage of preprocessView, timed on its own over every frame (the reconstruction's options).
 void preprocessingStages(const Scan& scan, const ViewPreprocessingOptions& o) {
-  const char* names[] = {"load (depth + colour PNG)", "flying pixels", "depth to cloud", "plane removal",
-                         "voxel grid", "outlier removal", "normals (scene)", "aimed-at object", "whole preprocessView"};
+  const char* names[] = {"load (depth + colour PNG)", "flying pixels", "depth noise", "depth smoothing", "depth to cloud",
+                         "plane removal", "voxel grid", "outlier removal", "normals (scene)", "aimed-at object",
+                         "whole preprocessView"};
   constexpr size_t kStages = std::size(names);
   std::vector<std::vector<double>> ms(kStages);
   size_t points = 0;
@@ -62,16 +64,21 @@ void preprocessingStages(const Scan& scan, const ViewPreprocessingOptions& o) {
     DepthToCloudOptions d;
     d.min_depth = scan.min_depth;
     d.max_depth = o.max_depth.value_or(scan.max_depth);
+    std::optional<double> noise;
+    ms[2].push_back(1e3 * timeOnce([&] { noise = frameDepthNoise(f.depth, f.depth_scale, d.min_depth, d.max_depth); }));
+    const bool smooth = noise && *noise >= o.depth_smoothing_min_noise && o.depth_smoothing_in_sigmas > 0;
+    ms[3].push_back(smooth ? 1e3 * timeOnce([&] { g.depth = smoothDepth(g.depth, f.depth_scale, o.depth_smoothing_in_sigmas * *noise); })
+                           : 0.0);
     PointCloud c;
-    ms[2].push_back(1e3 * timeOnce([&] { c = depthToCloud(g, scan, d); }));
-    ms[3].push_back(1e3 * timeOnce([&] { c = removeDominantPlane(c, o.plane_distance).remaining; }));
-    ms[4].push_back(1e3 * timeOnce([&] { c = voxelDownsample(c, o.voxel_size); }));
-    ms[5].push_back(1e3 * timeOnce([&] { c = removeStatisticalOutliers(c, o.outlier_k, o.outlier_alpha); }));
-    ms[6].push_back(1e3 * timeOnce([&] { estimateNormals(c, o.normal_radius, Eigen::Vector3f::Zero()); }));
-    ms[7].push_back(1e3 * timeOnce([&] { c = keepAimedCluster(c, o.isolation_gap, o.isolation_merge_gap); }));
+    ms[4].push_back(1e3 * timeOnce([&] { c = depthToCloud(g, scan, d); }));
+    ms[5].push_back(1e3 * timeOnce([&] { c = removeDominantPlane(c, o.plane_distance).remaining; }));
+    ms[6].push_back(1e3 * timeOnce([&] { c = voxelDownsample(c, o.voxel_size); }));
+    ms[7].push_back(1e3 * timeOnce([&] { c = removeStatisticalOutliers(c, o.outlier_k, o.outlier_alpha); }));
+    ms[8].push_back(1e3 * timeOnce([&] { estimateNormals(c, o.normal_radius, Eigen::Vector3f::Zero()); }));
+    ms[9].push_back(1e3 * timeOnce([&] { c = keepAimedCluster(c, o.isolation_gap, o.isolation_merge_gap); }));
     points += c.size();
     ViewPreprocessingReport report;
-    ms[8].push_back(1e3 * timeOnce([&] { (void)preprocessView(f, scan, o, &report); }));
+    ms[10].push_back(1e3 * timeOnce([&] { (void)preprocessView(f, scan, o, &report); }));
   }
   std::printf("| stage | median per frame | max |\n|---|---|---|\n");
   for (size_t s = 0; s < kStages; ++s)

@@ -33,12 +33,21 @@ constexpr int kPlaneRefits = 3;
 // A floor or table hides what lies behind it: a plane that points are seen through — behind its
 // band, in the directions its own points fill — is not a support but a cut through the plant
 // (no floor in view: RANSAC finds a leaf, the soil or the pot's front, and everything behind it
-// went). Directions on a grid of kSeenThroughCell (x/z, y/z; ~4 Kinect pixels). Measured (share
-// of the band's points), simulated floors in the greenhouse, room, clutter and turntable scenes,
-// indoor and daylight: 0–0.15 %; planes RANSAC found with no floor in view (a sugarcane, a
-// potted pepper): 0.66–8.3 %.
+// went). Directions on a grid of kSeenThroughCell (x/z, y/z; ~3.7 Kinect pixels, ~13 to a cell).
+// What is seen through is a surface: a cell counts only with kMinThroughPerCell points behind the
+// band. A floor's own noise tail and speckle lie behind it one point to a cell — and smoothing a
+// daylight frame (depth_smoothing) pulls more of it behind: counted point by point, smoothed
+// daylight floors measured 0.14-0.54 % of the band and three of the 24 floors of the bench's
+// daylight greenhouse scan were refused at the 0.5 % line then used (the floor stayed in those
+// views, and with it the plant's model and the registration: 3.2 s of its 10.3 s).
+// Measured, share of the band's points in such cells (simulated, `plantrec cloud --remove-plane`
+// and reconstruct's smoothed frames): floors in the floor, room, clutter and greenhouse scenes,
+// indoor, daylight and daylight at 3x noise, 0-0.043 %; planes RANSAC found with no floor in view
+// (sugarcane, maize and a potted pepper, indoor and daylight, 68 frames, smoothed where
+// reconstruct smooths): 0.49-12 %.
 constexpr double kSeenThroughCell = 0.01;
-constexpr double kMaxSeenThroughShare = 0.005;
+constexpr int kMinThroughPerCell = 3;
+constexpr double kMaxSeenThroughShare = 0.0015;
 constexpr int kMinClusterPoints = 50;
 constexpr double kAimConeDeg = 10;       // a cluster the optical axis passes this near is aimed at
 constexpr double kFragmentShare = 0.1;   // aimed-at clusters under this share of the largest are fragments
@@ -85,8 +94,8 @@ PlaneNoise planeNoiseByRange(const PointCloud& cloud, const Eigen::Vector4f& pla
 }
 
 // The share (of the band's points) of points behind the band whose direction from the camera is
-// one the band's own points fill: seen through the plane. Directions as cells of a bitmap over
-// the band's extent.
+// one the band's own points fill, in cells holding kMinThroughPerCell of them: a surface seen
+// through the plane. Directions as cells of a bitmap over the band's extent.
 double seenThroughShare(const PointCloud& cloud, const Eigen::Vector4f& plane, const std::vector<double>& band) {
   auto cell = [](const Eigen::Vector3f& p) {
     return Eigen::Vector2i(int(std::floor(p.x() / p.z() / kSeenThroughCell)), int(std::floor(p.y() / p.z() / kSeenThroughCell)));
@@ -101,12 +110,14 @@ double seenThroughShare(const PointCloud& cloud, const Eigen::Vector4f& plane, c
   std::vector<bool> covered(size_t(size.x()) * size_t(size.y()), false);
   auto at = [&](const Eigen::Vector2i& k) { return size_t(k.y() - box.min().y()) * size_t(size.x()) + size_t(k.x() - box.min().x()); };
   for (size_t i : in_band) covered[at(cell(cloud.points[i]))] = true;
-  size_t through = 0;
+  std::vector<int> behind(covered.size(), 0);
   for (size_t i = 0; i < cloud.size(); ++i) {
     if (cloud.points[i].z() <= 0 || side(i) >= -band[i]) continue;
     const Eigen::Vector2i k = cell(cloud.points[i]);
-    through += box.contains(k) && covered[at(k)];
+    if (box.contains(k) && covered[at(k)]) ++behind[at(k)];
   }
+  size_t through = 0;
+  for (int b : behind) through += b >= kMinThroughPerCell ? size_t(b) : 0;
   return double(through) / double(in_band.size());
 }
 

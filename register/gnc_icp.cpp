@@ -90,7 +90,10 @@ void refineOnFineGrid(GncIcpRun& run, const Eigen::Isometry3d& from, HypothesisS
 }
 
 // The initial guess first: when ICP from it fits well, the global search is not needed — nor
-// when the fine verdict is lowered only by noise: the search would converge into the same basin.
+// when a verdict (the trial's on the 1-voxel grid, or the fine one) is lowered only by noise: the
+// search would converge into the same basin. Measured (bench speed, daylight greenhouse 2x12):
+// 23 of 60 trials were refused for "surface orientations partly disagree" alone (inliers
+// 0.83-0.94) and searched, at 4.5 s of thread time, to end at the guess in most of them.
 // Returns whether the guess was taken; if not, `run.r` is as before but for its times.
 bool takeInitialGuess(GncIcpRun& run, const Eigen::Isometry3d& guess) {
   const GncIcpSettings& s = run.o.gnc;
@@ -101,7 +104,8 @@ bool takeInitialGuess(GncIcpRun& run, const Eigen::Isometry3d& guess) {
   q.inlier_distance = s.guess_inlier_in_voxels * run.o.voxel;
   assessAlignment(run.src, run.tgt, q, trial, run.view(), run.freeSpace());
   run.clock.lap("initial guess");
-  if (trial.verdict != Verdict::Ok || !(trial.inlier_ratio > s.guess_min_inlier_ratio)) return false;
+  const bool usable = trial.verdict == Verdict::Ok || uncertainOnlyThroughNoise(trial);
+  if (!usable || !(trial.inlier_ratio > s.guess_min_inlier_ratio)) return false;
   run.r.iterations = c.iterations;
   refineOnFineGrid(run, c.T_target_source, HypothesisSource::InitialGuess);
   if (run.r.verdict == Verdict::Ok || uncertainOnlyThroughNoise(run.r)) return true;

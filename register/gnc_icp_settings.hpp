@@ -20,7 +20,8 @@ struct GncIcpSettings {
 
   // --- The initial guess (RegistrationInputs::initial_guess), tried first.
   // ICP from it on the 1-voxel grid; it is taken, without the global search, when the fit is
-  // `ok` with this share of inliers within guess_inlier_in_voxels; anything less is searched
+  // `ok` (or uncertain through noise alone) with this share of inliers within
+  // guess_inlier_in_voxels, and its fine fit is too; anything less is searched
   // (values since the guess path was added, not re-measured).
   IcpScaleSettings guess_scale{1, 3, 30};
   double guess_inlier_in_voxels = 1.5;

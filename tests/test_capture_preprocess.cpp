@@ -207,6 +207,23 @@ TEST(PlaneRemoval, WithNoFloorInViewAPlaneThroughTheObjectTakesNothing) {
   EXPECT_EQ(r.remaining.size(), c.size());
 }
 
+TEST(PlaneRemoval, AFloorsOwnSpeckleBehindItIsNoSurfaceSeenThrough) {
+  // A daylight floor with 0.7 % of its returns scattered 2-4 cm behind it, one here and one there
+  // (speckle, the smoothed frame's noise tail): no surface is seen through it, and it goes, its
+  // speckle with it. Counted point by point they were 0.7 % of the band, over the 0.5 % line:
+  // three floors of 24 in a simulated daylight greenhouse stayed in their views so.
+  PointCloud c = daylightFloor(7, 0.8f, 1.0f, 3.0f, 0.003f, 300);
+  std::mt19937 rng(8);
+  std::uniform_real_distribution<float> u(0, 1);
+  size_t speckle = 0;
+  for (auto& p : c.points)
+    if (u(rng) < 0.007f) p.y() += 0.02f + 0.02f * u(rng), ++speckle;
+  ASSERT_GT(double(speckle), 0.005 * double(c.size()));
+  const auto r = removeDominantPlane(c, 0.01);
+  ASSERT_TRUE(r.plane.has_value());
+  EXPECT_LT(double(r.remaining.size()), 0.01 * double(c.size()));
+}
+
 TEST(PlaneRemoval, AFloorNoisierTheFartherItIsGoesWholeAtEveryRange) {
   // A floor seen from a camera 0.8 m above it (y down), 1-4 m away, its noise growing from 3 to
   // 15 mm with range, as a daylight floor's does: the removal band follows the noise at each

@@ -554,14 +554,14 @@ TEST(ScanTurnCheck, AScanWhosePairsMostlyLeaveTheTurnFreeRaisesTheLine) {
 
 namespace {
 
-// Pepper seed 1 alone in the open daylight greenhouse (sensor seed 1), one ring of `views`
+// Pepper seed 1 alone in the open daylight greenhouse (sensor seed `seed`), one ring of `views`
 // at `height`, `radius` out, aimed at `look_at` (m).
-Scan greenhousePepperScan(const fs::path& dir, int views, double height, double radius, double look_at) {
+Scan greenhousePepperScan(const fs::path& dir, int views, double height, double radius, double look_at, uint64_t seed = 1) {
   const auto plant = generatePlant(plantSpecies("pepper"), 1);
   ScanSimulationOptions o;
   o.sensor.setAmbientPreset("daylight");
   o.surroundings = Surroundings::Greenhouse;
-  o.seed = 1;
+  o.seed = seed;
   OrbitPlan p;
   p.views_per_ring = views;
   p.ring_heights = {height};
@@ -649,9 +649,10 @@ TEST(UncorroboratedEdges, AnUncertainPairNoLoopRunsThroughPlacesNoView) {
 TEST(Reconstruction, FourViewsOfASmallBroadleafInDaylightCallNoWrongViewRegistered) {
   // A 30 cm pepper in the open daylight greenhouse, 4 views 90 deg apart: its loop closures leave
   // the turn free, and each view hangs on one uncertain neighbouring pair. Measured without the
-  // check: 3 views registered, two 0.53 deg / 6.9 mm off (the pair 3 -> 2 0.51 deg / 15 mm).
+  // check (noise seeds 1-4): 3, 2, 2, 3 views registered, 0, 1, 1, 1 of them 0.21-0.53 deg /
+  // 5.3-16 mm off; seed 3 here (0.53 deg / 16 mm).
   test::TempDir dir("fuse-pepper-4");
-  const Scan scan = greenhousePepperScan(dir.path() / "scan", 4, 0.85, 1.1, 0.3);
+  const Scan scan = greenhousePepperScan(dir.path() / "scan", 4, 0.85, 1.1, 0.3, 3);
   const auto truth = truthOf(scan);
   for (const bool check : {true, false}) {
     ReconstructionOptions ro;
