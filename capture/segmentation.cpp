@@ -37,9 +37,9 @@ constexpr int kPlaneRefits = 3;
 // What is seen through is a surface: a cell counts only with kMinThroughPerCell points behind the
 // band. A floor's own noise tail and speckle lie behind it one point to a cell — and smoothing a
 // daylight frame (depth_smoothing) pulls more of it behind: counted point by point, smoothed
-// daylight floors measured 0.14-0.54 % of the band and three of the 24 floors of the bench's
-// daylight greenhouse scan were refused at the 0.5 % line then used (the floor stayed in those
-// views, and with it the plant's model and the registration: 3.2 s of its 10.3 s).
+// daylight floors measured 0.14-0.54 % of the band, and three of the 24 floors of the bench's
+// daylight greenhouse scan were refused at the 0.5 % line: those views kept their floor, in the
+// plant's cloud and in what they were registered on (3.2 s of the scan's 10.3 s).
 // Measured, share of the band's points in such cells (simulated, `plantrec cloud --remove-plane`
 // and reconstruct's smoothed frames): floors in the floor, room, clutter and greenhouse scenes,
 // indoor, daylight and daylight at 3x noise, 0-0.043 %; planes RANSAC found with no floor in view
