@@ -93,16 +93,27 @@ void pairTimes(const Scan& scan, const ReconstructionOptions& o) {
   Reconstruction scratch;
   const detail::PreparedScan ps = detail::prepareViews(scan, o, scratch);
   std::vector<double> ms;
+  std::vector<std::pair<std::string, double>> stage_ms;  // summed over the pairs
   size_t points = 0;
   for (size_t i = 0; i + 1 < 12 && i + 1 < ps.views.size(); ++i) {
     const auto in = detail::pairInputs(scan, ps.views[i + 1], ps.views[i]);
     const PointCloud &source = detail::registrationCloud(ps.views[i + 1]), &target = detail::registrationCloud(ps.views[i]);
-    ms.push_back(1e3 * timeOnce([&] { (void)registerPair(source, target, o.registration, in); }));
+    RegistrationResult r;
+    ms.push_back(1e3 * timeOnce([&] { r = registerPair(source, target, o.registration, in); }));
     points += target.size();
+    for (const StageTime& st : r.times) {
+      auto it = std::find_if(stage_ms.begin(), stage_ms.end(), [&](const auto& x) { return x.first == st.stage; });
+      if (it == stage_ms.end()) stage_ms.emplace_back(st.stage, 1e3 * st.seconds);
+      else it->second += 1e3 * st.seconds;
+    }
   }
-  std::printf("| pairs 30 deg apart, global search (%zu, ~%zu points per view) | median %.0f ms | max %.0f ms | target %.0f ms |\n\n",
+  std::printf("| pairs 30 deg apart, global search (%zu, ~%zu points per view) | median %.0f ms | max %.0f ms | target %.0f ms |\n",
               ms.size(), points / std::max<size_t>(1, ms.size()), median(ms), *std::max_element(ms.begin(), ms.end()),
               kTargetPairMs);
+  std::printf("|---|---|---|---|\n");
+  for (const auto& [stage, sum] : stage_ms)
+    std::printf("| %s | mean %.1f ms | | |\n", stage.c_str(), sum / double(std::max<size_t>(1, ms.size())));
+  std::printf("\n");
 }
 
 // Where the pairs' time went: each registration stage summed over every pair the reconstruction
