@@ -99,7 +99,7 @@ void tallyPairs(const Scan& scan, int step, PairTally& t, const ReconstructionOp
         scan.frames[size_t((i - step + n) % n)].T_world_cam_truth->inverse() * *scan.frames[size_t(i)].T_world_cam_truth;
     const PoseError e = poseError(r.T_target_source, truth);
     const bool right = e.rotation_deg <= kRightDeg && e.translation_mm <= kRightMm;
-    const bool accepted = r.verdict == Verdict::Ok || uncertainOnlyThroughNoise(r);
+    const bool accepted = usableVerdict(r);
     if (list_pairs && (!right || !accepted))
       listPair(scan, i, (i - step + n) % n, r, e,
                assessPose(detail::registrationCloud(s), detail::registrationCloud(g), truth, o.registration, in));

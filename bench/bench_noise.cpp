@@ -53,7 +53,7 @@ struct NoiseRow {
   int pairs = 0, truth_accepted = 0, right_accepted = 0, wrong_accepted = 0, wrong = 0;
 };
 
-bool accepted(const RegistrationResult& r) { return r.verdict == Verdict::Ok || uncertainOnlyThroughNoise(r); }
+bool accepted(const RegistrationResult& r) { return usableVerdict(r); }
 
 void measurePairs(const Scan& scan, const ReconstructionOptions& o, NoiseRow& row) {
   Reconstruction scratch;

@@ -48,6 +48,16 @@ double median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
+using StageSums = std::vector<std::pair<std::string, double>>;  // stage name, seconds, in first-seen order
+
+void addStageTimes(const std::vector<StageTime>& times, StageSums& sums) {
+  for (const StageTime& st : times) {
+    auto it = std::find_if(sums.begin(), sums.end(), [&](const auto& s) { return s.first == st.stage; });
+    if (it == sums.end()) sums.emplace_back(st.stage, st.seconds);
+    else it->second += st.seconds;
+  }
+}
+
 // Each stage of preprocessView, timed on its own over every frame (the reconstruction's options).
 void preprocessingStages(const Scan& scan, const ViewPreprocessingOptions& o) {
   const char* names[] = {"load (depth + colour PNG)", "flying pixels", "depth noise", "depth smoothing", "depth to cloud",
@@ -93,7 +103,7 @@ void pairTimes(const Scan& scan, const ReconstructionOptions& o) {
   Reconstruction scratch;
   const detail::PreparedScan ps = detail::prepareViews(scan, o, scratch);
   std::vector<double> ms;
-  std::vector<std::pair<std::string, double>> stage_ms;  // summed over the pairs
+  StageSums stages;  // summed over the pairs
   size_t points = 0;
   for (size_t i = 0; i + 1 < 12 && i + 1 < ps.views.size(); ++i) {
     const auto in = detail::pairInputs(scan, ps.views[i + 1], ps.views[i]);
@@ -101,36 +111,28 @@ void pairTimes(const Scan& scan, const ReconstructionOptions& o) {
     RegistrationResult r;
     ms.push_back(1e3 * timeOnce([&] { r = registerPair(source, target, o.registration, in); }));
     points += target.size();
-    for (const StageTime& st : r.times) {
-      auto it = std::find_if(stage_ms.begin(), stage_ms.end(), [&](const auto& x) { return x.first == st.stage; });
-      if (it == stage_ms.end()) stage_ms.emplace_back(st.stage, 1e3 * st.seconds);
-      else it->second += 1e3 * st.seconds;
-    }
+    addStageTimes(r.times, stages);
   }
   std::printf("| pairs 30 deg apart, global search (%zu, ~%zu points per view) | median %.0f ms | max %.0f ms | target %.0f ms |\n",
               ms.size(), points / std::max<size_t>(1, ms.size()), median(ms), *std::max_element(ms.begin(), ms.end()),
               kTargetPairMs);
   std::printf("|---|---|---|---|\n");
-  for (const auto& [stage, sum] : stage_ms)
-    std::printf("| %s | mean %.1f ms | | |\n", stage.c_str(), sum / double(std::max<size_t>(1, ms.size())));
+  for (const auto& [stage, s] : stages)
+    std::printf("| %s | mean %.1f ms | | |\n", stage.c_str(), 1e3 * s / double(std::max<size_t>(1, ms.size())));
   std::printf("\n");
 }
 
 // Where the pairs' time went: each registration stage summed over every pair the reconstruction
 // registered (kept or rejected; thread time, so it exceeds the wall time of the parallel stages).
 void pairStageSums(const Reconstruction& rec) {
-  std::vector<std::pair<std::string, double>> sums;
+  StageSums sums;
   size_t pairs = 0, at_guess = 0;
   long iterations = 0;
   auto add = [&](const ReconstructionEdge& e) {
     ++pairs;
     iterations += e.pairwise.iterations;
     at_guess += e.pairwise.hypothesis == HypothesisSource::InitialGuess;
-    for (const StageTime& st : e.pairwise.times) {
-      auto it = std::find_if(sums.begin(), sums.end(), [&](const auto& s) { return s.first == st.stage; });
-      if (it == sums.end()) sums.emplace_back(st.stage, st.seconds);
-      else it->second += st.seconds;
-    }
+    addStageTimes(e.pairwise.times, sums);
   };
   for (const auto& e : rec.edges) add(e);
   for (const auto& e : rec.rejected) add(e);

@@ -39,7 +39,7 @@ constexpr int kPlaneRefits = 3;
 // daylight frame (depth_smoothing) pulls more of it behind: counted point by point, smoothed
 // daylight floors measured 0.14-0.54 % of the band, and three of the 24 floors of the bench's
 // daylight greenhouse scan were refused at the 0.5 % line: those views kept their floor, in the
-// plant's cloud and in what they were registered on (3.2 s of the scan's 10.3 s).
+// plant's cloud and in what they were registered on (4.3 s of the scan's 10.3 s).
 // Measured, share of the band's points in such cells (simulated, `plantrec cloud --remove-plane`
 // and reconstruct's smoothed frames): floors in the floor, room, clutter and greenhouse scenes,
 // indoor, daylight and daylight at 3x noise, 0-0.043 %; planes RANSAC found with no floor in view

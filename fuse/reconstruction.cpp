@@ -111,7 +111,7 @@ struct ScanRegistration {
     ReconstructionEdge e;
     e.edge.source = int(src), e.edge.target = int(tgt), e.edge.loop_closure = pair == Pair::LoopClosure;
     e.pairwise = r;
-    const bool usable = r.verdict == Verdict::Ok || uncertainOnlyThroughNoise(r);
+    const bool usable = usableVerdict(r);
     if (!usable) {
       rec.rejected.push_back(e);
       return false;

@@ -76,6 +76,9 @@ class FreeSpaceTest {
 // use them.
 bool uncertainOnlyThroughNoise(const RegistrationResult& r);
 
+// `ok`, or uncertain only through noise: a result the guess path and the pose graph take.
+inline bool usableVerdict(const RegistrationResult& r) { return r.verdict == Verdict::Ok || uncertainOnlyThroughNoise(r); }
+
 // Fills every figure of `result` but the transform, method and times, for the source (its
 // own frame) moved by result.T_target_source onto the target. Both with normals. A caller
 // that assesses several results against one view may pass the view's FreeSpaceTest, built

@@ -104,11 +104,10 @@ bool takeInitialGuess(GncIcpRun& run, const Eigen::Isometry3d& guess) {
   q.inlier_distance = s.guess_inlier_in_voxels * run.o.voxel;
   assessAlignment(run.src, run.tgt, q, trial, run.view(), run.freeSpace());
   run.clock.lap("initial guess");
-  const bool usable = trial.verdict == Verdict::Ok || uncertainOnlyThroughNoise(trial);
-  if (!usable || !(trial.inlier_ratio > s.guess_min_inlier_ratio)) return false;
+  if (!usableVerdict(trial) || !(trial.inlier_ratio > s.guess_min_inlier_ratio)) return false;
   run.r.iterations = c.iterations;
   refineOnFineGrid(run, c.T_target_source, HypothesisSource::InitialGuess);
-  if (run.r.verdict == Verdict::Ok || uncertainOnlyThroughNoise(run.r)) return true;
+  if (usableVerdict(run.r)) return true;
   const std::vector<StageTime> times = run.r.times;  // not good enough after all
   run.r = RegistrationResult{};
   run.r.times = times;
