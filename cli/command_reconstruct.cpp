@@ -212,7 +212,7 @@ void runReconstruct(const ReconstructArgs& a) {
   o.tsdf.truncation = a.truncation;
   o.max_depth = a.max_depth;
   if (a.static_background) o.static_background = true;
-  if (a.keep_plane) o.preprocessing.remove_plane = false;
+  o.floor_in_model = a.keep_plane;  // found and kept out of registration all the same
   if (a.no_isolate) o.preprocessing.isolate_plant = false;
   o.preprocessing.depth_smoothing_in_sigmas = a.depth_smoothing;
   o.mesh_min_views = a.mesh_min_views;
@@ -249,7 +249,7 @@ void runReconstruct(const ReconstructArgs& a) {
       {"command_line", commandLine()},
       {"options", {{"method", a.method}, {"voxel_m", a.voxel}, {"fine_voxel_m", a.fine_voxel}, {"tsdf_voxel_m", a.tsdf_voxel},
                    {"depth_smoothing_sigmas", a.depth_smoothing}, {"truncation_m", a.truncation}, {"max_depth_m", a.max_depth}, {"mesh_min_views", a.mesh_min_views}, {"mesh_decimation_cell_m", a.decimate},
-                   {"seed", a.seed}, {"isolate_plant", !a.no_isolate}, {"remove_plane", !a.keep_plane},
+                   {"seed", a.seed}, {"isolate_plant", !a.no_isolate}, {"floor_in_model", a.keep_plane},
                    {"floor_constraints", !a.no_floor}, {"ceiling", !a.no_ceiling}}}};
   // The traits are measured and written while the model is written (both only read `rec`, and
   // write files of their own): 24-view sugarcane, writing 2.9 -> 2.4 s.
@@ -346,7 +346,7 @@ void addReconstructCommand(CLI::App& app) {
                 "fixed camera (turntable): remove what stays in place (default: when scan.json says rig turntable)");
   cmd->add_flag("--no-isolate", a.no_isolate,
                 "keep everything in range, not only the object the cameras are aimed at (the plant and its pot)");
-  cmd->add_flag("--keep-plane", a.keep_plane, "do not remove the dominant plane (rooms: the floor is part of the scene)");
+  cmd->add_flag("--keep-plane", a.keep_plane, "keep the floor in the fused model (rooms: the floor is part of the scene); it is still found and left out of registration");
   cmd->add_option("--depth-smoothing", a.depth_smoothing,
                   "edge-preserving smoothing of frames noisier than 6 mm before registration, its range this many times the frame's measured noise (0 = off)")
       ->capture_default_str()

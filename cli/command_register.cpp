@@ -193,7 +193,7 @@ void addRegisterCommand(CLI::App& app) {
   cmd->add_option("--voxel", a.voxel, "gnc-icp: feature voxel size, m")->capture_default_str()->check(finiteIn(0.002, FlagBounds::kMaxVoxel));
   cmd->add_option("--fine-voxel", a.fine_voxel, "finest ICP voxel and assessment grid, m")->capture_default_str()->check(finiteIn(FlagBounds::kMinVoxel, FlagBounds::kMaxVoxel));
   cmd->add_option("--max-depth", a.max_depth, "with a scan: drop depth beyond this, m")->capture_default_str()->check(finiteIn(0.1, FlagBounds::kMaxDepth));
-  cmd->add_flag("--keep-plane", a.keep_plane, "with a scan: do not remove the dominant plane (floor, table)");
+  cmd->add_flag("--keep-plane", a.keep_plane, "with a scan: do not remove the dominant plane (floor, table); on it the views can turn and slide unnoticed");
   cmd->add_flag("--isolate-plant", a.isolate_plant, "with a scan: register only the object the camera is aimed at (reconstruct registers on everything within range, floor removed, and fuses only that object)");
   cmd->add_flag("--central-cluster", a.central_cluster, "with a scan: keep only the plant at the centre (clutter, turntable rooms)");
   cmd->add_flag("--static-background", a.static_background,

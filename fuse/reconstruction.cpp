@@ -353,6 +353,7 @@ Reconstruction reconstructScan(const Scan& scan, const ReconstructionOptions& o,
       std::any_of(views.begin(), views.end(), [](const PreparedView& v) { return !v.surroundings.empty(); });
   placeViews(T, ps, scan, gi, o, rec, clock);
   for (auto& v : views) v.surroundings = PointCloud{};  // registered: only the plant is fused
+  if (o.floor_in_model) detail::putFloorsBack(scan, ps);  // ... or the plant with the floor
 
   // 5. Fusion of the registered views (turntable: with what is round about the axis).
   if (ps.turntable && o.restore_axis) {
@@ -394,6 +395,7 @@ Reconstruction fuseWithPoses(const Scan& scan, const std::vector<Eigen::Isometry
   clock.lap("load + preprocess");
   rec.T_world_cam = T_world_cam;
   rec.registered.assign(T_world_cam.size(), true);
+  if (o.floor_in_model) detail::putFloorsBack(scan, ps);
   if (ps.turntable && o.restore_axis) detail::restoreAxisPixels(scan, ps, rec.T_world_cam, rec.registered, o, rec);
   detail::fuseViews(scan, detail::isolatedViews(scan, ps.views, rec.T_world_cam, rec.registered, o, &rec.isolation), o, rec, clock);
   rec.isolation.keep.clear();

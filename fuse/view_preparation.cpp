@@ -51,12 +51,17 @@ void loadFrames(const Scan& scan, std::vector<PreparedView>& views, const Progre
 }
 
 template <typename Progress>
-void preprocessMovingCameraViews(const Scan& scan, const ViewPreprocessingOptions& p, std::vector<PreparedView>& views,
-                                 const Progress& progress) {
+void preprocessMovingCameraViews(const Scan& scan, const ViewPreprocessingOptions& p, bool with_floor,
+                                 std::vector<PreparedView>& views, const Progress& progress) {
+  ViewPreprocessingOptions keeping_floor = p;
+  keeping_floor.remove_plane = false;
+  keeping_floor.keep_surroundings = false;
   auto one = [&](size_t i) {
     ViewPreprocessingReport report;
     Frame& f = views[i].frame;
     views[i].cloud = cv::countNonZero(f.depth) ? preprocessView(f, scan, p, &report) : PointCloud{};
+    if (with_floor && !views[i].cloud.empty())
+      views[i].with_floor = preprocessView(f, scan, keeping_floor, nullptr, report.depth_noise);
     if (report.up) views[i].up = report.up->cast<double>();
     if (report.floor) views[i].floor = report.floor->cast<double>();
     views[i].noise = report.depth_noise;
@@ -109,8 +114,10 @@ PreparedScan prepareViews(const Scan& scan, const ReconstructionOptions& o, Reco
       views[i].noise = f.depth_noise;
     }
   } else {
-    preprocessMovingCameraViews(scan, p, views, progress);
+    preprocessMovingCameraViews(scan, p, o.floor_in_model && p.remove_plane, views, progress);
   }
+  if (ps.turntable && o.floor_in_model)
+    rec.warnings.push_back("the floor is not fused: before a turntable's fixed camera it is static background");
   // The noise of every recorded frame, as its preprocessing measured it (empty: too few flat
   // windows, or no depth), for the report.
   rec.depth_noise.clear();
@@ -181,6 +188,17 @@ void restoreAxisPixels(const Scan& scan, PreparedScan& ps, const std::vector<Eig
                          std::to_string(restored) + " static pixels near it restored for fusion");
 }
 
+void putFloorsBack(const Scan& scan, PreparedScan& ps) {
+  for (PreparedView& v : ps.views) {
+    if (v.with_floor.empty()) continue;
+    v.cloud = std::move(v.with_floor);
+    v.with_floor = PointCloud{};
+    Frame f = v.frame;
+    f.depth = v.raw_depth;
+    v.frame.depth = keptDepth(f, v.cloud, scan.depth_intrinsics);
+  }
+}
+
 std::vector<PreparedView> isolatedViews(const Scan& scan, const std::vector<PreparedView>& views,
                                         const std::vector<Eigen::Isometry3d>& T, const std::vector<bool>& registered,
                                         const ReconstructionOptions& o, PlantIsolationResult* summary) {
@@ -189,7 +207,7 @@ std::vector<PreparedView> isolatedViews(const Scan& scan, const std::vector<Prep
   std::vector<const PointCloud*> clouds;
   for (const auto& v : views) floors.push_back(v.floor), clouds.push_back(&v.cloud);
   const auto floor = floorFromViews(T, registered, floors);
-  if (!o.preprocessing.isolate_plant || !floor) return out;
+  if (!o.preprocessing.isolate_plant || !floor || o.floor_in_model) return out;
   PlantIsolationOptions io = o.isolation;
   io.gap = o.preprocessing.isolation_gap;
   const PlantIsolationResult r = isolatePlantInWorld(clouds, T, registered, floor->up, floor->d, io);

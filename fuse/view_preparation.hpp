@@ -29,6 +29,9 @@ struct PreparedView {
   // few flat windows), as preprocessing measured it (turntables: in their first pass, on the
   // whole frame).
   std::optional<double> noise;
+  // ReconstructionOptions::floor_in_model: the view preprocessed with its floor, for fusion once
+  // registered (putFloorsBack).
+  PointCloud with_floor;
 };
 
 // What a view is registered on: its surroundings where preprocessing kept them, else its cloud.
@@ -52,6 +55,10 @@ PreparedScan prepareViews(const Scan& scan, const ReconstructionOptions& o, Reco
 // static pixels within `axis_radius` of it and above the turntable's top come back for the fusion.
 void restoreAxisPixels(const Scan& scan, PreparedScan& ps, const std::vector<Eigen::Isometry3d>& T_world_cam,
                        const std::vector<bool>& registered, const ReconstructionOptions& o, Reconstruction& rec);
+
+// ReconstructionOptions::floor_in_model, once registered: each view's cloud and masked depth are
+// those of its preprocessing with the floor (PreparedView::with_floor).
+void putFloorsBack(const Scan& scan, PreparedScan& ps);
 
 // The registered views with only what the world-space isolation (fuse/plant_isolation.hpp) keeps
 // of their clouds and masked depth, when the floor is known and preprocessing isolated the plant

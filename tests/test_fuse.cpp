@@ -851,6 +851,33 @@ TEST(Reconstruction, TheModelStandsUprightInThePlantFrameOnTheFloor) {
   EXPECT_LT(rec.T_world_cam[0].linear().col(2).x(), -0.5);
 }
 
+TEST(Reconstruction, AFloorKeptInTheModelIsStillFoundAndLeftOutOfRegistration) {
+  // In a pair's clouds the floor lets the views turn and slide along it at a near-perfect fit;
+  // registered on it, a 12-view sugarcane orbit came out "registered 12" with a view 168° off.
+  // Kept in the model (plantrec reconstruct --keep-plane), the floor is still found: the views
+  // are registered without it, the pose graph holds them to it, the model stands on it.
+  const Scan scan = openScan(orbitScan());
+  ReconstructionOptions o;
+  o.floor_in_model = true;
+  o.max_depth = 1.8;  // a ring of floor about 1 m wide around the plant, not the whole room
+  o.tsdf.voxel = 0.006, o.tsdf.truncation = 0.018;
+  const Reconstruction rec = reconstructScan(scan, o);
+  for (bool r : rec.registered) EXPECT_TRUE(r);
+  const auto ev = trajectoryError(rec.T_world_cam, truthOf(scan), rec.registered);
+  EXPECT_LT(ev.max_rotation_deg, 0.5);
+  EXPECT_LT(ev.max_translation_mm, 3.0);
+  EXPECT_EQ(rec.floor_views, 8);
+  ASSERT_EQ(rec.frame.up, UpSource::Floor);
+  EXPECT_FALSE(rec.isolation.applied) << "the world-space isolation would drop the floor";
+  // The model holds the floor: points at its height half a metre and more from the plant.
+  size_t floor_points = 0;
+  for (const auto& p : rec.cloud.points) floor_points += std::abs(p.z()) < 0.01f && std::hypot(p.x(), p.y()) > 0.5f;
+  EXPECT_GT(floor_points, 5000u);
+  size_t floor_vertices = 0;
+  for (const auto& v : rec.mesh.vertices) floor_vertices += std::abs(v.z()) < 0.01f && std::hypot(v.x(), v.y()) > 0.5f;
+  EXPECT_GT(floor_vertices, 5000u);
+}
+
 TEST(Reconstruction, ATurntableScanKeepsThePotAndStalkThatLookStaticAboutTheAxis) {
   // Removing the static background of a turntable scan also removes what is round about the
   // axis (pot, stalk base); once the poses are known it comes back, and the turntable disc
