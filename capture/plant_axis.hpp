@@ -12,7 +12,8 @@ namespace plantrec {
 
 // From the plant's base: its points 10 cm above its lowest or less (the pot, or the stem where
 // there is no pot) and 20 cm or less from its median horizontal position (a box the isolation
-// merged with it stands to one side). Across the view, the median of their horizontal positions;
+// merged with it stands to one side; where leaves arching towards the camera leave none that
+// near it, those of the base's largest cluster, 5 cm gaps, instead). Across the view, the median of their horizontal positions;
 // along it, the median pushed away from the camera by √3/4 of their width across: a camera sees
 // the near half of a round pot, and that half-cylinder's median depth, sampled evenly across
 // the image, lies r·cos 30° = (√3/4)·(2r) in front of its axis. Empty for fewer than 30 base

@@ -428,6 +428,23 @@ TEST(PlantAxis, APotsAxisIsFoundFromItsNearHalfFromEverySide) {
   EXPECT_LT((*foot - v.axis_foot).norm(), 0.015) << foot->transpose() << " vs " << v.axis_foot.transpose();
 }
 
+TEST(PlantAxis, LeavesArchingTowardsTheCameraDoNotHideThePotsAxis) {
+  // A sugarcane in clutter, measured: its leaves towards the camera pulled the whole plant's
+  // median 35 cm in front of the pot, and no base point lay within 20 cm of it. Here a sheet of
+  // leaf 30-45 cm in front of the pot, 35-60 cm up, outnumbers the pot two to one.
+  PotView v = potSeenFrom(0.3, 11);
+  const Eigen::Vector3d up = v.floor.head<3>();
+  const Eigen::Vector3d to_cam = -(v.axis_foot - up.dot(v.axis_foot) * up).normalized();  // horizontal, towards the camera
+  const Eigen::Vector3d side = up.cross(to_cam);
+  for (int i = 0; i < 80; ++i)
+    for (int k = 0; k < 50; ++k)
+      v.plant.points.push_back(
+          (v.axis_foot + (0.30 + 0.15 * i / 80.0) * to_cam + 0.002 * (k - 25) * side + (0.35 + 0.005 * k) * up).cast<float>());
+  const auto foot = plantAxisPoint(v.plant, v.floor);
+  ASSERT_TRUE(foot);
+  EXPECT_LT((*foot - v.axis_foot).norm(), 0.015) << foot->transpose() << " vs " << v.axis_foot.transpose();
+}
+
 TEST(PlantAxis, NoAxisFromTooFewPoints) {
   PointCloud few;
   for (int k = 0; k < 10; ++k) few.points.emplace_back(0.0f, 0.5f, 1.0f + 0.01f * float(k));
