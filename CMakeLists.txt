@@ -14,7 +14,10 @@ option(PLANTREC_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(PLANTREC_BUILD_BENCH "Build the benchmark executable" ON)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)  # imgcodecs: the tests only
+# Images through libpng and libjpeg(-turbo) directly (capture/image_codecs.hpp says why).
+find_package(PNG REQUIRED)
+find_package(JPEG REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)

@@ -3,6 +3,7 @@
 // clean and a daylight-greenhouse scan. Times are medians on this machine, beside the targets.
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 
 #include "bench/bench_util.hpp"
@@ -22,6 +23,8 @@ constexpr double kTargetPreprocessMs = 15;        // per frame
 constexpr double kTargetPairMs = 50;              // ~10k-point plant views, global search
 constexpr double kTargetCleanReconstructionS = 3;  // 24 views -> mesh + cloud + report
 constexpr double kTargetNoisyReconstructionS = 6;
+constexpr double kTargetCliPairMs = 150;           // `plantrec register SCAN --pair I J`, the whole call
+constexpr int kCliRuns = 5;
 
 struct SpeedScan {
   const char* name;
@@ -156,6 +159,25 @@ void reconstructionStages(const Scan& scan, const ReconstructionOptions& o, doub
 
 }  // namespace
 
+// The whole `plantrec` call, process start included (the binary built beside this one), median
+// of kCliRuns: startup alone (--version), and a pair registered from the scan folder.
+void cliCalls(const std::filesystem::path& scan_dir) {
+  auto timed = [](const std::string& args) {
+    std::vector<double> ms;
+    for (int k = 0; k < kCliRuns; ++k) {
+      const double s = timeOnce([&] {
+        if (std::system((std::string("'") + PLANTREC_BINARY + "' " + args + " > /dev/null 2>&1").c_str()) != 0)
+          std::fprintf(stderr, "bench speed: plantrec %s failed\n", args.c_str());
+      });
+      ms.push_back(1e3 * s);
+    }
+    return median(ms);
+  };
+  std::printf("| plantrec call (median of %d) | ms | target |\n|---|---|---|\n", kCliRuns);
+  std::printf("| --version (the process starting) | %.0f | |\n", timed("--version"));
+  std::printf("| register SCAN --pair 1 0 | %.0f | %.0f |\n\n", timed("register '" + scan_dir.string() + "' --pair 1 0"), kTargetCliPairMs);
+}
+
 void benchSpeed(const BenchOptions& opt) {
   const std::vector<SpeedScan> scans{{"sugarcane 2x12, floor", Surroundings::Floor, false},
                                      {"sugarcane 2x12, greenhouse daylight", Surroundings::Greenhouse, true}};
@@ -171,6 +193,7 @@ void benchSpeed(const BenchOptions& opt) {
     preprocessingStages(scan, o.preprocessing);
     pairTimes(scan, o);
     reconstructionStages(scan, o, c.daylight ? kTargetNoisyReconstructionS : kTargetCleanReconstructionS);
+    cliCalls(root / c.name);
     std::filesystem::remove_all(root / c.name);
   }
 }

@@ -5,16 +5,20 @@
 
 #include "capture/npy_depth.hpp"
 
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "capture/atomic_file.hpp"
+#include "capture/image_codecs.hpp"
 
 namespace plantrec {
 namespace {
+
+// zlib level 1: the simulator writes two 16-bit PNGs per frame (depth, truth), and higher levels
+// cost several times the time for a few per cent of size.
+constexpr int kPngCompression = 1;
 
 [[noreturn]] void fail(const std::filesystem::path& p, const std::string& why) {
   throw InputError(p.string() + ": " + why);
@@ -39,19 +43,14 @@ void checkComplete(const std::filesystem::path& p, const std::string& b) {
   }
 }
 
-cv::Mat decode(const std::filesystem::path& p, int flags) {
-  std::string bytes;
-  bytes = readFileBytes(p);  // names the file: missing, unreadable, or a folder
+cv::Mat decode(const std::filesystem::path& p) {
+  const std::string bytes = readFileBytes(p);  // names the file: missing, unreadable, or a folder
   if (bytes.empty()) fail(p, "file is empty");
   checkComplete(p, bytes);
-  cv::Mat img;
-  try {
-    img = cv::imdecode(std::vector<uchar>(bytes.begin(), bytes.end()), flags);
-  } catch (const cv::Exception& e) {
-    fail(p, std::string("cannot decode image: ") + e.what());
-  }
-  if (img.empty()) fail(p, "cannot decode image (not a PNG/JPEG, or corrupt)");
-  return img;
+  if (!isPng(bytes) && !isJpeg(bytes)) fail(p, "cannot decode image (neither PNG nor JPEG)");
+  const DecodedImage d = isPng(bytes) ? decodePng(bytes) : decodeJpeg(bytes);
+  if (d.image.empty()) fail(p, "cannot decode image: " + d.error);
+  return d.image;
 }
 
 }  // namespace
@@ -59,7 +58,7 @@ cv::Mat decode(const std::filesystem::path& p, int flags) {
 cv::Mat readDepthImage(const std::filesystem::path& path, cv::Size expected_size) {
   std::string ext = path.extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
-  cv::Mat img = ext == ".npy" ? readNpyDepth(path) : decode(path, cv::IMREAD_UNCHANGED);
+  cv::Mat img = ext == ".npy" ? readNpyDepth(path) : decode(path);
   if (img.channels() != 1)
     fail(path, "depth image has " + std::to_string(img.channels()) +
                    " channels; expected a single-channel 16-bit image");
@@ -74,7 +73,7 @@ cv::Mat readDepthImage(const std::filesystem::path& path, cv::Size expected_size
 }
 
 cv::Mat readColorImage(const std::filesystem::path& path) {
-  cv::Mat img = decode(path, cv::IMREAD_UNCHANGED);
+  cv::Mat img = decode(path);
   if (img.depth() != CV_8U)
     fail(path, "colour image is not 8-bit per channel");
   if (img.channels() == 1) cv::cvtColor(img, img, cv::COLOR_GRAY2BGR);
@@ -85,13 +84,12 @@ cv::Mat readColorImage(const std::filesystem::path& path) {
 
 void writeImageAtomic(const std::filesystem::path& path, const cv::Mat& image, int jpeg_quality) {
   const std::string ext = path.extension().string();
-  std::vector<int> params;
-  if (ext == ".jpg" || ext == ".jpeg") params = {cv::IMWRITE_JPEG_QUALITY, jpeg_quality};
-  else if (ext == ".png") params = {cv::IMWRITE_PNG_COMPRESSION, 1};
+  std::optional<std::string> bytes;
+  if (ext == ".jpg" || ext == ".jpeg") bytes = encodeJpeg(image, jpeg_quality);
+  else if (ext == ".png") bytes = encodePng(image, kPngCompression);
   else fail(path, "unsupported image extension (use .png or .jpg)");
-  std::vector<uchar> buf;
-  if (image.empty() || !cv::imencode(ext, image, buf, params)) fail(path, "cannot encode image");
-  writeFileAtomic(path, std::string(buf.begin(), buf.end()));
+  if (!bytes) fail(path, "cannot encode image");
+  writeFileAtomic(path, *bytes);
 }
 
 }  // namespace plantrec

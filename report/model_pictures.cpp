@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <opencv2/imgcodecs.hpp>
+
+#include <opencv2/core.hpp>
 
 #include "capture/color_space.hpp"
+#include "capture/image_codecs.hpp"
 #include "capture/surface_model.hpp"
 #include "sim/ray_scene.hpp"
 
@@ -68,7 +70,7 @@ std::vector<ModelPicture> renderModelPictures(const TriangleMesh& mesh, const Mo
     ModelPicture p;
     p.view = v.name;
     p.metres_across = across;
-    if (!cv::imencode(".png", bgr, p.png)) p.png.clear();
+    if (const auto png = encodePng(bgr)) p.png.assign(png->begin(), png->end());
     out.push_back(std::move(p));
   }
   return out;

@@ -21,14 +21,15 @@ function(plantrec_add_test name)
 endfunction()
 
 plantrec_add_test(test_capture SOURCES test_capture_camera.cpp test_capture_scan.cpp
-                  test_capture_preprocess.cpp test_capture_ply.cpp test_capture_pcl_parity.cpp DEPS plantrec_capture plantrec_pcl)
+                  test_capture_preprocess.cpp test_capture_ply.cpp test_capture_pcl_parity.cpp test_capture_image_codecs.cpp
+                  DEPS plantrec_capture plantrec_pcl opencv_imgcodecs)
 plantrec_add_test(test_sim SOURCES test_sim_sensor.cpp test_sim_daylight.cpp test_sim_plants.cpp test_sim_scan.cpp
                   DEPS plantrec_sim OpenMP::OpenMP_CXX)
 plantrec_add_test(test_register SOURCES test_register.cpp
                   DEPS plantrec_register plantrec_sim plantrec_eval OpenMP::OpenMP_CXX)
 plantrec_add_test(test_fuse SOURCES test_fuse.cpp DEPS plantrec_fuse plantrec_eval plantrec_sim)
 plantrec_add_test(test_traits SOURCES test_traits.cpp DEPS plantrec_traits plantrec_eval plantrec_sim)
-plantrec_add_test(test_cli SOURCES test_cli.cpp test_robustness.cpp test_batch.cpp DEPS plantrec_capture plantrec_report)
+plantrec_add_test(test_cli SOURCES test_cli.cpp test_robustness.cpp test_batch.cpp DEPS plantrec_capture plantrec_report opencv_imgcodecs)
 target_compile_definitions(test_cli PRIVATE PLANTREC_BINARY_FOR_TESTS="$<TARGET_FILE:plantrec>")
 
 # The batch workflow through a real engine — Snakemake locally, and Snakemake on a single-node
