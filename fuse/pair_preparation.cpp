@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "capture/input_error.hpp"
+#include "capture/parallel_for.hpp"
 #include "capture/plant_axis.hpp"
 
 namespace plantrec {
@@ -34,8 +35,10 @@ void preprocessFixedCamera(const Scan& scan, const Frame& source_frame, const Fr
 void preprocessEach(const Scan& scan, const Frame& source_frame, const Frame& target_frame, const ViewPreprocessingOptions& p,
                     PreparedPair& out) {
   ViewPreprocessingReport rs, rt;
-  out.source = preprocessView(source_frame, scan, p, &rs);
-  out.target = preprocessView(target_frame, scan, p, &rt);
+  // One view per thread (each view's own parallel loops then run on one).
+  parallelForEach(
+      2, [&](size_t k) { (k == 0 ? out.source : out.target) = preprocessView(k == 0 ? source_frame : target_frame, scan, p, k == 0 ? &rs : &rt); },
+      [](int, int) {});
   if (rs.up) out.inputs.source_up = rs.up->cast<double>();
   if (rt.up) out.inputs.target_up = rt.up->cast<double>();
   // The plant's axis where the clouds are the plant alone (as reconstructScan finds it).
@@ -51,7 +54,9 @@ PreparedPair preparePair(const Scan& scan, int source, int target, const ViewPre
                          PairBackground background) {
   checkViews(scan, source, target);
   PreparedPair out;
-  const Frame source_frame = loadFrame(scan, size_t(source)), target_frame = loadFrame(scan, size_t(target));
+  Frame source_frame, target_frame;
+  parallelForEach(
+      2, [&](size_t k) { (k == 0 ? source_frame : target_frame) = loadFrame(scan, size_t(k == 0 ? source : target)); }, [](int, int) {});
   if (background == PairBackground::RemoveStatic) preprocessFixedCamera(scan, source_frame, target_frame, source, target, p, out);
   else preprocessEach(scan, source_frame, target_frame, p, out);
   const auto& fs = scan.frames[size_t(source)];
