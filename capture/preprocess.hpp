@@ -15,6 +15,10 @@ namespace plantrec {
 // or in the frame T_box_cloud maps into).
 PointCloud cropBox(const PointCloud& cloud, const Eigen::AlignedBox3f& box,
                    const Eigen::Isometry3d& T_box_cloud = Eigen::Isometry3d::Identity());
+// ... and of a mesh the triangles wholly inside, with the vertices they use.
+struct TriangleMesh;
+TriangleMesh cropBox(const TriangleMesh& mesh, const Eigen::AlignedBox3f& box,
+                     const Eigen::Isometry3d& T_box_mesh = Eigen::Isometry3d::Identity());
 
 struct FlyingPixelOptions {
   double max_jump = 0.02;       // metres: a neighbour nearer and one farther by this much ...

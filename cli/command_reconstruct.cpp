@@ -35,7 +35,21 @@ struct ReconstructArgs {
   double decimate = ReconstructionOptions{}.mesh_decimation_cell;
   double depth_smoothing = ReconstructionOptions{}.preprocessing.depth_smoothing_in_sigmas;
   bool no_ceiling = false, no_isolate = false, static_background = false, keep_plane = false, no_axis_restore = false, no_floor = false;
+  std::string crop, crop_frame = "model";
 };
+
+// --crop xmin,ymin,zmin,xmax,ymax,zmax in the frame --crop-frame names.
+std::optional<ModelCrop> cropOf(const ReconstructArgs& a) {
+  if (a.crop.empty()) return std::nullopt;
+  const auto v = parseNumberList(a.crop, 6, "--crop");
+  for (int k = 0; k < 3; ++k)
+    if (!(v[size_t(k)] < v[size_t(k) + 3]))
+      throw CLI::ValidationError("--crop", "each minimum must be below its maximum (xmin,ymin,zmin,xmax,ymax,zmax)");
+  ModelCrop c;
+  c.box = Eigen::AlignedBox3f(Eigen::Vector3d(v[0], v[1], v[2]).cast<float>(), Eigen::Vector3d(v[3], v[4], v[5]).cast<float>());
+  c.frame = a.crop_frame == "first-view" ? CropFrame::FirstView : CropFrame::Model;
+  return c;
+}
 
 // The views' measured depth noise: median and range (a Kinect v2 indoors about 2 mm, in a
 // daylight greenhouse 6-10 mm).
@@ -130,6 +144,9 @@ void printReconstructionSummary(const std::string& folder, const Scan& scan, con
                 "%.2f m from the views' focus\n",
                 rec.isolation.objects_kept, rec.isolation.objects,
                 100.0 * double(rec.isolation.points_kept) / double(std::max<size_t>(1, rec.isolation.points_in)), rec.isolation.reach_m);
+  if (rec.crop.applied)
+    std::printf("  crop           kept %zu of %zu cloud points, %zu of %zu mesh triangles (--crop)\n", rec.crop.points_kept,
+                rec.crop.points_in, rec.crop.triangles_kept, rec.crop.triangles_in);
   std::printf("  frame          %s%s\n", frameDescription(rec.frame.up).c_str(),
               rec.frame.up == UpSource::None ? ": no floor to find up by" : "");
   std::printf("  time           %.2f s:", reconstruction_s);
@@ -214,6 +231,7 @@ void runReconstruct(const ReconstructArgs& a) {
   if (a.static_background) o.static_background = true;
   o.floor_in_model = a.keep_plane;  // found and kept out of registration all the same
   if (a.no_isolate) o.preprocessing.isolate_plant = false;
+  o.crop = cropOf(a);
   o.preprocessing.depth_smoothing_in_sigmas = a.depth_smoothing;
   o.mesh_min_views = a.mesh_min_views;
   o.mesh_decimation_cell = a.decimate;
@@ -249,7 +267,7 @@ void runReconstruct(const ReconstructArgs& a) {
       {"command_line", commandLine()},
       {"options", {{"method", a.method}, {"voxel_m", a.voxel}, {"fine_voxel_m", a.fine_voxel}, {"tsdf_voxel_m", a.tsdf_voxel},
                    {"depth_smoothing_sigmas", a.depth_smoothing}, {"truncation_m", a.truncation}, {"max_depth_m", a.max_depth}, {"mesh_min_views", a.mesh_min_views}, {"mesh_decimation_cell_m", a.decimate},
-                   {"seed", a.seed}, {"isolate_plant", !a.no_isolate}, {"floor_in_model", a.keep_plane},
+                   {"seed", a.seed}, {"isolate_plant", !a.no_isolate}, {"floor_in_model", a.keep_plane}, {"crop", a.crop}, {"crop_frame", a.crop_frame},
                    {"floor_constraints", !a.no_floor}, {"ceiling", !a.no_ceiling}}}};
   // The traits are measured and written while the model is written (both only read `rec`, and
   // write files of their own): 24-view sugarcane, writing 2.9 -> 2.4 s.
@@ -347,6 +365,12 @@ void addReconstructCommand(CLI::App& app) {
   cmd->add_flag("--no-isolate", a.no_isolate,
                 "keep everything in range, not only the object the cameras are aimed at (the plant and its pot)");
   cmd->add_flag("--keep-plane", a.keep_plane, "keep the floor in the fused model (rooms: the floor is part of the scene); it is still found and left out of registration");
+  cmd->add_option("--crop", a.crop,
+                  "keep only the model inside the box xmin,ymin,zmin,xmax,ymax,zmax (m; for what the isolation misses), in --crop-frame");
+  cmd->add_option("--crop-frame", a.crop_frame,
+                  "the crop box's frame: model (the plant frame, z up from the floor under the plant) or first-view (the model's first camera: x right, y down, z forward)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"model", "first-view"}));
   cmd->add_option("--depth-smoothing", a.depth_smoothing,
                   "edge-preserving smoothing of frames noisier than 6 mm before registration, its range this many times the frame's measured noise (0 = off)")
       ->capture_default_str()

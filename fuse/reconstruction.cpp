@@ -380,6 +380,10 @@ Reconstruction reconstructScan(const Scan& scan, const ReconstructionOptions& o,
     rec.cloud.transform(rec.frame.T_plant_world);
     rec.mesh.transform(rec.frame.T_plant_world);
   }
+  if (o.crop) {  // 7. The crop box, in the model frame or the model's first camera's.
+    const size_t first = rec.components.empty() || rec.components[0].empty() ? 0 : size_t(rec.components[0][0]);
+    rec.crop = cropModel(*o.crop, rec.T_world_cam[first], rec.cloud, rec.mesh);
+  }
   rec.diagnosis = diagnoseCapture(rec, o.mesh_min_views);
   return rec;
 }

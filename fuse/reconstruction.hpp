@@ -13,6 +13,7 @@
 #include "fuse/capture_diagnosis.hpp"
 #include "fuse/cycle_check.hpp"
 #include "fuse/loop_closures.hpp"
+#include "fuse/model_crop.hpp"
 #include "fuse/multiview_refinement.hpp"
 #include "fuse/plant_frame.hpp"
 #include "fuse/scan_turn_check.hpp"
@@ -108,6 +109,9 @@ struct ReconstructionOptions {
   // Once registered, the plant isolated again in the world (with preprocessing.isolate_plant and a
   // floor): what the views kept of the room goes before fusion. Its gap is preprocessing's.
   PlantIsolationOptions isolation;
+  // The paper's crop box on the finished model (fuse/model_crop.hpp): for what the isolation
+  // misses. Not applied to the ceiling (the true-pose fusion), which the truth bounds already.
+  std::optional<ModelCrop> crop;
   std::function<void(const std::string& stage, int done, int total)> progress;
 };
 
@@ -160,6 +164,7 @@ struct Reconstruction {
   std::vector<ViewDisagreement> disagreeing;  // views left out after the pose graph, in the order they went
   CycleCheckSummary cycle_check;  // its triangles of views, how many failed, the tolerances
   PlantIsolationResult isolation;  // what the world-space isolation kept (per-view masks cleared)
+  ModelCropResult crop;            // what ReconstructionOptions::crop kept
   SurfaceCoverage coverage;  // of the fused surface by the registered views
   CaptureDiagnosis diagnosis;  // views left out and why, neighbours' separation, advice
   std::optional<CeilingModel> ceiling;  // when reconstructScan was given ceiling poses

@@ -97,6 +97,11 @@ nlohmann::json reconstructionReport(const Reconstruction& rec, const Scan& scan)
                     {"objects", iso.objects},
                     {"objects_kept", iso.objects_kept},
                     {"reach_m", iso.reach_m}};
+  j["crop"] = {{"applied", rec.crop.applied},
+               {"points_in", rec.crop.points_in},
+               {"points_kept", rec.crop.points_kept},
+               {"triangles_in", rec.crop.triangles_in},
+               {"triangles_kept", rec.crop.triangles_kept}};
   if (rec.diagnosis.neighbour_angle_deg)
     j["neighbours"] = {{"angle_deg", *rec.diagnosis.neighbour_angle_deg}, {"overlap", rec.diagnosis.neighbour_overlap.value_or(0)}};
   j["advice"] = rec.diagnosis.advice;

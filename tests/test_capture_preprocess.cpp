@@ -7,6 +7,7 @@
 #include "capture/depth_smoothing.hpp"
 #include "capture/plant_axis.hpp"
 #include "capture/preprocess.hpp"
+#include "capture/triangle_mesh.hpp"
 #include "capture/turntable_axis.hpp"
 #include "capture/view_preprocessing.hpp"
 #include "test_support.hpp"
@@ -406,6 +407,24 @@ PotView potSeenFrom(double az, unsigned seed) {
   return v;
 }
 }  // namespace
+
+TEST(CropBox, AMeshKeepsTheTrianglesWhollyInsideWithTheirVerticesAndColours) {
+  TriangleMesh m;
+  m.vertices = {{0, 0, 0}, {0.1f, 0, 0}, {0, 0.1f, 0}, {2, 0, 0}, {0.1f, 0.1f, 0}};
+  m.colors = {{1, 1, 1}, {2, 2, 2}, {3, 3, 3}, {4, 4, 4}, {5, 5, 5}};
+  m.triangles = {{0, 3, 2}, {4, 2, 1}};  // the first reaches out of the box
+  const Eigen::AlignedBox3f box(Eigen::Vector3f(-0.5f, -0.5f, -0.5f), Eigen::Vector3f(0.5f, 0.5f, 0.5f));
+  const TriangleMesh c = cropBox(m, box);
+  ASSERT_EQ(c.triangles.size(), 1u);
+  ASSERT_EQ(c.vertices.size(), 3u);
+  ASSERT_EQ(c.colors.size(), 3u);
+  for (int k = 0; k < 3; ++k) EXPECT_EQ(c.vertices[size_t(c.triangles[0][k])], m.vertices[size_t(m.triangles[1][k])]);
+  EXPECT_EQ(c.colors[size_t(c.triangles[0][0])].r, 5);
+  // In another frame: the box 1.9-2.1 m along x of a frame shifted by -2 m holds vertex 3 only.
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.translation().x() = -2;
+  EXPECT_TRUE(cropBox(m, box, T).triangles.empty());
+}
 
 TEST(PlantAxis, APotsAxisIsFoundFromItsNearHalfFromEverySide) {
   // The median of the visible wall lies (√3/2)·r in front of the axis; the push puts it back.

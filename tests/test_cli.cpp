@@ -267,6 +267,27 @@ TEST(Cli, ASparseScanIsToldWhatTheMeshMissesAndTheFilesSayTheirFrameAndUnits) {
   }
 }
 
+TEST(Cli, TheCropBoxKeepsOnlyTheModelInsideItAndTheReportSaysHowMuch) {
+  test::TempDir dir("cli-crop");
+  ASSERT_EQ(test::runPlantrec("simulate --views 4 --rings 0.8 -o '" + (dir / "s").string() + "'").exit_code, 0);
+  auto r = test::runPlantrec("reconstruct '" + (dir / "s").string() + "' -o '" + (dir / "o").string() +
+                             "' --no-ceiling --crop -1,-1,0.3,1,1,3");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("crop           kept"), std::string::npos) << r.output;
+  const nlohmann::json crop = nlohmann::json::parse(readFileBytes(dir / "o" / "report.json")).at("crop");
+  EXPECT_TRUE(crop.at("applied").get<bool>());
+  EXPECT_LT(crop.at("points_kept").get<size_t>(), crop.at("points_in").get<size_t>()) << "the pot and the stem's foot go";
+  EXPECT_GT(crop.at("points_kept").get<size_t>(), crop.at("points_in").get<size_t>() / 4) << "the leaves stay";
+  const PointCloud cloud = readPlyCloud(dir / "o" / "cloud.ply");
+  ASSERT_FALSE(cloud.empty());
+  for (const auto& p : cloud.points) ASSERT_GE(p.z(), 0.3f);
+  // A box inside out is refused before any work, naming the flag.
+  r = test::runPlantrec("reconstruct '" + (dir / "s").string() + "' -o '" + (dir / "o2").string() + "' --crop 1,-1,0,-1,1,1");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find("--crop"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir / "o2" / "report.json"));
+}
+
 TEST(Cli, AFailedReconstructionListsExactlyTheFilesItWrote) {
   // A potted pepper, 4 views 90 degrees apart in a daylight greenhouse, its depth not smoothed:
   // its views are left out (the pot's turn is free; measured, 1 of 4 registered: no model, exit

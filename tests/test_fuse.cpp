@@ -878,6 +878,31 @@ TEST(Reconstruction, AFloorKeptInTheModelIsStillFoundAndLeftOutOfRegistration) {
   EXPECT_GT(floor_vertices, 5000u);
 }
 
+TEST(ModelCrop, AFirstViewBoxIsTakenInThatCamerasFrame) {
+  // The first camera 1 m out along x, looking back along -x (its z), y down: in its frame the
+  // model point (0, 0, 0.5) is 1 m ahead, 0.5 m up (y -0.5); (0.8, 0, 0) is 0.2 m ahead.
+  Eigen::Isometry3d T_model_cam = Eigen::Isometry3d::Identity();
+  T_model_cam.linear() << 0, 0, -1, 1, 0, 0, 0, -1, 0;  // columns: camera x, y, z in the model
+  T_model_cam.translation() = Eigen::Vector3d(1, 0, 0);
+  PointCloud cloud;
+  cloud.points = {{0, 0, 0.5f}, {0.8f, 0, 0}};
+  TriangleMesh mesh;
+  ModelCrop crop;
+  crop.box = Eigen::AlignedBox3f(Eigen::Vector3f(-0.3f, -1, 0.6f), Eigen::Vector3f(0.3f, 1, 1.5f));  // 0.6-1.5 m ahead
+  crop.frame = CropFrame::FirstView;
+  PointCloud c = cloud;
+  const ModelCropResult r = cropModel(crop, T_model_cam, c, mesh);
+  ASSERT_EQ(c.size(), 1u);
+  EXPECT_EQ(c.points[0], cloud.points[0]) << "kept in the model frame, not moved into the camera's";
+  EXPECT_TRUE(r.applied);
+  EXPECT_EQ(r.points_in, 2u);
+  EXPECT_EQ(r.points_kept, 1u);
+  crop.frame = CropFrame::Model;  // the same box in the model frame holds neither
+  c = cloud;
+  cropModel(crop, T_model_cam, c, mesh);
+  EXPECT_TRUE(c.empty());
+}
+
 TEST(Reconstruction, ATurntableScanKeepsThePotAndStalkThatLookStaticAboutTheAxis) {
   // Removing the static background of a turntable scan also removes what is round about the
   // axis (pot, stalk base); once the poses are known it comes back, and the turntable disc
