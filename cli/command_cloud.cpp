@@ -1,12 +1,22 @@
 // plantrec cloud SCAN --frame I -o x.ply: the preprocessed cloud of one frame.
+#include <cmath>
 #include <iostream>
 
 #include "capture/ply_io.hpp"
 #include "capture/view_preprocessing.hpp"
 #include "cli/commands.hpp"
+#include "fuse/reconstruction.hpp"
 
 namespace plantrec::cli {
 namespace {
+
+// The frame smoothed as plantrec reconstruct smooths it (frames noisier than 6 mm): what is shown
+// is what is registered.
+ViewPreprocessingOptions withReconstructionSmoothing() {
+  ViewPreprocessingOptions o;
+  o.depth_smoothing_in_sigmas = ReconstructionOptions{}.preprocessing.depth_smoothing_in_sigmas;
+  return o;
+}
 
 struct CloudArgs {
   ScanArgument scan;
@@ -15,7 +25,7 @@ struct CloudArgs {
   double min_depth = -1, max_depth = -1;
   std::string crop;
   bool keep_flying = false, keep_outliers = false, world = false;
-  ViewPreprocessingOptions o;
+  ViewPreprocessingOptions o = withReconstructionSmoothing();
 };
 
 void runCloud(CloudArgs& a) {
@@ -36,6 +46,12 @@ void runCloud(CloudArgs& a) {
   o.remove_outliers = !a.keep_outliers;
   ViewPreprocessingReport report;
   PointCloud cloud = preprocessView(frame, scan, o, &report);
+  if (report.depth_noise) {
+    const bool smoothed = o.depth_smoothing_in_sigmas > 0 && *report.depth_noise >= o.depth_smoothing_min_noise;
+    std::cerr << "  depth noise " << double(std::lround(10000 * *report.depth_noise)) / 10.0 << " mm: "
+              << (smoothed ? "smoothed (--depth-smoothing)" : o.depth_smoothing_in_sigmas > 0 ? "not smoothed (calmer than 6 mm)" : "not smoothed")
+              << "\n";
+  }
   for (const auto& s : report.stages) std::cerr << "  " << s.stage << ": " << s.points_after << " points\n";
   if (cloud.empty())
     throw InputError(a.scan.folder + ": frame " + std::to_string(a.frame) +
@@ -65,6 +81,10 @@ void addCloudCommand(CLI::App& app) {
   cmd->add_flag("--keep-flying-pixels", a.keep_flying, "skip the flying-pixel (depth edge) filter");
   cmd->add_option("--flying-jump", a.o.flying.max_jump, "depth jump to a neighbour that marks a flying pixel (m)")
       ->capture_default_str()->check(finiteIn(0.001, 1.0));
+  cmd->add_option("--depth-smoothing", a.o.depth_smoothing_in_sigmas,
+                  "edge-preserving smoothing of frames noisier than 6 mm, its range this many times the frame's measured noise (0 = off; as reconstruct)")
+      ->capture_default_str()
+      ->check(finiteIn(0, 10));
   cmd->add_flag("--remove-plane", a.o.remove_plane, "remove the dominant plane (floor, table)");
   cmd->add_option("--plane-distance", a.o.plane_distance, "plane inlier distance (m)")->capture_default_str()->check(finiteIn(0.001, 0.5));
   cmd->add_flag("--central-cluster", a.o.keep_central_cluster, "keep only the cluster nearest the centre");

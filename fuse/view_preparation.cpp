@@ -118,6 +118,8 @@ PreparedScan prepareViews(const Scan& scan, const ReconstructionOptions& o, Reco
   }
   if (ps.turntable && o.floor_in_model)
     rec.warnings.push_back("the floor is not fused: before a turntable's fixed camera it is static background");
+  else if (o.floor_in_model)
+    rec.warnings.push_back("the floor is in the model: its traits (height, leaves, hull) are of everything fused, not of the plant alone");
   // The noise of every recorded frame, as its preprocessing measured it (empty: too few flat
   // windows, or no depth), for the report.
   rec.depth_noise.clear();

@@ -267,6 +267,20 @@ TEST(Cli, ASparseScanIsToldWhatTheMeshMissesAndTheFilesSayTheirFrameAndUnits) {
   }
 }
 
+TEST(Cli, ACloudOfADaylightFrameIsSmoothedAsReconstructSmoothsIt) {
+  test::TempDir dir("cli-cloud-smooth");
+  ASSERT_EQ(test::runPlantrec("simulate --views 1 --rings 0.8 --scene greenhouse --ambient daylight -o '" + (dir / "s").string() + "'")
+                .exit_code,
+            0);
+  auto r = test::runPlantrec("cloud '" + (dir / "s").string() + "' --frame 0 -o '" + (dir / "a.ply").string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find(": smoothed (--depth-smoothing)"), std::string::npos) << r.output;
+  r = test::runPlantrec("cloud '" + (dir / "s").string() + "' --frame 0 --depth-smoothing 0 -o '" + (dir / "b.ply").string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find(": not smoothed"), std::string::npos) << r.output;
+  EXPECT_NE(readPlyCloud(dir / "a.ply").points, readPlyCloud(dir / "b.ply").points);
+}
+
 TEST(Cli, TheCropBoxKeepsOnlyTheModelInsideItAndTheReportSaysHowMuch) {
   test::TempDir dir("cli-crop");
   ASSERT_EQ(test::runPlantrec("simulate --views 4 --rings 0.8 -o '" + (dir / "s").string() + "'").exit_code, 0);
