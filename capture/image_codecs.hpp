@@ -1,6 +1,7 @@
 // PNG and JPEG in memory, through libpng and libjpeg(-turbo) directly: OpenCV's imgcodecs,
-// which did this before, brings GDAL and ~140 shared libraries with it on Debian, and loading
-// them was 0.09 of the 0.22 s every plantrec call took to start (`plantrec --version`).
+// which did this before, brings GDAL and ~110 more shared libraries with it on Debian, and loading
+// them was 0.11 of the 0.22 s every plantrec call took to start (`plantrec --version`: 0.10-0.11 s
+// without them; 73 shared libraries loaded instead of 186).
 // Images are cv::Mats in OpenCV's channel order (BGR, BGRA), 8 or 16 bits per channel.
 #pragma once
 

@@ -47,10 +47,12 @@ void runCloud(CloudArgs& a) {
   ViewPreprocessingReport report;
   PointCloud cloud = preprocessView(frame, scan, o, &report);
   if (report.depth_noise) {
-    const bool smoothed = o.depth_smoothing_in_sigmas > 0 && *report.depth_noise >= o.depth_smoothing_min_noise;
-    std::cerr << "  depth noise " << double(std::lround(10000 * *report.depth_noise)) / 10.0 << " mm: "
-              << (smoothed ? "smoothed (--depth-smoothing)" : o.depth_smoothing_in_sigmas > 0 ? "not smoothed (calmer than 6 mm)" : "not smoothed")
-              << "\n";
+    const bool on = o.depth_smoothing_in_sigmas > 0, smoothed = on && *report.depth_noise >= o.depth_smoothing_min_noise;
+    const auto mm = [](double m) { return double(std::lround(10000 * m)) / 10.0; };
+    std::cerr << "  depth noise " << mm(*report.depth_noise) << " mm: ";
+    if (smoothed) std::cerr << "smoothed (--depth-smoothing)\n";
+    else if (on) std::cerr << "not smoothed (calmer than " << mm(o.depth_smoothing_min_noise) << " mm)\n";
+    else std::cerr << "not smoothed\n";
   }
   for (const auto& s : report.stages) std::cerr << "  " << s.stage << ": " << s.points_after << " points\n";
   if (cloud.empty())

@@ -69,8 +69,8 @@ struct ReconstructionOptions {
   double mesh_decimation_cell = 0;  // m
   double cloud_voxel = 0.002;              // fused cloud grid, m
   // The floor in the fused mesh and cloud (a room: the floor is part of the scene; no world-space
-  // isolation then). It is still found and left out of what is registered
-  // (preprocessing.remove_plane): in a pair's clouds it lets the views turn about its normal and
+  // isolation then). With preprocessing.remove_plane (the default) it is still found and left out
+  // of what is registered: in a pair's clouds it lets the views turn about its normal and
   // slide along it at a near-perfect fit, and without it no up, no turn check, no plant axis sweep
   // and no floor in the pose graph. A sugarcane orbit, 12 views at 30°, floor registered:
   // "registered 12", worst view 168° / 1301 mm off, no warning. Orbit scans (a turntable's floor
