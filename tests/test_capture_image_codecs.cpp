@@ -2,6 +2,8 @@
 // which plantrec used before and which the tests alone still link: the same pixels both ways.
 #include <gtest/gtest.h>
 
+#include <png.h>
+
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -33,7 +35,72 @@ cv::Mat gradient() {
   return m;
 }
 
+// A PNG of the kinds OpenCV does not write (palette, transparency, grey + alpha, Adam7
+// interlacing), written with libpng itself: `rows` as PNG stores them (big-endian 16-bit).
+struct PngSpec {
+  int width = 5, height = 3, bit_depth = 8, color_type = PNG_COLOR_TYPE_GRAY;
+  bool interlaced = false;
+  std::vector<png_color> palette;
+  std::vector<png_byte> transparency;  // palette alpha
+  std::vector<std::vector<png_byte>> rows;
+};
+void appendBytes(png_structp png, png_bytep data, png_size_t n) {
+  static_cast<std::string*>(png_get_io_ptr(png))->append(reinterpret_cast<const char*>(data), n);
+}
+std::string writeWithLibpng(PngSpec spec) {
+  std::string out;
+  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+  png_infop info = png_create_info_struct(png);
+  png_set_write_fn(png, &out, appendBytes, nullptr);
+  png_set_IHDR(png, info, png_uint_32(spec.width), png_uint_32(spec.height), spec.bit_depth, spec.color_type,
+               spec.interlaced ? PNG_INTERLACE_ADAM7 : PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+  if (!spec.palette.empty()) png_set_PLTE(png, info, spec.palette.data(), int(spec.palette.size()));
+  if (!spec.transparency.empty()) png_set_tRNS(png, info, spec.transparency.data(), int(spec.transparency.size()), nullptr);
+  std::vector<png_bytep> rows;
+  for (auto& r : spec.rows) rows.push_back(r.data());
+  png_set_rows(png, info, rows.data());
+  png_write_png(png, info, PNG_TRANSFORM_IDENTITY, nullptr);
+  png_destroy_write_struct(&png, &info);
+  return out;
+}
+
 }  // namespace
+
+TEST(ImageCodecs, PalettesTransparencyGreyAlphaAndInterlacingComeBackInOpenCvsLayout) {
+  PngSpec pal;
+  pal.color_type = PNG_COLOR_TYPE_PALETTE;
+  pal.interlaced = true;
+  pal.palette = {{255, 0, 0}, {0, 255, 0}, {10, 20, 30}};  // RGB
+  pal.rows = {{0, 1, 2, 0, 1}, {2, 2, 2, 2, 2}, {1, 0, 1, 0, 1}};
+  DecodedImage d = decodePng(writeWithLibpng(pal));
+  ASSERT_TRUE(d.error.empty()) << d.error;
+  ASSERT_EQ(d.image.type(), CV_8UC3);
+  EXPECT_EQ(d.image.at<cv::Vec3b>(0, 0), cv::Vec3b(0, 0, 255)) << "red, in BGR";
+  EXPECT_EQ(d.image.at<cv::Vec3b>(1, 3), cv::Vec3b(30, 20, 10));
+  EXPECT_EQ(d.image.at<cv::Vec3b>(2, 4), cv::Vec3b(0, 255, 0));
+  pal.transparency = {255, 128};  // the third colour opaque (absent entries are)
+  d = decodePng(writeWithLibpng(pal));
+  ASSERT_EQ(d.image.type(), CV_8UC4);
+  EXPECT_EQ(d.image.at<cv::Vec4b>(0, 1), cv::Vec4b(0, 255, 0, 128));
+  EXPECT_EQ(d.image.at<cv::Vec4b>(1, 0), cv::Vec4b(30, 20, 10, 255));
+
+  PngSpec ga;
+  ga.color_type = PNG_COLOR_TYPE_GRAY_ALPHA;
+  ga.rows.assign(3, std::vector<png_byte>(10));
+  ga.rows[1][4] = 77, ga.rows[1][5] = 9;  // pixel (1, 2): grey 77, alpha 9
+  d = decodePng(writeWithLibpng(ga));
+  ASSERT_EQ(d.image.type(), CV_8UC4);
+  EXPECT_EQ(d.image.at<cv::Vec4b>(1, 2), cv::Vec4b(77, 77, 77, 9));
+
+  PngSpec depth;  // 16-bit grey, interlaced: the values as stored, in the host's order
+  depth.bit_depth = 16, depth.interlaced = true;
+  depth.rows.assign(3, std::vector<png_byte>(10));
+  depth.rows[2][6] = 0x12, depth.rows[2][7] = 0x34;  // pixel (2, 3) = 0x1234
+  d = decodePng(writeWithLibpng(depth));
+  ASSERT_EQ(d.image.type(), CV_16UC1);
+  EXPECT_EQ(d.image.at<uint16_t>(2, 3), 0x1234);
+  EXPECT_EQ(d.image.at<uint16_t>(0, 0), 0);
+}
 
 TEST(ImageCodecs, SixteenBitDepthPngsKeepEveryValueBothWays) {
   cv::Mat depth = randomImage(CV_16UC1, 1);
