@@ -48,12 +48,8 @@ void writeBytes(png_structp png, png_bytep data, png_size_t n) {
 }
 void flushNothing(png_structp) {}
 
-bool hostIsLittleEndian() {
-  const uint16_t one = 1;
-  unsigned char first;
-  std::memcpy(&first, &one, 1);
-  return first == 1;
-}
+// PNG stores 16-bit samples big-endian; cv::Mat holds them in the host's order.
+constexpr bool kHostLittleEndian = __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__;
 
 // The transformations to 1, 3 or 4 channels of 8 or 16 bits in OpenCV's order.
 void setReadTransforms(png_structp png, png_infop info) {
@@ -64,7 +60,7 @@ void setReadTransforms(png_structp png, png_infop info) {
   if (transparency) png_set_tRNS_to_alpha(png);
   if (!(type & PNG_COLOR_MASK_COLOR) && ((type & PNG_COLOR_MASK_ALPHA) || transparency)) png_set_gray_to_rgb(png);
   if (type & PNG_COLOR_MASK_COLOR || transparency) png_set_bgr(png);
-  if (bits == 16 && hostIsLittleEndian()) png_set_swap(png);
+  if (bits == 16 && kHostLittleEndian) png_set_swap(png);
   png_set_interlace_handling(png);
   png_read_update_info(png, info);
 }
@@ -95,7 +91,7 @@ bool writePng(png_structp png, png_infop info, PngState& state, const cv::Mat& i
                PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
   png_set_compression_level(png, compression);
   png_write_info(png, info);
-  if (image.depth() == CV_16U && hostIsLittleEndian()) png_set_swap(png);
+  if (image.depth() == CV_16U && kHostLittleEndian) png_set_swap(png);
   if (channels > 1) png_set_bgr(png);
   rows.resize(size_t(image.rows));
   for (int y = 0; y < image.rows; ++y) rows[size_t(y)] = const_cast<png_bytep>(image.ptr(y));

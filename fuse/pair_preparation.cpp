@@ -1,6 +1,7 @@
 #include "fuse/pair_preparation.hpp"
 
 #include <algorithm>
+#include <array>
 
 #include "capture/input_error.hpp"
 #include "capture/parallel_for.hpp"
@@ -35,10 +36,11 @@ void preprocessFixedCamera(const Scan& scan, const Frame& source_frame, const Fr
 void preprocessEach(const Scan& scan, const Frame& source_frame, const Frame& target_frame, const ViewPreprocessingOptions& p,
                     PreparedPair& out) {
   ViewPreprocessingReport rs, rt;
+  const std::array<const Frame*, 2> frames{&source_frame, &target_frame};
+  const std::array<PointCloud*, 2> clouds{&out.source, &out.target};
+  const std::array<ViewPreprocessingReport*, 2> reports{&rs, &rt};
   // One view per thread (each view's own parallel loops then run on one).
-  parallelForEach(
-      2, [&](size_t k) { (k == 0 ? out.source : out.target) = preprocessView(k == 0 ? source_frame : target_frame, scan, p, k == 0 ? &rs : &rt); },
-      [](int, int) {});
+  parallelForEach(2, [&](size_t k) { *clouds[k] = preprocessView(*frames[k], scan, p, reports[k]); }, [](int, int) {});
   if (rs.up) out.inputs.source_up = rs.up->cast<double>();
   if (rt.up) out.inputs.target_up = rt.up->cast<double>();
   // The plant's axis where the clouds are the plant alone (as reconstructScan finds it).
