@@ -7,8 +7,10 @@
 #include <set>
 
 #include "bench/bench_util.hpp"
+#include "capture/allocator_tuning.hpp"
 
 int main(int argc, char** argv) {
+  plantrec::keepFreedMemoryForReuse();  // as the plantrec command runs
   CLI::App app{"plantrec benchmarks: simulator throughput, registration accuracy and speed"};
   plantrec::bench::BenchOptions opt;
   std::vector<std::string> sections;

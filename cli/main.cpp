@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <iostream>
 
+#include "capture/allocator_tuning.hpp"
 #include "cli/commands.hpp"
 
 namespace {
@@ -17,6 +18,7 @@ void silenceStdout() {
 
 int main(int argc, char** argv) {
   using namespace plantrec::cli;
+  plantrec::keepFreedMemoryForReuse();
   CLI::App app{"plantrec: multi-view 3D reconstruction of plants from Kinect v2 depth scans"};
   app.footer("Exit status: 0 done; 2 bad input (a missing or corrupt file, a wrong flag); 3 no result (the scan holds no "
              "plant model, the pair no alignment: what could be written, was); 1 an internal error.");

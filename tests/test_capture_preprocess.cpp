@@ -2,8 +2,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <random>
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
 
+#include "capture/allocator_tuning.hpp"
 #include "capture/depth_smoothing.hpp"
 #include "capture/plant_axis.hpp"
 #include "capture/preprocess.hpp"
@@ -55,6 +60,30 @@ cv::Mat twoWalls(double sigma, unsigned seed) {
     for (int u = 0; u < d.cols; ++u) d.at<uint16_t>(v, u) = uint16_t(std::lround(1000 * ((u < 256 ? 1.2 : 1.5) + noise(rng))));
   d(cv::Rect(100, 200, 20, 20)).setTo(0);
   return d;
+}
+
+// After keepFreedMemoryForReuse, a 24 MB buffer comes from the heap, not a fresh mapping, and
+// stays in the process once freed; a 48 MB one (past glibc's 32 MB ceiling) is still mapped. In
+// a fresh process (ctest runs each test alone) glibc would map the 24 MB one too.
+TEST(AllocatorTuning, FreedBuffersOfMegabytesStayForTheNextOne) {
+#ifdef __GLIBC__
+  keepFreedMemoryForReuse();
+  auto touch = [](size_t bytes) {
+    auto* p = static_cast<volatile char*>(std::malloc(bytes));
+    for (size_t i = 0; i < bytes; i += 4096) p[i] = 1;
+    return p;
+  };
+  const struct mallinfo2 before = mallinfo2();
+  volatile char* medium = touch(24u << 20);
+  EXPECT_EQ(mallinfo2().hblks, before.hblks) << "24 MB from the heap";
+  std::free(const_cast<char*>(medium));
+  EXPECT_GE(mallinfo2().fordblks, 24u << 20) << "and kept, free, in it";
+  volatile char* large = touch(48u << 20);
+  EXPECT_EQ(mallinfo2().hblks, before.hblks + 1) << "48 MB mapped";
+  std::free(const_cast<char*>(large));
+#else
+  GTEST_SKIP() << "not glibc";
+#endif
 }
 
 TEST(DepthSmoothing, TheNoiseIsMeasuredAndAveragedOutWhileTheEdgeAndTheHoleStay) {
