@@ -159,23 +159,33 @@ void reconstructionStages(const Scan& scan, const ReconstructionOptions& o, doub
 
 }  // namespace
 
-// The whole `plantrec` call, process start included (the binary built beside this one), median
-// of kCliRuns: startup alone (--version), and a pair registered from the scan folder.
-void cliCalls(const std::filesystem::path& scan_dir) {
-  auto timed = [](const std::string& args) {
+// The whole `plantrec` call, process start included (the binary built beside this one): startup
+// alone (--version) and a pair registered from the scan folder, median of kCliRuns each; and, once,
+// the whole reconstruction as a user runs it (mesh, cloud, report with pictures, traits), its
+// ground truth moved aside so that no evaluation or ceiling is added to it.
+void cliCalls(const std::filesystem::path& scan_dir, double reconstruction_target_s) {
+  auto once = [](const std::string& args) {
+    return timeOnce([&] {
+      if (std::system((std::string("'") + PLANTREC_BINARY + "' " + args + " > /dev/null 2>&1").c_str()) != 0)
+        std::fprintf(stderr, "bench speed: plantrec %s failed\n", args.c_str());
+    });
+  };
+  auto timed = [&](const std::string& args) {
     std::vector<double> ms;
-    for (int k = 0; k < kCliRuns; ++k) {
-      const double s = timeOnce([&] {
-        if (std::system((std::string("'") + PLANTREC_BINARY + "' " + args + " > /dev/null 2>&1").c_str()) != 0)
-          std::fprintf(stderr, "bench speed: plantrec %s failed\n", args.c_str());
-      });
-      ms.push_back(1e3 * s);
-    }
+    for (int k = 0; k < kCliRuns; ++k) ms.push_back(1e3 * once(args));
     return median(ms);
   };
-  std::printf("| plantrec call (median of %d) | ms | target |\n|---|---|---|\n", kCliRuns);
-  std::printf("| --version (the process starting) | %.0f | |\n", timed("--version"));
-  std::printf("| register SCAN --pair 1 0 | %.0f | %.0f |\n\n", timed("register '" + scan_dir.string() + "' --pair 1 0"), kTargetCliPairMs);
+  std::printf("| plantrec call | ms | target |\n|---|---|---|\n");
+  std::printf("| --version (the process starting; median of %d) | %.0f | |\n", kCliRuns, timed("--version"));
+  std::printf("| register SCAN --pair 1 0 (median of %d) | %.0f | %.0f |\n", kCliRuns,
+              timed("register '" + scan_dir.string() + "' --pair 1 0"), kTargetCliPairMs);
+  const std::filesystem::path truth = scan_dir.string() + "-groundtruth", out = scan_dir.string() + "-reconstruction";
+  const bool has_truth = std::filesystem::is_directory(scan_dir / "groundtruth");
+  if (has_truth) std::filesystem::rename(scan_dir / "groundtruth", truth);
+  const double s = once("reconstruct '" + scan_dir.string() + "' -o '" + out.string() + "'");
+  if (has_truth) std::filesystem::rename(truth, scan_dir / "groundtruth");
+  std::filesystem::remove_all(out);
+  std::printf("| reconstruct SCAN -o OUT (once, no ground truth) | %.0f | %.0f |\n\n", 1e3 * s, 1e3 * reconstruction_target_s);
 }
 
 void benchSpeed(const BenchOptions& opt) {
@@ -192,8 +202,9 @@ void benchSpeed(const BenchOptions& opt) {
     std::printf("\n## Speed: %s (%zu views, %d threads)\n\n", c.name, scan.frames.size(), threads());
     preprocessingStages(scan, o.preprocessing);
     pairTimes(scan, o);
-    reconstructionStages(scan, o, c.daylight ? kTargetNoisyReconstructionS : kTargetCleanReconstructionS);
-    cliCalls(root / c.name);
+    const double target_s = c.daylight ? kTargetNoisyReconstructionS : kTargetCleanReconstructionS;
+    reconstructionStages(scan, o, target_s);
+    cliCalls(root / c.name, target_s);
     std::filesystem::remove_all(root / c.name);
   }
 }

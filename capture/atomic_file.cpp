@@ -155,11 +155,23 @@ void writeFileAtomic(const std::filesystem::path& path, const std::string& bytes
 std::string readFileBytes(const std::filesystem::path& path) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) throw InputError(path.string() + ": is a folder, not a file");
-  std::ifstream in(path, std::ios::binary);
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
   if (!in) throw InputError(path.string() + ": cannot open (missing or unreadable)");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  // One read of the size the file says it has (a stream into a string copied a 60 MB mesh.ply
+  // three times: a third of `plantrec traits` on it), else, for pipes, whatever comes.
+  const std::streamoff size = in.tellg();
+  if (size <= 0) {
+    in.clear();
+    in.seekg(0);
+    std::ostringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+  }
+  std::string bytes(size_t(size), '\0');
+  in.seekg(0);
+  if (!in.read(bytes.data(), size)) throw InputError(path.string() + ": cannot read (" + std::to_string(in.gcount()) + " of " +
+                                                     std::to_string(size) + " bytes)");
+  return bytes;
 }
 
 }  // namespace plantrec

@@ -1,8 +1,10 @@
 #include "capture/ply_io.hpp"
 #include "capture/input_error.hpp"
 
+#include <algorithm>
 #include <cstring>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
@@ -35,8 +37,14 @@ std::string vertexHeader(size_t count, bool normals, bool colors) {
 
 // ---- reading ----
 
+// A property's scalar type and the file's format, decoded once from the header's words.
+enum class ScalarType { Int8, UInt8, Int16, UInt16, Int32, UInt32, Float32, Float64 };
+enum class PlyFormat { Ascii, BinaryLittleEndian, BinaryBigEndian };
+
 struct Property {
-  std::string name, type, list_count_type;  // list_count_type non-empty for list properties
+  std::string name;
+  ScalarType type = ScalarType::Float32;
+  std::optional<ScalarType> list_count_type;  // for list properties
 };
 struct Element {
   std::string name;
@@ -44,13 +52,26 @@ struct Element {
   std::vector<Property> props;
 };
 
-size_t typeSize(const std::string& t) {
-  static const std::map<std::string, size_t> sizes{
-      {"char", 1},  {"uchar", 1},  {"int8", 1},  {"uint8", 1},  {"short", 2},   {"ushort", 2},
-      {"int16", 2}, {"uint16", 2}, {"int", 4},   {"uint", 4},   {"int32", 4},   {"uint32", 4},
-      {"float", 4}, {"float32", 4}, {"double", 8}, {"float64", 8}};
-  auto it = sizes.find(t);
-  return it == sizes.end() ? 0 : it->second;
+std::optional<ScalarType> scalarType(const std::string& t) {
+  static const std::map<std::string, ScalarType> types{
+      {"char", ScalarType::Int8},     {"int8", ScalarType::Int8},       {"uchar", ScalarType::UInt8},
+      {"uint8", ScalarType::UInt8},   {"short", ScalarType::Int16},     {"int16", ScalarType::Int16},
+      {"ushort", ScalarType::UInt16}, {"uint16", ScalarType::UInt16},   {"int", ScalarType::Int32},
+      {"int32", ScalarType::Int32},   {"uint", ScalarType::UInt32},     {"uint32", ScalarType::UInt32},
+      {"float", ScalarType::Float32}, {"float32", ScalarType::Float32}, {"double", ScalarType::Float64},
+      {"float64", ScalarType::Float64}};
+  const auto it = types.find(t);
+  return it == types.end() ? std::nullopt : std::optional(it->second);
+}
+
+size_t typeSize(ScalarType t) {
+  switch (t) {
+    case ScalarType::Int8: case ScalarType::UInt8: return 1;
+    case ScalarType::Int16: case ScalarType::UInt16: return 2;
+    case ScalarType::Int32: case ScalarType::UInt32: case ScalarType::Float32: return 4;
+    case ScalarType::Float64: return 8;
+  }
+  return 8;
 }
 
 class PlyParser {
@@ -77,13 +98,20 @@ class PlyParser {
       const bool has_n = nx >= 0 && ny >= 0 && nz >= 0, has_c = r >= 0 && g >= 0 && b >= 0;
       std::vector<double> vals(e.props.size());
       std::vector<int> list;
+      if (is_vertex) {  // counts were checked against the file's size (checkElementCounts)
+        v.reserve(v.size() + e.count);
+        if (has_n) n.reserve(n.size() + e.count);
+        if (has_c) c.reserve(c.size() + e.count);
+      } else if (is_face && faces) {
+        faces->reserve(faces->size() + e.count);
+      }
       for (size_t i = 0; i < e.count; ++i) {
         for (size_t k = 0; k < e.props.size(); ++k) {
           const Property& p = e.props[k];
-          if (p.list_count_type.empty()) {
+          if (!p.list_count_type) {
             vals[k] = scalar(p.type);
           } else {
-            const double cnt = scalar(p.list_count_type);
+            const double cnt = scalar(*p.list_count_type);
             if (cnt < 0 || cnt > 1000) fail("face list has an impossible length");
             list.clear();
             for (int j = 0; j < int(cnt); ++j) list.push_back(int(scalar(p.type)));
@@ -114,7 +142,7 @@ class PlyParser {
     for (const auto& e : elements_) {
       size_t record = 0;
       for (const auto& p : e.props)
-        record += format_ == "ascii" ? 2 : typeSize(p.list_count_type.empty() ? p.type : p.list_count_type);
+        record += format_ == PlyFormat::Ascii ? 2 : typeSize(p.list_count_type.value_or(p.type));
       if (record == 0 || e.count == 0) continue;
       if (e.count > remaining / record)
         fail("element '" + e.name + "' claims " + std::to_string(e.count) + " records, more than the file can hold (truncated?)");
@@ -133,9 +161,12 @@ class PlyParser {
       std::string word;
       ls >> word;
       if (word == "format") {
-        ls >> format_;
-        if (format_ != "ascii" && format_ != "binary_little_endian" && format_ != "binary_big_endian")
-          fail("unknown PLY format '" + format_ + "'");
+        std::string name;
+        ls >> name;
+        if (name == "ascii") format_ = PlyFormat::Ascii;
+        else if (name == "binary_little_endian") format_ = PlyFormat::BinaryLittleEndian;
+        else if (name == "binary_big_endian") format_ = PlyFormat::BinaryBigEndian;
+        else fail("unknown PLY format '" + name + "'");
       } else if (word == "element") {
         Element e;
         ls >> e.name >> e.count;
@@ -143,24 +174,27 @@ class PlyParser {
         elements_.push_back(e);
       } else if (word == "property") {
         if (elements_.empty()) fail("property before any element");
+        std::string type, count_type;
+        ls >> type;
+        if (type == "list") ls >> count_type >> type;
         Property p;
-        ls >> p.type;
-        if (p.type == "list") ls >> p.list_count_type >> p.type;
         ls >> p.name;
-        if (!ls || typeSize(p.type) == 0 || (!p.list_count_type.empty() && typeSize(p.list_count_type) == 0))
-          fail("malformed property line: " + line);
+        const std::optional<ScalarType> t = scalarType(type), c = scalarType(count_type);
+        if (!ls || !t || (!count_type.empty() && !c)) fail("malformed property line: " + line);
+        p.type = *t;
+        p.list_count_type = c;
         elements_.back().props.push_back(p);
       }
     }
-    if (format_.empty()) fail("PLY header has no format line");
+    if (!format_) fail("PLY header has no format line");
     pos_ = data_.find('\n', end);
     if (pos_ == std::string::npos) fail("PLY header is cut off");
     ++pos_;
-    if (format_ == "ascii") ascii_.str(data_.substr(pos_));
+    if (format_ == PlyFormat::Ascii) ascii_.str(data_.substr(pos_));
   }
 
-  double scalar(const std::string& t) {
-    if (format_ == "ascii") {
+  double scalar(ScalarType t) {
+    if (format_ == PlyFormat::Ascii) {
       double v;
       if (!(ascii_ >> v)) fail("file is truncated or malformed (ASCII data ends early)");
       return v;
@@ -170,21 +204,24 @@ class PlyParser {
     unsigned char b[8];
     std::memcpy(b, data_.data() + pos_, sz);
     pos_ += sz;
-    if (format_ == "binary_big_endian") std::reverse(b, b + sz);
+    if (format_ == PlyFormat::BinaryBigEndian) std::reverse(b, b + sz);
     auto as = [&](auto tag) { decltype(tag) v; std::memcpy(&v, b, sizeof(v)); return double(v); };
-    if (t == "char" || t == "int8") return as(int8_t{});
-    if (t == "uchar" || t == "uint8") return as(uint8_t{});
-    if (t == "short" || t == "int16") return as(int16_t{});
-    if (t == "ushort" || t == "uint16") return as(uint16_t{});
-    if (t == "int" || t == "int32") return as(int32_t{});
-    if (t == "uint" || t == "uint32") return as(uint32_t{});
-    if (t == "float" || t == "float32") return as(float{});
+    switch (t) {
+      case ScalarType::Int8: return as(int8_t{});
+      case ScalarType::UInt8: return as(uint8_t{});
+      case ScalarType::Int16: return as(int16_t{});
+      case ScalarType::UInt16: return as(uint16_t{});
+      case ScalarType::Int32: return as(int32_t{});
+      case ScalarType::UInt32: return as(uint32_t{});
+      case ScalarType::Float32: return as(float{});
+      case ScalarType::Float64: return as(double{});
+    }
     return as(double{});
   }
 
   std::filesystem::path path_;
   std::string data_;
-  std::string format_;
+  std::optional<PlyFormat> format_;
   std::vector<Element> elements_;
   size_t pos_ = 0;
   std::istringstream ascii_;

@@ -269,13 +269,16 @@ void runReconstruct(const ReconstructArgs& a) {
                    {"depth_smoothing_sigmas", a.depth_smoothing}, {"truncation_m", a.truncation}, {"max_depth_m", a.max_depth}, {"mesh_min_views", a.mesh_min_views}, {"mesh_decimation_cell_m", a.decimate},
                    {"seed", a.seed}, {"isolate_plant", !a.no_isolate}, {"floor_in_model", a.keep_plane}, {"crop", a.crop}, {"crop_frame", a.crop_frame},
                    {"floor_constraints", !a.no_floor}, {"ceiling", !a.no_ceiling}}}};
-  // The traits are measured and written while the model is written (both only read `rec`, and
-  // write files of their own): 24-view sugarcane, writing 2.9 -> 2.4 s.
+  // The traits are measured and written, and the report's pictures rendered, while the model is
+  // written (all only read `rec`, and write files of their own): 24-view sugarcane, writing
+  // 2.9 -> 2.4 s (traits); with the pictures beside them, a low-quality BVH for them, the
+  // traits' voxel graph swept by rows and PLY types decoded once: 1.6 -> 0.9 s.
   std::string no_traits;
   auto measuring = std::async(std::launch::async, [&] { return writeTraits(rec, out_folder.path(), no_traits); });
+  auto picturing = std::async(std::launch::async, [&] { return renderModelPictures(rec.mesh); });
   writeReconstruction(out_folder.path(), rec, scan, ev ? &evj : nullptr, &provenance);
   const std::optional<PlantMeasurement> traits = measuring.get();
-  writeReconstructionReportHtml(out_folder.path(), &rec.mesh);
+  writeReconstructionReportHtml(out_folder.path(), rec.mesh, picturing.get());
   const std::optional<std::string> no_model = whyNoModel(rec);
   writeCompletionMarker(out_folder.path(), no_model);  // last: the folder is whole
   out_folder.commit();

@@ -59,7 +59,7 @@ std::vector<ModelPicture> renderModelPictures(const TriangleMesh& mesh, const Mo
   if (mesh.triangles.empty()) return out;
   SurfaceModel model;
   model.addPart("model", mesh, {});
-  RayScene scene;
+  RayScene scene(SceneBuild::FewRays);
   scene.add(model, SceneMount::Fixed);
   scene.commit();
   const Eigen::AlignedBox3f box = mesh.bounds();

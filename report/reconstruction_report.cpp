@@ -252,17 +252,29 @@ std::string reportPage(const ReportSources& src, const std::vector<ModelPicture>
 
 }  // namespace
 
-void writeReconstructionReportHtml(const fs::path& folder, const TriangleMesh* mesh) {
+namespace {
+
+// The page from the folder's files, with `pictures`, or (null) pictures rendered of the mesh.
+void writeReportHtml(const fs::path& folder, const TriangleMesh* mesh, const std::vector<ModelPicture>* rendered) {
   std::string page;
   try {
     const ReportSources src = readSources(folder, mesh);
-    const std::vector<ModelPicture> pictures = src.mesh() ? renderModelPictures(*src.mesh()) : std::vector<ModelPicture>{};
+    const std::vector<ModelPicture> pictures =
+        rendered ? *rendered : src.mesh() ? renderModelPictures(*src.mesh()) : std::vector<ModelPicture>{};
     if (!pictures.empty()) writeFileAtomic(folder / "model.png", std::string(pictures[0].png.begin(), pictures[0].png.end()));
     page = reportPage(src, pictures, folder);
   } catch (const json::exception& e) {  // a field of the wrong type: the files were edited or are not ours
     throw InputError((folder / "report.json").string() + " or traits.json: " + e.what());
   }
   writeFileAtomic(folder / "report.html", page);
+}
+
+}  // namespace
+
+void writeReconstructionReportHtml(const fs::path& folder, const TriangleMesh* mesh) { writeReportHtml(folder, mesh, nullptr); }
+
+void writeReconstructionReportHtml(const fs::path& folder, const TriangleMesh& mesh, const std::vector<ModelPicture>& pictures) {
+  writeReportHtml(folder, &mesh, &pictures);
 }
 
 }  // namespace plantrec

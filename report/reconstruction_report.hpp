@@ -6,7 +6,10 @@
 
 #include <filesystem>
 
+#include <vector>
+
 #include "capture/triangle_mesh.hpp"
+#include "report/model_pictures.hpp"
 
 namespace plantrec {
 
@@ -15,5 +18,9 @@ namespace plantrec {
 // the fused mesh: `mesh` when the caller holds it (reconstruct), else the folder's mesh.ply.
 // Throws InputError naming the file when report.json is missing or not a reconstruction's.
 void writeReconstructionReportHtml(const std::filesystem::path& folder, const TriangleMesh* mesh = nullptr);
+// ... with the pictures of `mesh` already rendered (renderModelPictures): reconstruct renders them
+// while it writes the model and measures the traits.
+void writeReconstructionReportHtml(const std::filesystem::path& folder, const TriangleMesh& mesh,
+                                   const std::vector<ModelPicture>& pictures);
 
 }  // namespace plantrec

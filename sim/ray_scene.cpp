@@ -49,13 +49,14 @@ struct RayScene::Impl {
   }
 };
 
-RayScene::RayScene() : impl_(std::make_unique<Impl>()) {
+RayScene::RayScene(SceneBuild build) : impl_(std::make_unique<Impl>()) {
   impl_->device = rtcNewDevice("verbose=0");
   if (!impl_->device) throw std::runtime_error("Embree: cannot create a device (CPU without SSE2?)");
   impl_->top = rtcNewScene(impl_->device);
   impl_->turntable = rtcNewScene(impl_->device);
-  rtcSetSceneBuildQuality(impl_->top, RTC_BUILD_QUALITY_HIGH);
-  rtcSetSceneBuildQuality(impl_->turntable, RTC_BUILD_QUALITY_HIGH);
+  const RTCBuildQuality quality = build == SceneBuild::ManyRays ? RTC_BUILD_QUALITY_HIGH : RTC_BUILD_QUALITY_LOW;
+  rtcSetSceneBuildQuality(impl_->top, quality);
+  rtcSetSceneBuildQuality(impl_->turntable, quality);
 }
 
 RayScene::~RayScene() = default;

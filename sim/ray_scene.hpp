@@ -23,9 +23,16 @@ struct SurfaceHit {
 // Where a model stands: still in the room, or on the turntable (it turns with the plant).
 enum class SceneMount { Fixed, Turntable };
 
+// How much the BVH build may cost against the rays it then saves (Embree's build qualities).
+// ManyRays (high: spatial splits) pays where millions of rays follow, as in a simulated scan;
+// FewRays (low) where a build is followed by one picture's rays. Measured (a 24-view plant's
+// 1.0 M-triangle TSDF mesh, five 420 px pictures, 2 cores): build 0.63 s high, 0.29 s low; the
+// pictures came out byte for byte the same, and took 10 ms each to cast either way.
+enum class SceneBuild { ManyRays, FewRays };
+
 class RayScene {
  public:
-  RayScene();
+  explicit RayScene(SceneBuild build = SceneBuild::ManyRays);
   ~RayScene();
   RayScene(const RayScene&) = delete;
   RayScene& operator=(const RayScene&) = delete;

@@ -3,6 +3,9 @@
 
 #include <unistd.h>
 
+#include <algorithm>
+#include <cstring>
+
 #include "capture/atomic_file.hpp"
 #include "capture/ply_io.hpp"
 #include "test_support.hpp"
@@ -45,6 +48,42 @@ TEST(Ply, AsciiFilesAreRead) {
   const PointCloud c = readPlyCloud(dir / "a.ply");
   ASSERT_EQ(c.size(), 2u);
   EXPECT_FLOAT_EQ(c.points[0].x(), 0.5f);
+}
+
+namespace {
+// Bytes of `v` in big- or little-endian order.
+template <typename T>
+std::string bytesOf(T v, bool big_endian) {
+  std::string b(sizeof(T), '\0');
+  std::memcpy(b.data(), &v, sizeof(T));
+  if (big_endian) std::reverse(b.begin(), b.end());
+  return b;
+}
+}  // namespace
+
+// Every scalar type PLY names, in both binary byte orders: what other tools write (MeshLab's
+// double vertices, int8/uint16/int32 extras, "list uint8 uint32" faces) reads as written.
+TEST(Ply, EveryScalarTypeAndByteOrderIsRead) {
+  test::TempDir dir("plytypes");
+  for (const bool big : {false, true}) {
+    std::string ply = std::string("ply\nformat ") + (big ? "binary_big_endian" : "binary_little_endian") +
+                      " 1.0\nelement vertex 3\nproperty double x\nproperty float32 y\nproperty int16 z\n"
+                      "property char a\nproperty ushort b\nproperty uint c\nproperty uchar red\nproperty uint8 green\n"
+                      "property int32 blue\nelement face 1\nproperty list uint8 uint32 vertex_indices\nend_header\n";
+    for (int i = 0; i < 3; ++i)
+      ply += bytesOf<double>(0.25 + i, big) + bytesOf<float>(-1.5f * float(i), big) + bytesOf<int16_t>(int16_t(-300 + i), big) +
+             bytesOf<int8_t>(-5, big) + bytesOf<uint16_t>(60000, big) + bytesOf<uint32_t>(4000000000u, big) +
+             bytesOf<uint8_t>(uint8_t(200 + i), big) + bytesOf<uint8_t>(7, big) + bytesOf<int32_t>(100 + i, big);
+    ply += bytesOf<uint8_t>(3, big) + bytesOf<uint32_t>(2, big) + bytesOf<uint32_t>(0, big) + bytesOf<uint32_t>(1, big);
+    test::writeBytes(dir / "t.ply", ply);
+    const TriangleMesh m = readPlyMesh(dir / "t.ply");
+    ASSERT_EQ(m.vertices.size(), 3u) << (big ? "big" : "little") << " endian";
+    EXPECT_EQ(m.vertices[2], Eigen::Vector3f(2.25f, -3.0f, -298.f));
+    ASSERT_EQ(m.colors.size(), 3u);
+    EXPECT_EQ(m.colors[1], (Rgb{201, 7, 101}));
+    ASSERT_EQ(m.triangles.size(), 1u);
+    EXPECT_EQ(m.triangles[0], Eigen::Vector3i(2, 0, 1));
+  }
 }
 
 TEST(Ply, TruncatedAndMalformedFilesAreRefusedWithTheirName) {

@@ -3,11 +3,14 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
+#include <tuple>
 
 #include "capture/random.hpp"
 #include "eval/trait_error.hpp"
 #include "sim/plant_generator.hpp"
 #include "traits/plant_measurement.hpp"
+#include "traits/voxel_graph.hpp"
 
 using namespace plantrec;
 
@@ -64,6 +67,41 @@ PointCloud constructedPlant() {
 }
 
 }  // namespace
+
+// The graph's edges are those of the plain nested loop over every offset within ±reach voxels
+// (dz, then dy, then dx ascending; the order Dijkstra's ties follow), on a cloud with gaps,
+// negative coordinates and rows of many voxels.
+TEST(VoxelGraph, EdgesAreEveryVoxelWithinReachInOffsetOrder) {
+  SeededRng rng(7);
+  PointCloud c;
+  for (int i = 0; i < 3000; ++i)
+    c.points.emplace_back(float(rng.uniform(-0.2, 0.2)), float(rng.uniform(-0.03, 0.02)), float(rng.uniform(-0.01, 0.04)));
+  for (int i = 0; i < 200; ++i) c.points.emplace_back(float(rng.uniform(0.3, 0.31)), 0.1f, float(rng.uniform(0, 0.05)));
+  constexpr double kVoxel = 0.005;
+  const int reach = 2;
+  const VoxelGraph g = buildVoxelGraph(c, kVoxel, reach);
+  ASSERT_EQ(g.point_node.size(), c.size());
+  std::map<std::tuple<int, int, int>, uint32_t> node_at;
+  for (size_t i = 0; i < c.size(); ++i) {
+    const Eigen::Vector3i v = (c.points[i].cast<double>() / kVoxel).array().floor().cast<int>();
+    node_at[{v.x(), v.y(), v.z()}] = g.point_node[i];
+  }
+  ASSERT_EQ(node_at.size(), g.node.size());
+  size_t edges = 0;
+  for (const auto& [xyz, v] : node_at) {
+    const auto [x, y, z] = xyz;
+    std::vector<std::pair<uint32_t, double>> expected;
+    for (int dz = -reach; dz <= reach; ++dz)
+      for (int dy = -reach; dy <= reach; ++dy)
+        for (int dx = -reach; dx <= reach; ++dx) {
+          const auto w = node_at.find({x + dx, y + dy, z + dz});
+          if (w != node_at.end() && w->second != v) expected.emplace_back(w->second, (g.node[v] - g.node[w->second]).norm());
+        }
+    ASSERT_EQ(g.edges[v], expected) << "node " << v << " at voxel " << x << " " << y << " " << z;
+    edges += expected.size();
+  }
+  EXPECT_GT(edges, 20 * g.node.size()) << "a dense cloud: most voxels have many neighbours";
+}
 
 TEST(Traits, AConstructedPottedPlantMeasuresAsBuilt) {
   const PointCloud c = constructedPlant();
