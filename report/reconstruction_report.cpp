@@ -250,11 +250,7 @@ std::string reportPage(const ReportSources& src, const std::vector<ModelPicture>
   return page;
 }
 
-}  // namespace
-
-namespace {
-
-// The page from the folder's files, with `pictures`, or (null) pictures rendered of the mesh.
+// The page from the folder's files, with the `rendered` pictures, or (null) pictures rendered of the mesh.
 void writeReportHtml(const fs::path& folder, const TriangleMesh* mesh, const std::vector<ModelPicture>* rendered) {
   std::string page;
   try {
