@@ -18,7 +18,7 @@ int main(int argc, char** argv) {
   app.add_option("sections", sections, "which sections to run: sim, register, fuse, capture, noise, tsdf, traits, speed (default: all)");
   app.add_option("--seconds", opt.seconds, "time per measurement")->capture_default_str();
   app.add_flag("--quick", opt.quick, "smaller suites");
-  app.add_option("--filter", opt.filter, "fuse, capture: only the scans whose name contains this text (e.g. 'noise', 'pepper, clutter'); register: 'table 2', 'suite' or 'bunny'");
+  app.add_option("--filter", opt.filter, "fuse, capture: only the scans whose name contains this text (e.g. 'noise', 'pepper, clutter'); register: 'table 2', 'suite' or 'bunny'; speed: 'floor', 'daylight' or 'growth'");
   app.add_option("--methods", opt.methods, "register suite: the methods to run, comma-separated")->capture_default_str();
   app.add_option("--plants", opt.plants, "capture, noise: seeded plants per species (seeds --seed, --seed + 1, ...)")
       ->capture_default_str()->check(CLI::Range(1, 50));

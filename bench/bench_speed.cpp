@@ -157,8 +157,6 @@ void reconstructionStages(const Scan& scan, const ReconstructionOptions& o, doub
   pairStageSums(rec);
 }
 
-}  // namespace
-
 // The whole `plantrec` call, process start included (the binary built beside this one): startup
 // alone (--version) and a pair registered from the scan folder, median of kCliRuns each; and, once,
 // the whole reconstruction as a user runs it (mesh, cloud, report with pictures, traits), its
@@ -188,6 +186,76 @@ void cliCalls(const std::filesystem::path& scan_dir, double reconstruction_targe
   std::printf("| reconstruct SCAN -o OUT (once, no ground truth) | %.0f | %.0f |\n\n", 1e3 * s, 1e3 * reconstruction_target_s);
 }
 
+// Growth (the speed issue): a pair's time against the points per view, and a reconstruction's
+// against the number of views. The views' points are set by the sensor's resolution (the same
+// field of view, pixels scaled by kResolutionScales: ~5k, ~20k and ~75k plant points per view),
+// the views by the orbit. Pairs: views 1 -> 0 of a 30° ring, global search, median of
+// kGrowthPairRuns; reconstructions timed once.
+constexpr double kResolutionScales[] = {0.7, 1.4, 3.15};
+constexpr int kGrowthPairRuns = 3;
+struct GrowthOrbit {
+  int views_per_ring;
+  std::vector<double> rings;
+};
+
+Scan simulateGrowthScan(const GeneratedPlant& plant, uint64_t seed, double resolution, const GrowthOrbit& g,
+                        const std::filesystem::path& dir) {
+  ScanSimulationOptions so;
+  so.seed = seed;
+  CameraIntrinsics& K = so.sensor.depth;
+  K.width = int(std::lround(K.width * resolution)), K.height = int(std::lround(K.height * resolution));
+  K.fx *= resolution, K.fy *= resolution, K.cx = resolution * (K.cx + 0.5) - 0.5, K.cy = resolution * (K.cy + 0.5) - 0.5;
+  OrbitPlan p;
+  p.views_per_ring = g.views_per_ring;
+  p.ring_heights = g.rings;
+  so.orbit = p;
+  std::filesystem::remove_all(dir);
+  return simulateScan(plant.model, &plant.traits, so, dir);
+}
+
+void pairGrowth(const GeneratedPlant& plant, uint64_t seed, const std::filesystem::path& root) {
+  std::printf("| pair 30 deg apart, global search (median of %d) | points per view | ms | ms per 1k points |\n|---|---|---|---|\n",
+              kGrowthPairRuns);
+  for (double scale : kResolutionScales) {
+    const Scan scan = simulateGrowthScan(plant, seed, scale, {12, {0.6}}, root / "growth-pair");
+    ReconstructionOptions o;
+    o.registration.seed = seed;
+    Reconstruction scratch;
+    const detail::PreparedScan ps = detail::prepareViews(scan, o, scratch);
+    const auto in = detail::pairInputs(scan, ps.views[1], ps.views[0]);
+    const PointCloud &source = detail::registrationCloud(ps.views[1]), &target = detail::registrationCloud(ps.views[0]);
+    std::vector<double> ms;
+    for (int k = 0; k < kGrowthPairRuns; ++k) ms.push_back(1e3 * timeOnce([&] { (void)registerPair(source, target, o.registration, in); }));
+    const size_t points = (source.size() + target.size()) / 2;
+    std::printf("| %dx%d sensor | %zu | %.0f | %.1f |\n", scan.depth_intrinsics.width, scan.depth_intrinsics.height, points,
+                median(ms), median(ms) / (1e-3 * double(points)));
+    std::filesystem::remove_all(root / "growth-pair");
+  }
+  std::printf("\n");
+}
+
+void reconstructionGrowth(const GeneratedPlant& plant, uint64_t seed, const std::filesystem::path& root) {
+  const GrowthOrbit orbits[] = {{8, {0.6}}, {12, {0.6, 1.2}}, {24, {0.4, 0.8, 1.2}}};
+  std::printf("| reconstruction (clean, floor) | views registered | pairs tried | seconds | seconds per view |\n"
+              "|---|---|---|---|---|\n");
+  for (const GrowthOrbit& g : orbits) {
+    const Scan scan = simulateGrowthScan(plant, seed, 1.0, g, root / "growth-scan");
+    ReconstructionOptions o;
+    o.registration.seed = seed;
+    Reconstruction rec;
+    const double s = timeOnce([&] { rec = reconstructScan(scan, o); });
+    int registered = 0;
+    for (bool r : rec.registered) registered += r;
+    std::printf("| %zu views, %zu ring%s of %d | %d/%zu | %zu | %.2f | %.3f |\n", scan.frames.size(), g.rings.size(),
+                g.rings.size() > 1 ? "s" : "", g.views_per_ring, registered, scan.frames.size(), rec.edges.size() + rec.rejected.size(), s,
+                s / double(scan.frames.size()));
+    std::filesystem::remove_all(root / "growth-scan");
+  }
+  std::printf("\n");
+}
+
+}  // namespace
+
 void benchSpeed(const BenchOptions& opt) {
   const std::vector<SpeedScan> scans{{"sugarcane 2x12, floor", Surroundings::Floor, false},
                                      {"sugarcane 2x12, greenhouse daylight", Surroundings::Greenhouse, true}};
@@ -206,6 +274,11 @@ void benchSpeed(const BenchOptions& opt) {
     reconstructionStages(scan, o, target_s);
     cliCalls(root / c.name, target_s);
     std::filesystem::remove_all(root / c.name);
+  }
+  if (std::string("growth").find(opt.filter) != std::string::npos) {
+    std::printf("\n## Speed: growth with points per view and views (sugarcane, floor, %d threads)\n\n", threads());
+    pairGrowth(plant, opt.seed, root);
+    reconstructionGrowth(plant, opt.seed, root);
   }
 }
 
