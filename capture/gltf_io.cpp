@@ -264,6 +264,8 @@ struct GlbBuilder {
     model.asset.generator = "plantrec";
   }
 
+  // The buffer grows by whole views; `reserve` it for them all first (growing a 30 MB buffer
+  // view by view copied it over and over).
   template <typename T>
   int view(const std::vector<T>& values, int target) {
     tinygltf::BufferView v;
@@ -279,11 +281,9 @@ struct GlbBuilder {
   }
 
   int vec3Accessor(const std::vector<Eigen::Vector3f>& v, bool with_bounds) {
-    std::vector<float> flat;
-    flat.reserve(v.size() * 3);
-    for (const auto& x : v) flat.insert(flat.end(), {x.x(), x.y(), x.z()});
+    static_assert(sizeof(Eigen::Vector3f) == 3 * sizeof(float), "three packed floats, as glTF's VEC3");
     tinygltf::Accessor a;
-    a.bufferView = view(flat, TINYGLTF_TARGET_ARRAY_BUFFER);
+    a.bufferView = view(v, TINYGLTF_TARGET_ARRAY_BUFFER);
     a.componentType = TINYGLTF_COMPONENT_TYPE_FLOAT;
     a.type = TINYGLTF_TYPE_VEC3;
     a.count = v.size();
@@ -332,6 +332,9 @@ void writeGlb(const fs::path& path, const SurfaceModel& model) {
   const TriangleMesh& mesh = model.mesh;
   if (mesh.triangles.empty()) fail(path, "refusing to write a mesh without triangles");
   GlbBuilder b;
+  // At most every vertex with position, normal and colour (12 bytes each), 3 indices of 4 bytes
+  // per triangle, and 3 bytes of padding per view.
+  b.data().reserve(mesh.vertices.size() * 36 + mesh.triangles.size() * 12 + 16 * std::max<size_t>(1, model.part_names.size()));
   tinygltf::Scene scene;
   std::vector<int> root_children;
   const bool has_colors = mesh.colors.size() == mesh.vertices.size();

@@ -13,18 +13,35 @@
 namespace plantrec {
 namespace {
 
-template <typename T>
-void put(std::ostream& out, T v) {
-  out.write(reinterpret_cast<const char*>(&v), sizeof(T));  // x86/ARM: little-endian
+// A binary body built in memory and written at once: one ostream::write per value (9 per
+// vertex, 4 per face) was most of writing a 1 M-triangle mesh.
+class BinaryBody {
+ public:
+  explicit BinaryBody(size_t bytes) { data_.reserve(bytes); }
+  template <typename T>
+  void put(T v) {
+    data_.append(reinterpret_cast<const char*>(&v), sizeof(T));  // x86/ARM: little-endian
+  }
+  void writeTo(std::ostream& out) const { out.write(data_.data(), std::streamsize(data_.size())); }
+
+ private:
+  std::string data_;
+};
+
+constexpr size_t kVertexBytes = 3 * sizeof(float), kNormalBytes = 3 * sizeof(float), kColourBytes = 3;
+constexpr size_t kFaceBytes = 1 + 3 * sizeof(int32_t);
+
+void writeVertices(BinaryBody& out, const std::vector<Eigen::Vector3f>& v, const std::vector<Eigen::Vector3f>* n,
+                   const std::vector<Rgb>* c) {
+  for (size_t i = 0; i < v.size(); ++i) {
+    for (int k = 0; k < 3; ++k) out.put<float>(v[i][k]);
+    if (n) for (int k = 0; k < 3; ++k) out.put<float>((*n)[i][k]);
+    if (c) out.put<uint8_t>((*c)[i].r), out.put<uint8_t>((*c)[i].g), out.put<uint8_t>((*c)[i].b);
+  }
 }
 
-void writeVertices(std::ostream& out, const std::vector<Eigen::Vector3f>& v,
-                   const std::vector<Eigen::Vector3f>* n, const std::vector<Rgb>* c) {
-  for (size_t i = 0; i < v.size(); ++i) {
-    for (int k = 0; k < 3; ++k) put<float>(out, v[i][k]);
-    if (n) for (int k = 0; k < 3; ++k) put<float>(out, (*n)[i][k]);
-    if (c) put<uint8_t>(out, (*c)[i].r), put<uint8_t>(out, (*c)[i].g), put<uint8_t>(out, (*c)[i].b);
-  }
+size_t vertexBytes(size_t count, bool normals, bool colours) {
+  return count * (kVertexBytes + (normals ? kNormalBytes : 0) + (colours ? kColourBytes : 0));
 }
 
 std::string vertexHeader(size_t count, bool normals, bool colors) {
@@ -242,7 +259,9 @@ void writePlyCloud(const std::filesystem::path& path, const PointCloud& cloud, c
   writeFileAtomic(path, [&](std::ostream& out) {
     out << "ply\nformat binary_little_endian 1.0\n" << headerComments(frame)
         << vertexHeader(c.size(), c.hasNormals(), c.hasColors()) << "end_header\n";
-    writeVertices(out, c.points, c.hasNormals() ? &c.normals : nullptr, c.hasColors() ? &c.colors : nullptr);
+    BinaryBody body(vertexBytes(c.size(), c.hasNormals(), c.hasColors()));
+    writeVertices(body, c.points, c.hasNormals() ? &c.normals : nullptr, c.hasColors() ? &c.colors : nullptr);
+    body.writeTo(out);
   });
 }
 
@@ -253,11 +272,13 @@ void writePlyMesh(const std::filesystem::path& path, const TriangleMesh& m, cons
     out << "ply\nformat binary_little_endian 1.0\n" << headerComments(frame)
         << vertexHeader(m.vertices.size(), n, c) << "element face " << m.triangles.size()
         << "\nproperty list uchar int vertex_indices\nend_header\n";
-    writeVertices(out, m.vertices, n ? &m.normals : nullptr, c ? &m.colors : nullptr);
+    BinaryBody body(vertexBytes(m.vertices.size(), n, c) + m.triangles.size() * kFaceBytes);
+    writeVertices(body, m.vertices, n ? &m.normals : nullptr, c ? &m.colors : nullptr);
     for (const auto& t : m.triangles) {
-      put<uint8_t>(out, 3);
-      for (int k = 0; k < 3; ++k) put<int32_t>(out, t[k]);
+      body.put<uint8_t>(3);
+      for (int k = 0; k < 3; ++k) body.put<int32_t>(t[k]);
     }
+    body.writeTo(out);
   });
 }
 

@@ -1,7 +1,6 @@
 // TsdfVolume::extractMesh: marching tetrahedra over both sides' TSDFs, then welding.
 #include <algorithm>
 #include <array>
-#include <unordered_map>
 #include <cmath>
 #include <cstdint>
 #include <vector>
@@ -94,28 +93,76 @@ void emitTetrahedron(const Cube& c, const int* t, TriangleMesh& mesh) {
   if (corners == 4) emit(1, 3, 2);  // the quad of a 2-2 split: edges (01,02,03,12,13,23) order
 }
 
+// Quantised vertex position -> welded vertex: open addressing with linear probing in a
+// power-of-two table kept at most half full, instead of std::unordered_map's node per vertex; with
+// the mesh's arrays reserved, welding a 24-view sugarcane's mesh (3.0 M vertices emitted, 1.0 M
+// welded) 0.35 -> 0.27 s, the mesh byte for byte the same. (Merging each block's vertices first,
+// in parallel, then across blocks: 0.28 s — the cross-block table's cache misses stay.)
+class WeldIndex {
+ public:
+  explicit WeldIndex(size_t expected) {
+    size_t n = 1024;
+    while (n < 2 * expected) n *= 2;
+    resize(n);
+  }
+  // The welded vertex stored for q, or `fresh`, now stored for it (then `inserted`).
+  int findOrInsert(const Eigen::Vector3i& q, int fresh, bool& inserted) {
+    if (2 * (size_ + 1) > slots_.size()) grow();
+    for (size_t i = slot(q);; i = (i + 1) & mask_) {
+      Slot& s = slots_[i];
+      if (s.value < 0) {
+        s = {q, fresh};
+        ++size_, inserted = true;
+        return fresh;
+      }
+      if (s.q == q) return inserted = false, s.value;
+    }
+  }
+
+ private:
+  struct Slot {
+    Eigen::Vector3i q = Eigen::Vector3i::Zero();
+    int value = -1;  // -1: empty
+  };
+  size_t slot(const Eigen::Vector3i& q) const {
+    uint64_t h = uint64_t(uint32_t(q.x())) * 0x9E3779B97F4A7C15ull ^ uint64_t(uint32_t(q.y())) * 0xC2B2AE3D27D4EB4Full ^
+                 uint64_t(uint32_t(q.z())) * 0x165667B19E3779F9ull;
+    return size_t(h ^ (h >> 29)) & mask_;
+  }
+  void resize(size_t n) {
+    slots_.assign(n, Slot{});
+    mask_ = n - 1, size_ = 0;
+  }
+  void grow() {
+    std::vector<Slot> old = std::move(slots_);
+    resize(2 * old.size());
+    bool inserted = false;
+    for (const Slot& s : old)
+      if (s.value >= 0) findOrInsert(s.q, s.value, inserted);
+  }
+  std::vector<Slot> slots_;
+  size_t mask_ = 0, size_ = 0;
+};
+
 // Welding: the tetrahedra emit each crossing once per triangle; equal vertices (quantised by
 // kWeldQuantum) merge, so the mesh is connected and a third of the size. The parts are taken in
 // order, as one mesh.
 TriangleMesh weld(const std::vector<TriangleMesh>& parts) {
   size_t vertices = 0;
   for (const auto& p : parts) vertices += p.vertices.size();
-  struct QuantisedHash {
-    size_t operator()(const Eigen::Vector3i& q) const {
-      return size_t(uint32_t(q.x())) * 73856093u ^ size_t(uint32_t(q.y())) * 19349663u ^ size_t(uint32_t(q.z())) * 83492791u;
-    }
-  };
-  std::unordered_map<Eigen::Vector3i, int, QuantisedHash> index;  // exact quantised position -> welded vertex
-  index.reserve(vertices / 3);  // each welded vertex is emitted by about three triangles
+  size_t triangles = 0;
+  for (const auto& p : parts) triangles += p.triangles.size();
+  WeldIndex index(vertices / 3);  // each welded vertex is emitted by about three triangles
   TriangleMesh welded;
+  welded.vertices.reserve(vertices / 3), welded.colors.reserve(vertices / 3), welded.triangles.reserve(triangles);
   std::vector<int> remap;
   for (const auto& part : parts) {
     remap.resize(part.vertices.size());
     for (size_t i = 0; i < part.vertices.size(); ++i) {
       const Eigen::Vector3i q = (part.vertices[i] * kWeldQuantum).array().round().cast<int>();
-      const auto [it, fresh] = index.emplace(q, int(welded.vertices.size()));
+      bool fresh = false;
+      remap[i] = index.findOrInsert(q, int(welded.vertices.size()), fresh);
       if (fresh) welded.vertices.push_back(part.vertices[i]), welded.colors.push_back(part.colors[i]);
-      remap[i] = it->second;
     }
     for (const auto& t : part.triangles) {
       const Eigen::Vector3i w(remap[size_t(t[0])], remap[size_t(t[1])], remap[size_t(t[2])]);
