@@ -332,8 +332,9 @@ void writeGlb(const fs::path& path, const SurfaceModel& model) {
   const TriangleMesh& mesh = model.mesh;
   if (mesh.triangles.empty()) fail(path, "refusing to write a mesh without triangles");
   GlbBuilder b;
-  // At most every vertex with position, normal and colour (12 bytes each), 3 indices of 4 bytes
-  // per triangle, and 3 bytes of padding per view.
+  // Every vertex with position, normal and colour (12 bytes each), 3 indices of 4 bytes per
+  // triangle, and up to 3 bytes of padding after each of a part's 4 views (more only where
+  // parts share vertices: the buffer then grows).
   b.data().reserve(mesh.vertices.size() * 36 + mesh.triangles.size() * 12 + 16 * std::max<size_t>(1, model.part_names.size()));
   tinygltf::Scene scene;
   std::vector<int> root_children;
