@@ -47,8 +47,9 @@ cv::Mat decode(const std::filesystem::path& p) {
   const std::string bytes = readFileBytes(p);  // names the file: missing, unreadable, or a folder
   if (bytes.empty()) fail(p, "file is empty");
   checkComplete(p, bytes);
-  if (!isPng(bytes) && !isJpeg(bytes)) fail(p, "cannot decode image (neither PNG nor JPEG)");
-  const DecodedImage d = isPng(bytes) ? decodePng(bytes) : decodeJpeg(bytes);
+  const bool png = isPng(bytes);
+  if (!png && !isJpeg(bytes)) fail(p, "cannot decode image (neither PNG nor JPEG)");
+  const DecodedImage d = png ? decodePng(bytes) : decodeJpeg(bytes);
   if (d.image.empty()) fail(p, "cannot decode image: " + d.error);
   return d.image;
 }

@@ -10,7 +10,8 @@
 namespace plantrec::cli {
 namespace {
 
-// The frame smoothed as plantrec reconstruct smooths it (frames noisier than 6 mm): what is shown
+// The frame smoothed as plantrec reconstruct smooths it (frames noisier than
+// ViewPreprocessingOptions::depth_smoothing_min_noise): what is shown
 // is what is registered.
 ViewPreprocessingOptions withReconstructionSmoothing() {
   ViewPreprocessingOptions o;
@@ -84,7 +85,7 @@ void addCloudCommand(CLI::App& app) {
   cmd->add_option("--flying-jump", a.o.flying.max_jump, "depth jump to a neighbour that marks a flying pixel (m)")
       ->capture_default_str()->check(finiteIn(0.001, 1.0));
   cmd->add_option("--depth-smoothing", a.o.depth_smoothing_in_sigmas,
-                  "edge-preserving smoothing of frames noisier than 6 mm, its range this many times the frame's measured noise (0 = off; as reconstruct)")
+                  depthSmoothingHelp(", its range this many times the frame's measured noise (0 = off; as reconstruct)"))
       ->capture_default_str()
       ->check(finiteIn(0, 10));
   cmd->add_flag("--remove-plane", a.o.remove_plane, "remove the dominant plane (floor, table)");

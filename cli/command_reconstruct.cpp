@@ -375,7 +375,7 @@ void addReconstructCommand(CLI::App& app) {
       ->capture_default_str()
       ->check(CLI::IsMember({"model", "first-view"}));
   cmd->add_option("--depth-smoothing", a.depth_smoothing,
-                  "edge-preserving smoothing of frames noisier than 6 mm before registration, its range this many times the frame's measured noise (0 = off)")
+                  depthSmoothingHelp(" before registration, its range this many times the frame's measured noise (0 = off)"))
       ->capture_default_str()
       ->check(finiteIn(0, 10));
   cmd->add_option("--mesh-min-views", a.mesh_min_views, "mesh only where at least this many views saw the surface")

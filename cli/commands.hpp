@@ -54,6 +54,10 @@ struct FlagBounds {
   static constexpr double kMaxDepth = 20;                        // beyond any ToF camera's range
 };
 
+// The --depth-smoothing flag's help (cloud, reconstruct): which frames it smooths, from the
+// preprocessing's threshold, and `what_else` after it.
+std::string depthSmoothingHelp(const std::string& what_else);
+
 // Parses "a,b,c" into exactly n finite numbers; throws CLI::ValidationError naming the flag.
 std::vector<double> parseNumberList(const std::string& text, size_t n, const std::string& flag);
 

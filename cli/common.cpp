@@ -4,6 +4,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "capture/view_preprocessing.hpp"
 #include "cli/commands.hpp"
 
 namespace plantrec::cli {
@@ -46,6 +47,11 @@ CLI::Validator zeroOrFiniteIn(double lo, double hi) {
         return "";
       },
       "0 or in " + rangeText(lo, hi));
+}
+
+std::string depthSmoothingHelp(const std::string& what_else) {
+  const long mm = std::lround(1000 * ViewPreprocessingOptions{}.depth_smoothing_min_noise);
+  return "edge-preserving smoothing of frames noisier than " + std::to_string(mm) + " mm" + what_else;
 }
 
 std::vector<double> parseNumberList(const std::string& text, size_t n, const std::string& flag) {

@@ -57,8 +57,9 @@ PreparedPair preparePair(const Scan& scan, int source, int target, const ViewPre
   checkViews(scan, source, target);
   PreparedPair out;
   Frame source_frame, target_frame;
-  parallelForEach(
-      2, [&](size_t k) { (k == 0 ? source_frame : target_frame) = loadFrame(scan, size_t(k == 0 ? source : target)); }, [](int, int) {});
+  const std::array<Frame*, 2> frames{&source_frame, &target_frame};
+  const std::array<int, 2> views{source, target};
+  parallelForEach(2, [&](size_t k) { *frames[k] = loadFrame(scan, size_t(views[k])); }, [](int, int) {});
   if (background == PairBackground::RemoveStatic) preprocessFixedCamera(scan, source_frame, target_frame, source, target, p, out);
   else preprocessEach(scan, source_frame, target_frame, p, out);
   const auto& fs = scan.frames[size_t(source)];

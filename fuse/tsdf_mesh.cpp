@@ -95,7 +95,7 @@ void emitTetrahedron(const Cube& c, const int* t, TriangleMesh& mesh) {
 
 // Quantised vertex position -> welded vertex: open addressing with linear probing in a
 // power-of-two table kept at most half full, instead of std::unordered_map's node per vertex; with
-// the mesh's arrays reserved, welding a 24-view sugarcane's mesh (3.0 M vertices emitted, 1.0 M
+// the mesh's arrays reserved, welding a 24-view sugarcane's mesh (3.0 M vertices emitted, 0.57 M
 // welded) 0.35 -> 0.27 s, the mesh byte for byte the same. (Merging each block's vertices first,
 // in parallel, then across blocks: 0.28 s — the cross-block table's cache misses stay.)
 class WeldIndex {
