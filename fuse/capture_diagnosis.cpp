@@ -4,8 +4,9 @@
 #include <cmath>
 #include <cstdio>
 
-#include "fuse/reconstruction.hpp"
 #include "capture/median.hpp"
+#include "fuse/reconstruction.hpp"
+#include "register/alignment_quality.hpp"
 
 namespace plantrec {
 
@@ -77,6 +78,36 @@ std::string disagreementText(const ViewDisagreement& x) {
   return buf;
 }
 
+// The angle between neighbouring views, from their pairs: those that registered (usable
+// verdicts) tell it; where none did, the best guesses of the others whose turn was not free —
+// but only where they are more than the free ones. One failed pair among free ones is no angle
+// of the capture: a daylight-greenhouse pepper 30° apart, 10 of 11 pairs free, the one failed
+// at 131° made it "about 147° apart: too far" instead of the round pot's advice.
+struct NeighbourAngles {
+  struct Figures {
+    std::vector<double> angles, overlaps;
+  };
+  Figures usable, guessed;
+  int pairs = 0, turn_free = 0;
+
+  void add(const ReconstructionEdge& e) {
+    ++pairs;
+    if (e.pairwise.hasDoubt(VerdictReason::TurnUnconstrained)) {
+      ++turn_free;
+      return;
+    }
+    Figures& f = usableVerdict(e.pairwise) ? usable : guessed;
+    f.angles.push_back(Eigen::AngleAxisd(e.edge.T_target_source.rotation()).angle() * 180 / M_PI);
+    f.overlaps.push_back(e.pairwise.overlap);
+  }
+  // The figures the angle is taken from; null when no pair tells it.
+  const Figures* telling() const {
+    if (!usable.angles.empty()) return &usable;
+    if (int(guessed.angles.size()) > turn_free) return &guessed;
+    return nullptr;
+  }
+};
+
 }  // namespace
 
 CaptureDiagnosis diagnoseCapture(const Reconstruction& rec, int mesh_min_views, const CaptureAdviceOptions& o) {
@@ -90,19 +121,11 @@ CaptureDiagnosis diagnoseCapture(const Reconstruction& rec, int mesh_min_views, 
   }
   // A pair whose turn about the vertical was free (a round pot) says nothing about the angle
   // between its views: its estimate may be any turn (a bare-floor pepper's came out 180°).
-  std::vector<double> angles, overlaps;
-  int neighbour_pairs = 0, turn_free = 0;
+  NeighbourAngles a;
   for (int i = 1; i < int(rec.registered.size()); ++i)
-    if (const ReconstructionEdge* e = neighbourPair(rec, i)) {
-      ++neighbour_pairs;
-      if (e->pairwise.hasDoubt(VerdictReason::TurnUnconstrained)) {
-        ++turn_free;
-        continue;
-      }
-      angles.push_back(Eigen::AngleAxisd(e->edge.T_target_source.rotation()).angle() * 180 / M_PI);
-      overlaps.push_back(e->pairwise.overlap);
-    }
-  if (!angles.empty()) d.neighbour_angle_deg = median(angles), d.neighbour_overlap = median(overlaps);
+    if (const ReconstructionEdge* e = neighbourPair(rec, i)) a.add(*e);
+  const int neighbour_pairs = a.pairs, turn_free = a.turn_free;
+  if (const NeighbourAngles::Figures* f = a.telling()) d.neighbour_angle_deg = median(f->angles), d.neighbour_overlap = median(f->overlaps);
   const double seen_once = rec.coverage.seenOnceShare();
 
   char buf[400];

@@ -19,9 +19,10 @@ struct DroppedView {
 
 struct CaptureDiagnosis {
   std::vector<DroppedView> dropped;
-  // Between neighbouring views in frame order: the rotation of their registration (kept or
-  // rejected; a rejected one is the best guess there was; not a pair whose turn about the
-  // vertical was free). Medians; empty without such pairs.
+  // Between neighbouring views in frame order: the rotation of their registration — of those
+  // that registered (usable verdicts); where none did, the best guesses of the others, if they
+  // outnumber the pairs whose turn about the vertical was free (those tell no angle). Medians;
+  // empty where no pair tells the angle.
   std::optional<double> neighbour_angle_deg, neighbour_overlap;
   std::vector<std::string> advice;
 };

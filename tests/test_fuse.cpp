@@ -1152,6 +1152,47 @@ TEST(CaptureDiagnosis, PairsWhoseTurnWasFreeGiveNoAngleButAdviceOnTheRoundPot) {
   EXPECT_NE(d.advice[0].find("too far to register"), std::string::npos) << d.advice[0];
 }
 
+// Neighbouring odometry pairs i -> i - 1 of `turns` (deg about y), each with `verdict` and `doubts`.
+Reconstruction ringOfPairs(const std::vector<double>& turns, const std::vector<Verdict>& verdicts,
+                           const std::vector<std::vector<VerdictReason>>& doubts) {
+  Reconstruction rec;
+  rec.registered.assign(turns.size() + 1, false);
+  rec.registered[0] = true;
+  for (int v = 0; v <= int(turns.size()); ++v) rec.components.push_back({v});
+  for (size_t i = 0; i < turns.size(); ++i) {
+    ReconstructionEdge e;
+    e.edge.source = int(i) + 1, e.edge.target = int(i);
+    e.edge.T_target_source = Eigen::Isometry3d(Eigen::AngleAxisd(turns[i] * M_PI / 180, Eigen::Vector3d::UnitY()));
+    e.pairwise.verdict = verdicts[i];
+    e.pairwise.doubts = doubts[i];
+    rec.rejected.push_back(e);
+  }
+  return rec;
+}
+
+TEST(CaptureDiagnosis, OneFailedGuessAmongFreeTurnsIsNoAngleAndRegisteredPairsTellItFirst) {
+  // A daylight-greenhouse pepper 30° apart: 10 of 11 neighbouring pairs fit its pot turned
+  // freely, the one failed pair's guess is 131°. Taken for the angle, it advised "too far apart".
+  const std::vector<VerdictReason> free_turn{VerdictReason::TurnUnconstrained};
+  std::vector<double> turns(11, 27.0);
+  std::vector<Verdict> verdicts(11, Verdict::Uncertain);
+  std::vector<std::vector<VerdictReason>> doubts(11, free_turn);
+  turns[5] = 131, verdicts[5] = Verdict::Failed, doubts[5] = {};
+  CaptureDiagnosis d = diagnoseCapture(ringOfPairs(turns, verdicts, doubts), 2);
+  EXPECT_FALSE(d.neighbour_angle_deg);
+  ASSERT_FALSE(d.advice.empty());
+  EXPECT_NE(d.advice[0].find("10 of 11 neighbouring pairs fit as well turned"), std::string::npos) << d.advice[0];
+  // Four views 90° apart whose pairs all failed: their guesses are the angle there is.
+  d = diagnoseCapture(ringOfPairs({90, 88, 200}, std::vector<Verdict>(3, Verdict::Failed), {{}, {}, {}}), 2);
+  ASSERT_TRUE(d.neighbour_angle_deg);
+  EXPECT_NEAR(*d.neighbour_angle_deg, 90, 1e-6);
+  EXPECT_NE(d.advice[0].find("too far to register"), std::string::npos) << d.advice[0];
+  // Registered pairs 30° apart beside failed guesses far off: the registered ones tell the angle.
+  d = diagnoseCapture(ringOfPairs({30, 150, 160, 31}, {Verdict::Ok, Verdict::Failed, Verdict::Failed, Verdict::Ok}, {{}, {}, {}, {}}), 2);
+  ASSERT_TRUE(d.neighbour_angle_deg);
+  EXPECT_NEAR(*d.neighbour_angle_deg, 30.5, 1e-6);  // the median of 30 and 31 (with the guesses: 90.5)
+}
+
 // The capture benchmark's scan: a daylight greenhouse ring of `views` at 0.85 m, 1.3 m from
 // sugarcane plant `seed` (the sensor seeded alike), written into `dir`.
 Scan daylightGreenhouseRing(const fs::path& dir, uint64_t seed, int views) {
