@@ -13,8 +13,12 @@ constexpr float kFirstCell = 0.01f;
 // The size is set so that a cell holds about k / kPointsPerCellShare points (measured: 1.5, 2,
 // 3, 4, 6 on a clean and a daylight view, k = 50, and a fused cloud, k = 20; 3 the fastest).
 constexpr double kPointsPerCellShare = 3;
-// Shells searched cell by cell; a query whose k-th neighbour lies farther (an outlier) scans the
-// occupied cells instead (visitFarCells).
+// Shells searched cell by cell with their gaps tabled (Gaps); beyond, shells go on cell by cell
+// while the cube they span holds fewer cells than the grid has occupied ones — past that, a
+// query whose k-th neighbour lies farther still (an outlier) scans the occupied cells instead
+// (visitFarCells). Scanning them at once past the tabled shells made a sparse region's every
+// query a scan of the whole grid: a daylight-greenhouse view preprocessed with its floor and
+// the hall within range (--keep-plane) took 0.48 s, most of it there.
 constexpr int kNearShells = 3;
 // Distances compared against a bound computed in float are trusted only this far inside it.
 constexpr float kBelowBound = 1 - 1e-4f;
@@ -75,6 +79,19 @@ struct NeighbourGrid::Gaps {
   float operator()(int a, int d) const { return g[a][size_t(R + d)]; }
 };
 
+// The same gaps for any shell, computed when asked (the shells past the tabled ones).
+struct NeighbourGrid::FarGaps {
+  Eigen::Vector3f f;  // the query's place in its cell, in [0, 1) along each axis
+  float cell;
+  FarGaps(const Eigen::Vector3f& q, const Eigen::Vector3i& c, float cell_size, float inv) : cell(cell_size) {
+    for (int a = 0; a < 3; ++a) f[a] = q[a] * inv - float(c[a]);
+  }
+  float operator()(int a, int d) const {
+    const float gap = d > 0 ? (float(d) - f[a]) * cell : d < 0 ? (float(-d) - 1 + f[a]) * cell : 0.f;
+    return std::max(gap, 0.f) * std::max(gap, 0.f);
+  }
+};
+
 void NeighbourGrid::kNearestSquaredDistances(size_t i, int k, std::vector<float>& d2) const {
   d2.clear();
   const size_t want = std::min(size_t(std::max(k, 0)), points_.size());
@@ -83,19 +100,28 @@ void NeighbourGrid::kNearestSquaredDistances(size_t i, int k, std::vector<float>
   const Eigen::Vector3i c = cells_.voxelOf(q);
   const Gaps gaps(q, c, cell_, cells_.inv);
   float kth = std::numeric_limits<float>::infinity();  // the k-th distance so far
-  for (int R = 0; R <= kNearShells; ++R) {
-    // Shell R holds no point nearer than its nearest box: R − 1 + f cells along one axis.
-    const float nearest_box = std::min({gaps(0, -R), gaps(0, R), gaps(1, -R), gaps(1, R), gaps(2, -R), gaps(2, R)});
-    if (d2.size() == want && kth < kBelowBound * nearest_box) return std::sort(d2.begin(), d2.end());
-    visitShell(q, c, R, gaps, kth, d2);
+  // Shell R holds no point nearer than its nearest box: R − 1 + f cells along one axis. Returns
+  // whether the k found so far are the k nearest.
+  auto searchShell = [&](int R, const auto& g) {
+    const float nearest_box = std::min({g(0, -R), g(0, R), g(1, -R), g(1, R), g(2, -R), g(2, R)});
+    if (d2.size() == want && kth < kBelowBound * nearest_box) return true;
+    visitShell(q, c, R, g, kth, d2);
     if (keepSmallest(d2, want)) kth = d2.back();
-  }
-  visitFarCells(q, c, kNearShells + 1, want, d2);
+    return false;
+  };
+  int R = 0;
+  for (; R <= kNearShells; ++R)
+    if (searchShell(R, gaps)) return std::sort(d2.begin(), d2.end());
+  const FarGaps far_gaps(q, c, cell_, cells_.inv);
+  for (; double(2 * R + 1) * (2 * R + 1) * (2 * R + 1) < double(cells_.size()); ++R)
+    if (searchShell(R, far_gaps)) return std::sort(d2.begin(), d2.end());
+  visitFarCells(q, c, R, want, d2);
   std::sort(d2.begin(), d2.end());
 }
 
 // The cells of shell R (max(|dx|, |dy|, |dz|) = R) whose boxes are nearer than `kth`.
-void NeighbourGrid::visitShell(const Eigen::Vector3f& q, const Eigen::Vector3i& c, int R, const Gaps& gaps, float kth,
+template <typename GapsOf>
+void NeighbourGrid::visitShell(const Eigen::Vector3f& q, const Eigen::Vector3i& c, int R, const GapsOf& gaps, float kth,
                                std::vector<float>& d2) const {
   const float reach = kth / kBelowBound;
   auto visitAt = [&](int dx, int dy, int dz, float box2) {

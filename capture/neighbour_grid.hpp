@@ -27,7 +27,9 @@ class NeighbourGrid {
 
  private:
   struct Gaps;
-  void visitShell(const Eigen::Vector3f& q, const Eigen::Vector3i& c, int R, const Gaps& gaps, float kth,
+  struct FarGaps;
+  template <typename GapsOf>
+  void visitShell(const Eigen::Vector3f& q, const Eigen::Vector3i& c, int R, const GapsOf& gaps, float kth,
                   std::vector<float>& d2) const;
   // The squared distance from q to the box of the cell at voxel v.
   float boxDistance2(const Eigen::Vector3f& q, const Eigen::Vector3i& v) const;

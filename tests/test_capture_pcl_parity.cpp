@@ -60,6 +60,22 @@ TEST(StatisticalOutliers, KeepsWhatPclKeepsOnAnyNumberOfThreads) {
   omp_set_num_threads(omp_get_num_procs());
 }
 
+// A room's view kept whole (--keep-plane): a dense plant-sized sheet on a floor of a few metres
+// whose points lie centimetres apart, so that most of the floor's queries find their k nearest
+// many grid cells away (the grid is sized for the sheet's density).
+TEST(StatisticalOutliers, KeepsWhatPclKeepsWhereMostPointsAreSparse) {
+  PointCloud c = sprayedSheet(3);
+  std::mt19937 rng(4);
+  std::uniform_real_distribution<float> jitter(-0.004f, 0.004f);
+  for (int i = 0; i < 80; ++i)
+    for (int j = 0; j < 60; ++j) c.points.emplace_back(-1.5f + 0.04f * float(i) + jitter(rng), 0.5f + jitter(rng), 0.2f + 0.05f * float(j) + jitter(rng));
+  for (const auto& [k, alpha] : {std::pair{50, 1.0}, std::pair{20, 2.0}}) {
+    const std::vector<Eigen::Vector3f> expected = pclStatisticalOutlierRemoval(c, k, alpha);
+    ASSERT_LT(expected.size(), c.size()) << "some points are outliers";
+    EXPECT_EQ(removeStatisticalOutliers(c, k, alpha).points, expected) << "k " << k;
+  }
+}
+
 // A real range scan (the Stanford bunny: 40k points, half-millimetre spacing, real scanner
 // noise), not a cloud built for the test.
 TEST(StatisticalOutliers, KeepsWhatPclKeepsOnARealRangeScan) {
