@@ -153,8 +153,10 @@ void printReconstructionSummary(const std::string& folder, const Scan& scan, con
   for (const auto& t : rec.times) std::printf(" %s %.2f;", t.stage.c_str(), t.seconds);
   std::printf(" then %s%.2f s", ev ? "evaluation + writing " : "writing ",
               total_s - reconstruction_s);
-  std::printf("\n  model          %zu cloud points, %zu mesh triangles; %.0f %% of the surface seen by one view only\n",
-              rec.cloud.size(), rec.mesh.triangles.size(), 100 * rec.coverage.seenOnceShare());
+  std::printf("\n  model          %zu cloud points, %zu mesh triangles; %.0f %% of the surface seen by one view only", rec.cloud.size(),
+              rec.mesh.triangles.size(), 100 * rec.coverage.seenOnceShare());
+  if (rec.green_share) std::printf("; %.0f %% of the points plant-green (excess green)", 100 * *rec.green_share);
+  std::printf("\n");
   for (const auto& w : rec.warnings) std::printf("  warning        %s\n", w.c_str());
   for (const auto& w : rec.diagnosis.advice) std::printf("  advice         %s\n", w.c_str());
   if (ev) printEvaluation(*ev);

@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
+#include "capture/excess_green.hpp"
 #include "capture/input_error.hpp"
 #include "capture/parallel_for.hpp"
 #include "fuse/loop_closures.hpp"
@@ -285,6 +287,26 @@ void placeViews(const std::vector<Eigen::Isometry3d>& T, const PreparedScan& ps,
     rec.warnings.push_back("multiview refinement: " + std::to_string(not_applied) + " corrections larger than a refinement were not applied");
 }
 
+
+// A plant with its pot is a quarter to two thirds green (excess green, capture/excess_green.hpp;
+// measured on simulated daylight-greenhouse models: a pepper with its terracotta pot 29 %, a
+// sugarcane 59 %); a model with almost no green point holds something else than the plant —
+// another object at the views' focus, or the room (the same greenhouse scan fused with its floor
+// and hall: 1.5 %). Models that keep the room on purpose (floor_in_model, no isolation) are not
+// warned about.
+constexpr double kMinPlantModelGreenShare = 0.05;
+
+void checkGreenness(const ReconstructionOptions& o, Reconstruction& rec) {
+  rec.green_share = greenShare(rec.cloud);
+  if (!rec.green_share || *rec.green_share >= kMinPlantModelGreenShare) return;
+  if (o.floor_in_model || !o.preprocessing.isolate_plant) return;
+  char buf[300];
+  std::snprintf(buf, sizeof buf,
+                "the model is barely green (%.1f %% of its coloured points; a plant with its pot: 25-60 %%): it may hold "
+                "something else than the plant — look at it, and give --crop where the isolation kept the wrong object",
+                100 * *rec.green_share);
+  rec.warnings.push_back(buf);
+}
 }  // namespace
 
 int rejectEdges(Reconstruction& rec, const std::function<bool(size_t)>& pick, const std::function<void(ReconstructionEdge&)>& mark) {
@@ -384,6 +406,7 @@ Reconstruction reconstructScan(const Scan& scan, const ReconstructionOptions& o,
     const size_t first = rec.components.empty() || rec.components[0].empty() ? 0 : size_t(rec.components[0][0]);
     rec.crop = cropModel(*o.crop, rec.T_world_cam[first], rec.cloud, rec.mesh);
   }
+  checkGreenness(o, rec);
   rec.diagnosis = diagnoseCapture(rec, o.mesh_min_views);
   return rec;
 }

@@ -166,6 +166,9 @@ struct Reconstruction {
   PlantIsolationResult isolation;  // what the world-space isolation kept (per-view masks cleared)
   ModelCropResult crop;            // what ReconstructionOptions::crop kept
   SurfaceCoverage coverage;  // of the fused surface by the registered views
+  // The share of the fused cloud's coloured points that are plant-green (excess green,
+  // capture/excess_green.hpp); empty without colour.
+  std::optional<double> green_share;
   CaptureDiagnosis diagnosis;  // views left out and why, neighbours' separation, advice
   std::optional<CeilingModel> ceiling;  // when reconstructScan was given ceiling poses
   std::vector<StageTime> times;

@@ -111,6 +111,7 @@ nlohmann::json reconstructionReport(const Reconstruction& rec, const Scan& scan)
   j["rejected_pairs"] = edgesJson(rec.rejected, EdgeList::Rejected);
   j["warnings"] = rec.warnings;
   j["cloud_points"] = rec.cloud.size();
+  if (rec.green_share) j["green_share"] = *rec.green_share;
   j["mesh_triangles"] = rec.mesh.triangles.size();
   return j;
 }

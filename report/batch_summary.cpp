@@ -69,6 +69,7 @@ struct Column {
 const Column kColumns[] = {
     {"views", "views", 0, [](const Row& r) { return numberAt(r.report, {"views"}); }},
     {"registered_views", "registered", 0, [](const Row& r) { return r.report.is_object() ? double(registeredViewCount(r.report)) : NAN; }},
+    {"green_share", "plant-green share", 2, [](const Row& r) { return numberAt(r.report, {"green_share"}); }},
     {"neighbour_angle_deg", "neighbours, &deg; apart", 0, [](const Row& r) { return numberAt(r.report, {"neighbours", "angle_deg"}); }},
     {"ate_mm", "ATE, mm", 2, [](const Row& r) { return numberAt(r.report, {"evaluation", "trajectory", "ate_rmse_mm"}); }},
     {"worst_view_deg", "worst view, &deg;", 3, [](const Row& r) { return numberAt(r.report, {"evaluation", "trajectory", "max_rotation_error_deg"}); }},

@@ -10,6 +10,7 @@
 
 #include "capture/allocator_tuning.hpp"
 #include "capture/depth_smoothing.hpp"
+#include "capture/excess_green.hpp"
 #include "capture/plant_axis.hpp"
 #include "capture/preprocess.hpp"
 #include "capture/triangle_mesh.hpp"
@@ -497,4 +498,22 @@ TEST(PlantAxis, NoAxisFromTooFewPoints) {
   PointCloud few;
   for (int k = 0; k < 10; ++k) few.points.emplace_back(0.0f, 0.5f, 1.0f + 0.01f * float(k));
   EXPECT_FALSE(plantAxisPoint(few, Eigen::Vector4d(0, -1, 0, 0.6)));
+}
+
+TEST(ExcessGreen, TellsLeavesFromPotSoilGreyAndClothingAndCountsOnlyColouredPoints) {
+  EXPECT_NEAR(excessGreen({40, 120, 30}), (240.0 - 70) / 190, 1e-12);  // a leaf in shade
+  EXPECT_NEAR(excessGreen({128, 128, 128}), 0, 1e-12);
+  EXPECT_LT(excessGreen({115, 46, 20}), 0);  // terracotta
+  EXPECT_LT(excessGreen({15, 10, 6}), 0);    // soil
+  EXPECT_LT(excessGreen({51, 64, 102}), 0);  // blue clothing
+  EXPECT_EQ(excessGreen({0, 0, 0}), 0);
+  PointCloud c;
+  for (int i = 0; i < 10; ++i) c.points.emplace_back(float(i), 0.f, 1.f);
+  EXPECT_FALSE(greenShare(c)) << "no colours";
+  c.colors.assign(10, Rgb{0, 0, 0});
+  EXPECT_FALSE(greenShare(c)) << "none coloured";
+  c.colors[0] = c.colors[1] = c.colors[2] = {40, 120, 30};
+  c.colors[3] = {115, 46, 20};
+  ASSERT_TRUE(greenShare(c));
+  EXPECT_NEAR(*greenShare(c), 0.75, 1e-12) << "3 of the 4 coloured points; the black ones are not counted";
 }

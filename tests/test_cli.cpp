@@ -302,6 +302,25 @@ TEST(Cli, TheCropBoxKeepsOnlyTheModelInsideItAndTheReportSaysHowMuch) {
   EXPECT_FALSE(fs::exists(dir / "o2" / "report.json"));
 }
 
+TEST(Cli, TheReportSaysHowGreenTheModelIsAndWarnsWhenItIsBarelyGreen) {
+  test::TempDir dir("cli-green");
+  ASSERT_EQ(test::runPlantrec("simulate --views 4 --rings 0.8 -o '" + (dir / "s").string() + "'").exit_code, 0);
+  auto green = [&](const char* out) {
+    return nlohmann::json::parse(readFileBytes(dir / out / "report.json")).at("green_share").get<double>();
+  };
+  auto r = test::runPlantrec("reconstruct '" + (dir / "s").string() + "' -o '" + (dir / "o").string() + "' --no-ceiling");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("plant-green (excess green)"), std::string::npos) << r.output;
+  EXPECT_GT(green("o"), 0.25) << "a sugarcane with its pot";
+  EXPECT_EQ(r.output.find("barely green"), std::string::npos) << r.output;
+  // Cropped to the terracotta pot below its rim, the model holds no plant, and the report says so.
+  r = test::runPlantrec("reconstruct '" + (dir / "s").string() + "' -o '" + (dir / "pot").string() +
+                        "' --no-ceiling --crop -0.5,-0.5,0,0.5,0.5,0.18");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_LT(green("pot"), 0.05);
+  EXPECT_NE(r.output.find("warning        the model is barely green"), std::string::npos) << r.output;
+}
+
 TEST(Cli, AFailedReconstructionListsExactlyTheFilesItWrote) {
   // A potted pepper, 4 views 90 degrees apart in a daylight greenhouse, its depth not smoothed:
   // its views are left out (the pot's turn is free; measured, 1 of 4 registered: no model, exit
