@@ -52,7 +52,10 @@ std::string headline(const json& r) {
     << "<b data-key=\"registered_views\">" << registered << "</b> of <b data-key=\"views\">" << views << "</b> views registered ("
     << html::escape(r.value("layout", "")) << (r.value("turntable_detected", false) ? ", turntable" : "") << "); model: "
     << "<span data-key=\"cloud_points\">" << r.value("cloud_points", 0) << "</span> cloud points, "
-    << "<span data-key=\"mesh_triangles\">" << r.value("mesh_triangles", 0) << "</span> mesh triangles. Frame: "
+    << "<span data-key=\"mesh_triangles\">" << r.value("mesh_triangles", 0) << "</span> mesh triangles";
+  if (r.contains("green_share") && r["green_share"].is_number())
+    s << ", <span data-key=\"green_share\">" << html::number(100 * r["green_share"].get<double>(), 0) << "</span> % of its points plant-green";
+  s << ". Frame: "
     << html::escape(member(r, "frame").value("description", "")) << ".</p>\n";
   for (const auto& w : r.value("warnings", json::array())) s << "<p class=\"warn\">warning: " << html::escape(w.get<std::string>()) << "</p>\n";
   for (const auto& a : r.value("advice", json::array())) s << "<p>advice: " << html::escape(a.get<std::string>()) << "</p>\n";

@@ -115,6 +115,8 @@ def check_reconstruction(folder, chrome, failures):
     registered = report["views"] - len(report["unregistered_views"])
     expect = {"views": str(report["views"]), "registered_views": str(registered),
               "cloud_points": str(report["cloud_points"]), "mesh_triangles": str(report["mesh_triangles"])}
+    if "green_share" in report:
+        expect["green_share"] = "%.0f" % (100 * report["green_share"])
     if "evaluation" in report:
         expect["ate_rmse_mm"] = "%.2f" % report["evaluation"]["trajectory"]["ate_rmse_mm"]
     traits_file = os.path.join(folder, "traits.json")
