@@ -10,8 +10,9 @@
 
 namespace plantrec {
 
-// A point is plant-green above this excess green: the simulator's leaves (0.3–0.6) against its
-// pot, soil and greenhouse hall (below 0); the value segmentation thresholds commonly take.
+// A point is plant-green above this excess green: a fixed line between the simulator's leaves
+// (0.3–0.6) and its pot, soil and greenhouse hall (below 0). Segmentation in the literature
+// picks one per image (Otsu's method); a model's share only needs the two apart.
 constexpr double kPlantExcessGreen = 0.1;
 
 double excessGreen(const Rgb& c);  // 0 for black

@@ -303,7 +303,7 @@ void checkGreenness(const ReconstructionOptions& o, Reconstruction& rec) {
   char buf[300];
   std::snprintf(buf, sizeof buf,
                 "the model is barely green (%.1f %% of its coloured points; a plant with its pot: 25-60 %%): it may hold "
-                "something else than the plant — look at it, and give --crop where the isolation kept the wrong object",
+                "something else than the plant: look at it, and give --crop where the isolation kept the wrong object",
                 100 * *rec.green_share);
   rec.warnings.push_back(buf);
 }
