@@ -17,8 +17,8 @@ constexpr double kPointsPerCellShare = 3;
 // while the cube they span holds fewer cells than the grid has occupied ones — past that, a
 // query whose k-th neighbour lies farther still (an outlier) scans the occupied cells instead
 // (visitFarCells). Scanning them at once past the tabled shells made a sparse region's every
-// query a scan of the whole grid: a daylight-greenhouse view preprocessed with its floor and
-// the hall within range (--keep-plane) took 0.48 s, most of it there.
+// query a scan of the whole grid: 12 daylight-greenhouse views preprocessed with their floor and
+// the hall within range (--keep-plane), load + preprocess 5.85 -> 4.88 s.
 constexpr int kNearShells = 3;
 // Distances compared against a bound computed in float are trusted only this far inside it.
 constexpr float kBelowBound = 1 - 1e-4f;

@@ -78,9 +78,11 @@ std::string disagreementText(const ViewDisagreement& x) {
   return buf;
 }
 
-// The angle between neighbouring views, from their pairs: those that registered (usable
-// verdicts) tell it; where none did, the best guesses of the others whose turn was not free —
-// but only where they are more than the free ones. One failed pair among free ones is no angle
+// The angle between neighbouring views, from their pairs. A pair whose turn about the vertical
+// was free (a round pot) says nothing of it: its estimate may be any turn (a bare-floor pepper's
+// came out 180°). Those that registered (usable verdicts) tell it; where none did, the best
+// guesses of the others whose turn was not free — but only where they are more than the free
+// ones. One failed pair among free ones is no angle
 // of the capture: a daylight-greenhouse pepper 30° apart, 10 of 11 pairs free, the one failed
 // at 131° made it "about 147° apart: too far" instead of the round pot's advice.
 struct NeighbourAngles {
@@ -119,12 +121,9 @@ CaptureDiagnosis diagnoseCapture(const Reconstruction& rec, int mesh_min_views, 
       d.dropped.push_back({v, int(g), it == rec.disagreeing.end() ? why : disagreementText(*it)});
     }
   }
-  // A pair whose turn about the vertical was free (a round pot) says nothing about the angle
-  // between its views: its estimate may be any turn (a bare-floor pepper's came out 180°).
   NeighbourAngles a;
   for (int i = 1; i < int(rec.registered.size()); ++i)
     if (const ReconstructionEdge* e = neighbourPair(rec, i)) a.add(*e);
-  const int neighbour_pairs = a.pairs, turn_free = a.turn_free;
   if (const NeighbourAngles::Figures* f = a.telling()) d.neighbour_angle_deg = median(f->angles), d.neighbour_overlap = median(f->overlaps);
   const double seen_once = rec.coverage.seenOnceShare();
 
@@ -136,12 +135,12 @@ CaptureDiagnosis diagnoseCapture(const Reconstruction& rec, int mesh_min_views, 
                   *d.neighbour_angle_deg,
                   int(std::ceil(360.0 / o.max_neighbour_angle_deg)), o.max_neighbour_angle_deg);
     d.advice.push_back(buf);
-  } else if (!d.dropped.empty() && 2 * turn_free >= neighbour_pairs && turn_free > 0) {
+  } else if (!d.dropped.empty() && 2 * a.turn_free >= a.pairs && a.turn_free > 0) {
     std::snprintf(buf, sizeof buf,
                   "%d of %d neighbouring pairs fit as well turned about the plant's vertical as not (a round pot, smooth "
                   "leaves): put something that is not round on the floor beside the pot (a box, a labelled stick) so that "
                   "the turn shows, or scan on a turntable (README: Scanning a plant)",
-                  turn_free, neighbour_pairs);
+                  a.turn_free, a.pairs);
     d.advice.push_back(buf);
   } else if (!d.dropped.empty()) {
     d.advice.push_back("views failed although their neighbours are close: did the plant move, or is it far (> 1.5 m) or in "

@@ -287,7 +287,6 @@ void placeViews(const std::vector<Eigen::Isometry3d>& T, const PreparedScan& ps,
     rec.warnings.push_back("multiview refinement: " + std::to_string(not_applied) + " corrections larger than a refinement were not applied");
 }
 
-
 // A plant with its pot is a quarter to two thirds green (excess green, capture/excess_green.hpp;
 // measured on simulated daylight-greenhouse models: a pepper with its terracotta pot 29 %, a
 // sugarcane 59 %); a model with almost no green point holds something else than the plant —
@@ -307,6 +306,7 @@ void checkGreenness(const ReconstructionOptions& o, Reconstruction& rec) {
                 100 * *rec.green_share);
   rec.warnings.push_back(buf);
 }
+
 }  // namespace
 
 int rejectEdges(Reconstruction& rec, const std::function<bool(size_t)>& pick, const std::function<void(ReconstructionEdge&)>& mark) {

@@ -98,6 +98,9 @@ void emitTetrahedron(const Cube& c, const int* t, TriangleMesh& mesh) {
 // the mesh's arrays reserved, welding a 24-view sugarcane's mesh (3.0 M vertices emitted, 0.57 M
 // welded) 0.35 -> 0.27 s, the mesh byte for byte the same. (Merging each block's vertices first,
 // in parallel, then across blocks: 0.28 s — the cross-block table's cache misses stay.)
+// capture/flat_hash_index.hpp's FlatHashIndex is the same table on packed keys, but its 21 bits
+// per axis hold ±1 m at this micrometre quantum, less than a scene spans: here the key is the
+// three ints.
 class WeldIndex {
  public:
   explicit WeldIndex(size_t expected) {
