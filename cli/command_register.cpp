@@ -133,7 +133,7 @@ void printResult(const RegisterArgs& a, const PreparedPair& pair, const Registra
                 axis->point.x(), axis->point.y(), axis->point.z(), axis->radius, axis->support, 1e3 * axis->rms);
   else if (a.static_background)
     std::printf("turntable     no axis found in the static points (no pot rim or disc edge seen)\n");
-  if (r.free_space_violation >= 0) std::printf("free space    %.3f of the moved source seen through by the target camera\n", r.free_space_violation);
+  if (r.free_space_violation >= 0) std::printf("free space    %.3f of the moved source seen through by the target camera (of what it does not see edge-on)\n", r.free_space_violation);
   if (r.turn_sharpness)
     std::printf("turn          %.2f of the inliers lost under a %.0f deg turn about the vertical\n", *r.turn_sharpness,
                 QualityOptions{}.turn_probe_deg);

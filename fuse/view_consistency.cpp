@@ -9,21 +9,24 @@
 namespace plantrec {
 namespace {
 
-std::vector<Eigen::Vector3f> evenSample(const PointCloud& c, size_t count) {
-  std::vector<Eigen::Vector3f> out;
+// Points (and normals, where the cloud has them) evenly spread over the cloud.
+PointCloud evenSample(const PointCloud& c, size_t count) {
+  std::vector<size_t> picked;
   const size_t step = std::max<size_t>(1, c.size() / std::max<size_t>(1, count));
-  for (size_t k = 0; k < c.size(); k += step) out.push_back(c.points[k]);
-  return out;
+  for (size_t k = 0; k < c.size(); k += step) picked.push_back(k);
+  return c.select(picked);
 }
 
 // The share of view i's sample, moved into view j's camera, that j saw through (-1: no pixel of j
 // says anything).
-double seenThrough(const std::vector<Eigen::Vector3f>& sample_i, const Eigen::Isometry3d& T_j_i, const FreeSpaceTest& test_j) {
+double seenThrough(const PointCloud& sample_i, const Eigen::Isometry3d& T_j_i, const FreeSpaceTest& test_j) {
   const Eigen::Isometry3f T = T_j_i.cast<float>();
-  std::vector<Eigen::Vector3f> moved;
+  std::vector<Eigen::Vector3f> moved, normals;
   moved.reserve(sample_i.size());
-  for (const auto& p : sample_i) moved.push_back(T * p);
-  return test_j.violation(moved);
+  for (const auto& p : sample_i.points) moved.push_back(T * p);
+  if (sample_i.hasNormals())
+    for (const auto& n : sample_i.normals) normals.push_back(T.linear() * n);
+  return test_j.violation(moved, normals);
 }
 
 }  // namespace
@@ -32,7 +35,7 @@ std::vector<ViewDisagreement> disagreeingViews(const std::vector<const PointClou
                                                const std::vector<Eigen::Isometry3d>& T, const std::vector<bool>& registered,
                                                const ViewConsistencyOptions& o) {
   const size_t n = clouds.size();
-  std::vector<std::vector<Eigen::Vector3f>> sample(n);
+  std::vector<PointCloud> sample(n);
   std::vector<std::unique_ptr<FreeSpaceTest>> test(n);
   for (size_t i = 0; i < n; ++i)
     if (registered[i] && clouds[i] && !clouds[i]->empty() && i < views.size() && !views[i].depth.empty()) {

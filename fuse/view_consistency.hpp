@@ -22,7 +22,9 @@ struct ViewConsistencyOptions {
   // simulated daylight rings (pepper, sugarcane, maize; pairs 30–50° apart) at refined poses
   // within 0.3° / 5 mm of the truth: 0.01–0.124 (thin sugarcane leaves in daylight noise the
   // most; QualityOptions::ok_free_space, 0.12, would leave such views out); a pepper view placed
-  // 3.4° / 65 mm off by a pot-dominated pair: 0.20 and 0.22 with its two neighbours.
+  // 3.4° / 65 mm off by a pot-dominated pair: 0.20 and 0.22 with its two neighbours. (Measured
+  // before the test left out what the other camera sees edge-on, which lowers the right views'
+  // figures most: kEdgeOnIncidenceDeg.)
   double max_free_space = 0.15;
   double free_space_margin = QualityOptions{}.free_space_margin;  // m
   size_t sample_points = 2000;  // of each view, evenly spread over its cloud

@@ -58,10 +58,14 @@ FreeSpaceTest::FreeSpaceTest(const TargetView& view, double margin) : view_(view
   nearest_depth_.setTo(0, nearest_depth_ == UINT16_MAX);
 }
 
-double FreeSpaceTest::violation(const std::vector<Eigen::Vector3f>& pts) const {
+double FreeSpaceTest::violation(const std::vector<Eigen::Vector3f>& pts, const std::vector<Eigen::Vector3f>& normals) const {
   const CameraIntrinsics& K = view_.intrinsics;
+  const bool facing = normals.size() == pts.size();
+  const float min_cos = float(std::cos(kEdgeOnIncidenceDeg * M_PI / 180));
   size_t seen = 0, violated = 0;
-  for (const auto& p : pts) {
+  for (size_t i = 0; i < pts.size(); ++i) {
+    const Eigen::Vector3f& p = pts[i];
+    if (facing && std::abs(normals[i].dot(p)) < min_cos * p.norm()) continue;  // seen edge-on: cos θ = |n·p| / |p|
     const auto uv = K.project(p.cast<double>());
     if (!uv || !K.inImage(*uv)) continue;
     const int u = int(std::lround(uv->x())), v = int(std::lround(uv->y()));
@@ -115,6 +119,15 @@ double targetShareNear(const std::vector<Eigen::Vector3f>& moved_source, const P
   return double(n) / double(target.size());
 }
 
+// The source's normals turned by T (empty without normals).
+std::vector<Eigen::Vector3f> rotatedNormals(const PointCloud& source, const Eigen::Isometry3f& T) {
+  std::vector<Eigen::Vector3f> out;
+  if (!source.hasNormals()) return out;
+  out.reserve(source.size());
+  for (const auto& n : source.normals) out.push_back(T.linear() * n);
+  return out;
+}
+
 // The figures that need the correspondences: inliers, overlap, RMSE, normal agreement, the
 // information matrix and stability.
 // `moved` is the source at r.T_target_source.
@@ -148,10 +161,11 @@ void measureCorrespondences(const PointCloud& source, const std::vector<Eigen::V
   r.stability = target.hasNormals() ? pointToPlaneStability(inlier_targets, inlier_normals) : -1;
 }
 
-double freeSpaceViolation(const std::vector<Eigen::Vector3f>& moved, const QualityOptions& o, const TargetView* view,
-                          const FreeSpaceTest* free_space) {
+double freeSpaceViolation(const std::vector<Eigen::Vector3f>& moved, const std::vector<Eigen::Vector3f>& moved_normals,
+                          const QualityOptions& o, const TargetView* view, const FreeSpaceTest* free_space) {
   if (!view || view->depth.empty()) return -1;
-  return free_space ? free_space->violation(moved) : FreeSpaceTest(*view, o.free_space_margin).violation(moved);
+  return free_space ? free_space->violation(moved, moved_normals)
+                    : FreeSpaceTest(*view, o.free_space_margin).violation(moved, moved_normals);
 }
 
 void setVerdict(RegistrationResult& r, Verdict v, VerdictReason cause, const std::string& why) {
@@ -202,7 +216,7 @@ void assessAlignment(const PointCloud& source, const PointCloud& target, const Q
   std::vector<Eigen::Vector3f> moved(source.size());  // the source where the pose puts it, for every figure
   for (size_t i = 0; i < source.size(); ++i) moved[i] = T * source.points[i];
   measureCorrespondences(source, moved, target, o, r);
-  r.free_space_violation = freeSpaceViolation(moved, o, view, free_space);
+  r.free_space_violation = freeSpaceViolation(moved, rotatedNormals(source, T), o, view, free_space);
   judge(o, r);
 }
 

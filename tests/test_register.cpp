@@ -193,6 +193,31 @@ TEST(FreeSpaceTest, TheTargetsDepthIsReadWithItsRangeOffset) {
   EXPECT_DOUBLE_EQ(FreeSpaceTest(offset, 0.03).violation(before_wall), 1.0);
 }
 
+
+// A strip of leaf 0.5 m before a wall read 1.00 m away: the camera saw through it wherever it
+// faces the camera, but a strip turned edge-on (incidence beyond kEdgeOnIncidenceDeg) is one a
+// time-of-flight pixel cannot measure, so its points say nothing; just inside the limit they count.
+TEST(FreeSpaceTest, ASurfaceTheTargetSeesEdgeOnSaysNothing) {
+  CameraIntrinsics K;
+  K.width = 64, K.height = 48, K.fx = K.fy = 60, K.cx = 31.5, K.cy = 23.5;
+  const TargetView wall{K, test::planeDepth(K, 1.0), 1000.0};
+  const FreeSpaceTest test(wall, 0.03);
+  std::vector<Eigen::Vector3f> strip;
+  for (float x = -0.1f; x <= 0.1f; x += 0.01f) strip.emplace_back(x, 0.0f, 0.5f);
+  auto normalsAt = [&](double incidence_deg) {  // turned about the y axis away from each point's ray
+    std::vector<Eigen::Vector3f> n;
+    for (const auto& p : strip) {
+      const Eigen::Vector3f ray = p.normalized();
+      n.push_back(Eigen::AngleAxisf(float(incidence_deg * M_PI / 180), Eigen::Vector3f::UnitY()) * -ray);
+    }
+    return n;
+  };
+  EXPECT_DOUBLE_EQ(test.violation(strip), 1.0);
+  EXPECT_DOUBLE_EQ(test.violation(strip, normalsAt(0)), 1.0);
+  EXPECT_DOUBLE_EQ(test.violation(strip, normalsAt(kEdgeOnIncidenceDeg - 3)), 1.0);
+  EXPECT_DOUBLE_EQ(test.violation(strip, normalsAt(kEdgeOnIncidenceDeg + 3)), -1.0);  // none says anything
+  EXPECT_DOUBLE_EQ(test.violation(strip, normalsAt(180 - kEdgeOnIncidenceDeg - 3)), -1.0);  // its back, edge-on
+}
 TEST(TurnConstraint, APotFitsTurnedAndIsFlaggedWhileAPlantWithLeavesIsNot) {
   // A pot seen from the side (a cylinder about the vertical, y down) against itself: a turn
   // about its axis keeps every inlier, so the alignment says nothing of the turn.
