@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <mutex>
 #include <stdexcept>
 
 #include "capture/excess_green.hpp"
@@ -126,16 +127,62 @@ struct ScanRegistration {
   }
 };
 
-// Each view registered to the one before it, the previous step the guess for the next; a
-// failed step is taken as the previous one (or the identity).
+// Outcomes registered on all threads (registerOnViews only reads the views), then recorded in
+// their order as one thread would: after a pair has dropped the surroundings (completeViewPair),
+// the later pairs registered on them are registered again, on the plants alone. `recorded(k, r)`
+// sees each pair's final result in order.
+template <typename Recorded>
+void recordInOrder(ScanRegistration& sr, const std::vector<std::pair<size_t, size_t>>& pairs,
+                   const std::vector<RegistrationInputs>& inputs, std::vector<PairOutcome>& outcomes,
+                   ScanRegistration::Pair kind, const Recorded& recorded) {
+  const RegistrationOptions& ro = sr.o.registration;
+  bool dropped = false;
+  for (size_t k = 0; k < pairs.size(); ++k) {
+    const auto [src, tgt] = pairs[k];
+    if (dropped && outcomes[k].on_surroundings) outcomes[k] = registerOnViews(sr.ps, src, tgt, ro, inputs[k]);
+    dropped = dropped || outcomes[k].surroundings_moved;
+    const RegistrationResult r = completeViewPair(sr.ps, src, tgt, ro, inputs[k], std::move(outcomes[k]), sr.rec);
+    recorded(k, r, sr.record(src, tgt, r, kind));
+  }
+}
+
+// Odometry: each view registered to the one before it, in kOdometryChains interleaved chains
+// (steps 1, 3, 5, ... and 2, 4, 6, ...), each step's guess the last usable step of its own chain
+// (a ring's steps are alike): the chains run side by side, and the same pairs get the same
+// guesses whatever the thread count. Measured (bench speed, sugarcane 2x12, two runs each): odometry
+// 1.29 / 1.27 s as one chain (each guess the step before, the threads inside each pair's ICP) ->
+// 0.96 / 0.97 s as two on the floor, 1.34 / 1.35 -> 0.99 / 1.01 s in a daylight greenhouse; the
+// fuse bench's accuracy as before. A failed step is taken as the previous usable one (or the
+// identity).
+constexpr size_t kOdometryChains = 2;
+
 template <typename Progress>
 OdometryChains runOdometry(ScanRegistration& sr, const Progress& progress) {
   const size_t n = sr.ps.views.size();
+  std::vector<std::pair<size_t, size_t>> pairs;
+  for (size_t i = 1; i < n; ++i) pairs.emplace_back(i, i - 1);
+  std::vector<RegistrationInputs> inputs(pairs.size());
+  std::vector<PairOutcome> outcomes(pairs.size());
+  std::mutex progress_lock;
+  int registered = 0;
+  parallelForEach(
+      kOdometryChains,
+      [&](size_t chain) {
+        std::optional<Eigen::Isometry3d> step;
+        for (size_t k = chain; k < pairs.size(); k += kOdometryChains) {
+          inputs[k] = sr.inputs(pairs[k].first, pairs[k].second, step);
+          outcomes[k] = registerOnViews(sr.ps, pairs[k].first, pairs[k].second, sr.o.registration, inputs[k]);
+          if (usableVerdict(outcomes[k].result)) step = outcomes[k].result.T_target_source;
+          const std::lock_guard<std::mutex> lock(progress_lock);
+          progress("odometry", ++registered, int(pairs.size()));
+        }
+      },
+      [](int, int) {});
   OdometryChains od{std::vector<Eigen::Isometry3d>(n, Eigen::Isometry3d::Identity()), std::vector<size_t>(n, 0)};
   std::optional<Eigen::Isometry3d> step;
-  for (size_t i = 1; i < n; ++i) {
-    const RegistrationResult r = sr.registerViews(i, i - 1, step);
-    if (sr.record(i, i - 1, r, ScanRegistration::Pair::Odometry)) {
+  recordInOrder(sr, pairs, inputs, outcomes, ScanRegistration::Pair::Odometry, [&](size_t k, const RegistrationResult& r, bool kept) {
+    const size_t i = pairs[k].first;
+    if (kept) {
       od.chain[i] = od.chain[i - 1];
       step = r.T_target_source;
     } else {
@@ -144,32 +191,21 @@ OdometryChains runOdometry(ScanRegistration& sr, const Progress& progress) {
                                 verdictName(r.verdict) + ": " + r.reason);
     }
     od.T_world_cam[i] = od.T_world_cam[i - 1] * step.value_or(Eigen::Isometry3d::Identity());
-    progress("odometry", int(i), int(n) - 1);
-  }
+  });
   return od;
 }
 
-// The loop closure candidates registered on all threads, then recorded in candidate order as one
-// thread would: after a pair has dropped the surroundings (completeViewPair), the later pairs
-// registered on them are registered again, on the plants alone.
+// The loop closure candidates registered on all threads, then recorded in candidate order.
 template <typename Progress>
 void registerLoopClosures(ScanRegistration& sr, const std::vector<LoopCandidate>& candidates, const Progress& progress) {
-  const RegistrationOptions& ro = sr.o.registration;
+  std::vector<std::pair<size_t, size_t>> pairs;
   std::vector<RegistrationInputs> inputs;
-  for (const LoopCandidate& l : candidates) inputs.push_back(sr.inputs(l.source, l.target, l.guess));
+  for (const LoopCandidate& l : candidates) pairs.emplace_back(l.source, l.target), inputs.push_back(sr.inputs(l.source, l.target, l.guess));
   std::vector<PairOutcome> outcomes(candidates.size());
   parallelForEach(
-      candidates.size(),
-      [&](size_t c) { outcomes[c] = registerOnViews(sr.ps, candidates[c].source, candidates[c].target, ro, inputs[c]); },
+      candidates.size(), [&](size_t c) { outcomes[c] = registerOnViews(sr.ps, pairs[c].first, pairs[c].second, sr.o.registration, inputs[c]); },
       [&](int d, int t) { progress("loop candidates", d, t); });  // tried; the summary counts those kept
-  bool dropped = false;
-  for (size_t c = 0; c < candidates.size(); ++c) {
-    const LoopCandidate& l = candidates[c];
-    if (dropped && outcomes[c].on_surroundings) outcomes[c] = registerOnViews(sr.ps, l.source, l.target, ro, inputs[c]);
-    dropped = dropped || outcomes[c].surroundings_moved;
-    const RegistrationResult r = completeViewPair(sr.ps, l.source, l.target, ro, inputs[c], std::move(outcomes[c]), sr.rec);
-    sr.record(l.source, l.target, r, ScanRegistration::Pair::LoopClosure);
-  }
+  recordInOrder(sr, pairs, inputs, outcomes, ScanRegistration::Pair::LoopClosure, [](size_t, const RegistrationResult&, bool) {});
 }
 
 // Rounds of the view check: a view left out changes the solution, which is checked again.

@@ -807,8 +807,9 @@ TEST(Reconstruction, ASimulatedOrbitScanComesOutWithEveryViewWithinHalfADegreeAn
 }
 
 TEST(Reconstruction, IsTheSameOnOneThreadAsOnTwo) {
-  // Views are preprocessed, loop closures registered and views refined on all threads, the mesh
-  // cut block by block: each on its own data, joined in a fixed order.
+  // Views are preprocessed, the odometry's two chains and the loop closures registered and views
+  // refined on all threads, the mesh cut block by block: each on its own data, joined in a fixed
+  // order.
   const Scan scan = openScan(orbitScan());
   const int saved = omp_get_max_threads();
   omp_set_num_threads(1);
