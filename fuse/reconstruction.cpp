@@ -102,10 +102,6 @@ struct ScanRegistration {
     in.initial_guess = guess;
     return in;
   }
-  RegistrationResult registerViews(size_t src, size_t tgt, const std::optional<Eigen::Isometry3d>& guess) {
-    const RegistrationInputs in = inputs(src, tgt, guess);
-    return completeViewPair(ps, src, tgt, o.registration, in, registerOnViews(ps, src, tgt, o.registration, in), rec);
-  }
   // Ok edges, and edges uncertain only through what noise lowers (fewer coinciding points,
   // noisier normals) while the free-space and overlap checks passed, go to the pose graph (which
   // still prunes the wrong ones); the others are kept as rejected. Returns whether it was an edge.
@@ -129,8 +125,8 @@ struct ScanRegistration {
 
 // Outcomes registered on all threads (registerOnViews only reads the views), then recorded in
 // their order as one thread would: after a pair has dropped the surroundings (completeViewPair),
-// the later pairs registered on them are registered again, on the plants alone. `recorded(k, r)`
-// sees each pair's final result in order.
+// the later pairs registered on them are registered again, on the plants alone.
+// `recorded(k, r, kept)` sees each pair's final result in order, and whether it became an edge.
 template <typename Recorded>
 void recordInOrder(ScanRegistration& sr, const std::vector<std::pair<size_t, size_t>>& pairs,
                    const std::vector<RegistrationInputs>& inputs, std::vector<PairOutcome>& outcomes,
@@ -200,11 +196,16 @@ template <typename Progress>
 void registerLoopClosures(ScanRegistration& sr, const std::vector<LoopCandidate>& candidates, const Progress& progress) {
   std::vector<std::pair<size_t, size_t>> pairs;
   std::vector<RegistrationInputs> inputs;
-  for (const LoopCandidate& l : candidates) pairs.emplace_back(l.source, l.target), inputs.push_back(sr.inputs(l.source, l.target, l.guess));
+  for (const LoopCandidate& l : candidates) {
+    pairs.emplace_back(l.source, l.target);
+    inputs.push_back(sr.inputs(l.source, l.target, l.guess));
+  }
   std::vector<PairOutcome> outcomes(candidates.size());
-  parallelForEach(
-      candidates.size(), [&](size_t c) { outcomes[c] = registerOnViews(sr.ps, pairs[c].first, pairs[c].second, sr.o.registration, inputs[c]); },
-      [&](int d, int t) { progress("loop candidates", d, t); });  // tried; the summary counts those kept
+  auto registerCandidate = [&](size_t c) {
+    outcomes[c] = registerOnViews(sr.ps, pairs[c].first, pairs[c].second, sr.o.registration, inputs[c]);
+  };
+  parallelForEach(candidates.size(), registerCandidate,
+                  [&](int d, int t) { progress("loop candidates", d, t); });  // tried; the summary counts those kept
   recordInOrder(sr, pairs, inputs, outcomes, ScanRegistration::Pair::LoopClosure, [](size_t, const RegistrationResult&, bool) {});
 }
 

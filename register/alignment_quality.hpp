@@ -50,6 +50,18 @@ struct TargetView {
   double range_offset = 0;  // m along each ray (Scan::range_offset)
 };
 
+// RegistrationResult::stability of points with normals (-1 for fewer than 6).
+double pointToPlaneStability(const std::vector<Eigen::Vector3f>& points, const std::vector<Eigen::Vector3f>& normals);
+
+// The incidence past which the free-space test does not count a point (below). A ToF return's
+// amplitude falls as cos θ (a Lambertian surface) and one pixel's footprint spans tan θ pixel
+// widths of depth: at 75° a quarter of the face-on signal, spread over 3.7 pixel widths (1.3 cm
+// at 1.3 m), where a Kinect v2's noise and mixed-pixel filters drop or move the pixel.
+// Measured on three right daylight-greenhouse sugarcane pairs 90° apart at the true pose: of the
+// points the target saw through, 50-62 % face it beyond 80°, 73-89 % beyond 70°; a wrong pose
+// turns surfaces at random, and only cos(75°) ≈ 26 % of them point that far away.
+inline constexpr double kEdgeOnIncidenceDeg = 75;
+
 // The free-space test: a point (in the target camera's frame) violates it when the target
 // camera saw through it: its pixel and the pixels next to it all measured a depth more than
 // `margin` behind the point (one pixel of slack for noisy edges), or its pixel measured
@@ -58,18 +70,6 @@ struct TargetView {
 // kEdgeOnIncidenceDeg) says nothing: a time-of-flight pixel there returns too weak a signal,
 // mixed over too much depth, to be measured, so the camera "sees through" a surface that is
 // there (thin leaves turned away from it, the rim of a stalk).
-// RegistrationResult::stability of points with normals (-1 for fewer than 6).
-double pointToPlaneStability(const std::vector<Eigen::Vector3f>& points, const std::vector<Eigen::Vector3f>& normals);
-
-// The incidence past which the free-space test does not count a point (above). A ToF return's
-// amplitude falls as cos θ (a Lambertian surface) and one pixel's footprint spans tan θ pixel
-// widths of depth: at 75° a quarter of the face-on signal, spread over 3.7 pixel widths (1.3 cm
-// at 1.3 m), where a Kinect v2's noise and mixed-pixel filters drop or move the pixel.
-// Measured on right daylight-greenhouse pairs 30-90° apart at the true pose (sugarcane): of the
-// points the target saw through, 60-70 % face it beyond 80°, 85-90 % beyond 70°; a wrong pose
-// turns surfaces at random, and only cos(75°) ≈ 26 % of them point that far away.
-inline constexpr double kEdgeOnIncidenceDeg = 75;
-
 class FreeSpaceTest {
  public:
   FreeSpaceTest(const TargetView& view, double margin);
