@@ -50,6 +50,13 @@ bool keepSmallest(std::vector<float>& d2, size_t k) {
   return true;
 }
 
+// The squared gap along one axis between a query at place f in its cell, f in [0, 1), and the
+// cells d steps away (0 for its own).
+float squaredGap(float f, int d, float cell) {
+  const float gap = d > 0 ? (float(d) - f) * cell : d < 0 ? (float(-d) - 1 + f) * cell : 0.f;
+  return std::max(gap, 0.f) * std::max(gap, 0.f);
+}
+
 // Occupancy grows with the cell's area on a surface: one measurement sets the size.
 float cellSize(const std::vector<Eigen::Vector3f>& points, int k) {
   const double m = meanOccupancy(points, kFirstCell);
@@ -70,10 +77,7 @@ struct NeighbourGrid::Gaps {
   Gaps(const Eigen::Vector3f& q, const Eigen::Vector3i& c, float cell, float inv) {
     for (int a = 0; a < 3; ++a) {
       const float f = q[a] * inv - float(c[a]);  // the query's place in its cell, in [0, 1)
-      for (int d = -R; d <= R; ++d) {
-        const float gap = d > 0 ? (float(d) - f) * cell : d < 0 ? (float(-d) - 1 + f) * cell : 0.f;
-        g[a][size_t(R + d)] = std::max(gap, 0.f) * std::max(gap, 0.f);
-      }
+      for (int d = -R; d <= R; ++d) g[a][size_t(R + d)] = squaredGap(f, d, cell);
     }
   }
   float operator()(int a, int d) const { return g[a][size_t(R + d)]; }
@@ -86,10 +90,7 @@ struct NeighbourGrid::FarGaps {
   FarGaps(const Eigen::Vector3f& q, const Eigen::Vector3i& c, float cell_size, float inv) : cell(cell_size) {
     for (int a = 0; a < 3; ++a) f[a] = q[a] * inv - float(c[a]);
   }
-  float operator()(int a, int d) const {
-    const float gap = d > 0 ? (float(d) - f[a]) * cell : d < 0 ? (float(-d) - 1 + f[a]) * cell : 0.f;
-    return std::max(gap, 0.f) * std::max(gap, 0.f);
-  }
+  float operator()(int a, int d) const { return squaredGap(f[a], d, cell); }
 };
 
 void NeighbourGrid::kNearestSquaredDistances(size_t i, int k, std::vector<float>& d2) const {

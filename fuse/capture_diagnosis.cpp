@@ -82,9 +82,9 @@ std::string disagreementText(const ViewDisagreement& x) {
 // was free (a round pot) says nothing of it: its estimate may be any turn (a bare-floor pepper's
 // came out 180°). Those that registered (usable verdicts) tell it; where none did, the best
 // guesses of the others whose turn was not free — but only where they are more than the free
-// ones. One failed pair among free ones is no angle
-// of the capture: a daylight-greenhouse pepper 30° apart, 10 of 11 pairs free, the one failed
-// at 131° made it "about 147° apart: too far" instead of the round pot's advice.
+// ones. One failed pair among free ones is no angle of the capture: a daylight-greenhouse pepper
+// 30° apart, 10 of 11 pairs free, the one failed at 131° made it "about 147° apart: too far"
+// instead of the round pot's advice.
 struct NeighbourAngles {
   struct Figures {
     std::vector<double> angles, overlaps;

@@ -21,12 +21,10 @@ PointCloud evenSample(const PointCloud& c, size_t count) {
 // says anything).
 double seenThrough(const PointCloud& sample_i, const Eigen::Isometry3d& T_j_i, const FreeSpaceTest& test_j) {
   const Eigen::Isometry3f T = T_j_i.cast<float>();
-  std::vector<Eigen::Vector3f> moved, normals;
+  std::vector<Eigen::Vector3f> moved;
   moved.reserve(sample_i.size());
   for (const auto& p : sample_i.points) moved.push_back(T * p);
-  if (sample_i.hasNormals())
-    for (const auto& n : sample_i.normals) normals.push_back(T.linear() * n);
-  return test_j.violation(moved, normals);
+  return test_j.violation(moved, rotatedNormals(sample_i, T));
 }
 
 }  // namespace

@@ -58,6 +58,14 @@ FreeSpaceTest::FreeSpaceTest(const TargetView& view, double margin) : view_(view
   nearest_depth_.setTo(0, nearest_depth_ == UINT16_MAX);
 }
 
+std::vector<Eigen::Vector3f> rotatedNormals(const PointCloud& cloud, const Eigen::Isometry3f& T) {
+  std::vector<Eigen::Vector3f> out;
+  if (!cloud.hasNormals()) return out;
+  out.reserve(cloud.size());
+  for (const auto& n : cloud.normals) out.push_back(T.linear() * n);
+  return out;
+}
+
 double FreeSpaceTest::violation(const std::vector<Eigen::Vector3f>& pts, const std::vector<Eigen::Vector3f>& normals) const {
   const CameraIntrinsics& K = view_.intrinsics;
   const bool facing = normals.size() == pts.size();
@@ -117,15 +125,6 @@ double targetShareNear(const std::vector<Eigen::Vector3f>& moved_source, const P
   size_t n = 0;
   for (const auto& q : target.points) n += near.hasNeighbour(q);
   return double(n) / double(target.size());
-}
-
-// The source's normals turned by T (empty without normals).
-std::vector<Eigen::Vector3f> rotatedNormals(const PointCloud& source, const Eigen::Isometry3f& T) {
-  std::vector<Eigen::Vector3f> out;
-  if (!source.hasNormals()) return out;
-  out.reserve(source.size());
-  for (const auto& n : source.normals) out.push_back(T.linear() * n);
-  return out;
 }
 
 // The figures that need the correspondences: inliers, overlap, RMSE, normal agreement, the

@@ -70,6 +70,10 @@ inline constexpr double kEdgeOnIncidenceDeg = 75;
 // kEdgeOnIncidenceDeg) says nothing: a time-of-flight pixel there returns too weak a signal,
 // mixed over too much depth, to be measured, so the camera "sees through" a surface that is
 // there (thin leaves turned away from it, the rim of a stalk).
+// The cloud's normals turned by T, as FreeSpaceTest::violation takes them with the moved points
+// (empty without normals).
+std::vector<Eigen::Vector3f> rotatedNormals(const PointCloud& cloud, const Eigen::Isometry3f& T);
+
 class FreeSpaceTest {
  public:
   FreeSpaceTest(const TargetView& view, double margin);

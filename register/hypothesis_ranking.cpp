@@ -11,11 +11,10 @@ OverlapScore::OverlapScore(const PointCloud& target, double radius, const FreeSp
 
 double OverlapScore::operator()(const PointCloud& source, const Eigen::Isometry3d& T_target_source) const {
   const Eigen::Isometry3f T = T_target_source.cast<float>();
-  std::vector<Eigen::Vector3f> moved(source.size()), normals(source.hasNormals() ? source.size() : 0);
+  std::vector<Eigen::Vector3f> moved(source.size());
   size_t near = 0;
   for (size_t i = 0; i < source.size(); ++i) moved[i] = T * source.points[i], near += near_.hasNeighbour(moved[i]);
-  for (size_t i = 0; i < normals.size(); ++i) normals[i] = T.linear() * source.normals[i];
-  const double v = free_space_ ? std::max(0.0, free_space_->violation(moved, normals)) : 0.0;
+  const double v = free_space_ ? std::max(0.0, free_space_->violation(moved, rotatedNormals(source, T))) : 0.0;
   return double(near) * (1.0 - v) * (1.0 - v);
 }
 

@@ -193,7 +193,6 @@ TEST(FreeSpaceTest, TheTargetsDepthIsReadWithItsRangeOffset) {
   EXPECT_DOUBLE_EQ(FreeSpaceTest(offset, 0.03).violation(before_wall), 1.0);
 }
 
-
 // A strip of leaf 0.5 m before a wall read 1.00 m away: the camera saw through it wherever it
 // faces the camera, but a strip turned edge-on (incidence beyond kEdgeOnIncidenceDeg) is one a
 // time-of-flight pixel cannot measure, so its points say nothing; just inside the limit they count.
@@ -218,6 +217,7 @@ TEST(FreeSpaceTest, ASurfaceTheTargetSeesEdgeOnSaysNothing) {
   EXPECT_DOUBLE_EQ(test.violation(strip, normalsAt(kEdgeOnIncidenceDeg + 3)), -1.0);  // none says anything
   EXPECT_DOUBLE_EQ(test.violation(strip, normalsAt(180 - kEdgeOnIncidenceDeg - 3)), -1.0);  // its back, edge-on
 }
+
 TEST(TurnConstraint, APotFitsTurnedAndIsFlaggedWhileAPlantWithLeavesIsNot) {
   // A pot seen from the side (a cylinder about the vertical, y down) against itself: a turn
   // about its axis keeps every inlier, so the alignment says nothing of the turn.
